@@ -1,0 +1,1 @@
+//! The `dwa-studio` command line (SPEC section 8): one file per command.
