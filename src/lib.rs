@@ -4,4 +4,6 @@
 //! the interactive app, the map editor and the UI panels. The planner itself lives in the
 //! `dwa-planner` crate and knows nothing of any of these.
 
+pub mod app;
 pub mod cli;
+pub mod editor;
