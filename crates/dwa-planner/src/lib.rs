@@ -9,6 +9,10 @@
 pub mod field;
 pub mod grid;
 pub mod naive;
+pub mod params;
+pub mod robot;
 
 pub use field::DistanceField;
 pub use grid::{CellRect, Grid};
+pub use params::{Improvements, Normalization, ParamError, Params};
+pub use robot::{Pose, Twist};
