@@ -6,13 +6,28 @@
 //!
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
 
+pub mod cost;
+pub mod experiment;
 pub mod field;
+pub mod fuzzy;
 pub mod grid;
 pub mod naive;
 pub mod params;
+pub mod planner;
 pub mod robot;
+pub mod run;
+pub mod window;
 
+pub use experiment::{ExperimentRow, PAPER_PAIRS};
 pub use field::DistanceField;
+pub use fuzzy::{
+    FuzzyController, FuzzyError, FuzzyOutput, FuzzyRule, FuzzySet, FuzzySystem, FuzzyVariable,
+    OutputId, VarId,
+};
 pub use grid::{CellRect, Grid};
 pub use params::{Improvements, Normalization, ParamError, Params};
+pub use cost::Weights;
+pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner};
 pub use robot::{Pose, Twist};
+pub use run::{Metrics, Outcome, Run};
+pub use window::Window;

@@ -1,8 +1,16 @@
 //! Deliberately naive references: the definitions that the fast paths are tested against.
 //!
 //! Distances here scan every obstacle cell. They define what "exact" means for the whole crate.
+//! [`naive_plan`] is one planning cycle written the plain way (per-pose trigonometry, a full
+//! scan of the grid for every distance, fresh allocations); the fast [`crate::Planner`] must
+//! pick the same command.
 
+use crate::cost::{self, Scale, Weights};
+use crate::fuzzy::FuzzyController;
 use crate::grid::Grid;
+use crate::params::Params;
+use crate::robot::{rollout, Pose, Twist};
+use crate::window::Window;
 
 /// Distance from (x, y) to the axis-aligned square `[x0, x0+s] × [y0, y0+s]` (0 inside it).
 pub fn distance_point_square(x: f64, y: f64, x0: f64, y0: f64, side: f64) -> f64 {
@@ -36,6 +44,125 @@ pub fn naive_obstacle_distance_m(grid: &Grid, x: f64, y: f64) -> f64 {
         }
     }
     best
+}
+
+/// The result of [`naive_plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct NaiveDecision {
+    /// The command to apply.
+    pub twist: Twist,
+    /// Index of the chosen candidate in lattice order, `None` when braking.
+    pub chosen_index: Option<usize>,
+    pub braked: bool,
+    pub weights: Weights,
+    /// Per candidate, lattice order: the exact minimum clearance along the whole rollout.
+    pub clearances_m: Vec<f64>,
+    /// Per candidate: admissibility.
+    pub admissible: Vec<bool>,
+    /// Per candidate: the score (`-inf` when not admissible).
+    pub scores: Vec<f64>,
+}
+
+/// One planning cycle computed the plain way, for checking the fast planner and for the
+/// benchmark's baseline: every predicted pose by [`rollout`] (two trigonometric calls per
+/// pose), every distance by [`naive_obstacle_distance_m`] (a scan of the whole grid).
+///
+/// `now` is the robot's velocity now (v_prev of Eq. 7); `start_goal_m` is d of Eq. (8).
+pub fn naive_plan(
+    grid: &Grid,
+    pose: Pose,
+    now: Twist,
+    goal: [f64; 2],
+    start_goal_m: f64,
+    params: &Params,
+    fuzzy: &FuzzyController,
+) -> NaiveDecision {
+    let radius = params.robot_radius_m;
+    let clearance_now = naive_obstacle_distance_m(grid, pose.x, pose.y) - radius;
+    let goal_now = ((goal[0] - pose.x).powi(2) + (goal[1] - pose.y).powi(2)).sqrt();
+    let (beta, gamma, theta) = if params.improvements.fuzzy_weights {
+        let system = fuzzy.system();
+        let out = fuzzy.infer(system.d_o.clamp(clearance_now), system.d_g.clamp(goal_now));
+        (out.beta, out.gamma, out.theta)
+    } else {
+        (params.beta, params.gamma, params.theta)
+    };
+    let weights = Weights {
+        alpha: params.alpha,
+        beta,
+        gamma,
+        theta: if params.improvements.goal_term {
+            theta
+        } else {
+            0.0
+        },
+    };
+
+    let window = Window::new(now, params);
+    let mut twists = Vec::new();
+    for v in window.v_samples(params) {
+        for omega in window.omega_samples(params) {
+            twists.push(Twist::new(v, omega));
+        }
+    }
+    let mut clearances_m = Vec::new();
+    let mut admissible = Vec::new();
+    let mut terms = Vec::new();
+    for &twist in &twists {
+        let poses = rollout(pose, twist, params);
+        let clearance = poses
+            .iter()
+            .map(|p| naive_obstacle_distance_m(grid, p.x, p.y) - radius)
+            .fold(f64::INFINITY, f64::min);
+        let ok = cost::admissible(clearance, twist.v_mps, twist.omega_radps, params);
+        let end = poses[poses.len() - 1];
+        let (dx, dy) = (goal[0] - end.x, goal[1] - end.y);
+        terms.push([
+            cost::head_term(dx, dy, end.heading_rad.cos(), end.heading_rad.sin()),
+            cost::dist_term(clearance, params.dist_cap_m),
+            cost::velocity_term(twist.v_mps, now.v_mps, params),
+            cost::goal_term((dx * dx + dy * dy).sqrt(), start_goal_m, params.k_goal),
+        ]);
+        clearances_m.push(clearance);
+        admissible.push(ok);
+    }
+    let mut sums = [0.0f64; 4];
+    for (t, _) in terms.iter().zip(&admissible).filter(|(_, &ok)| ok) {
+        for (sum, value) in sums.iter_mut().zip(t) {
+            *sum += value.abs();
+        }
+    }
+    let scale = Scale::new(params.normalization, sums, params.dist_cap_m);
+    let scores: Vec<f64> = terms
+        .iter()
+        .zip(&admissible)
+        .map(|(t, &ok)| {
+            if ok {
+                cost::score(&weights, &scale, t[0], t[1], t[2], t[3])
+            } else {
+                f64::NEG_INFINITY
+            }
+        })
+        .collect();
+    let mut chosen_index = None;
+    for (i, &s) in scores.iter().enumerate() {
+        if admissible[i] && chosen_index.is_none_or(|b: usize| s > scores[b]) {
+            chosen_index = Some(i);
+        }
+    }
+    let (twist, braked) = match chosen_index {
+        Some(i) => (twists[i], false),
+        None => (window.brake(), true),
+    };
+    NaiveDecision {
+        twist,
+        chosen_index,
+        braked,
+        weights,
+        clearances_m,
+        admissible,
+        scores,
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,485 @@
+//! A run: the robot driven by the planner on a map until it reaches the goal, collides, gets
+//! stuck or times out (SPEC section 6), with its metrics and per-cycle trace.
+//!
+//! The world grid is the truth; the planner sees the known grid. Without a sensor range the
+//! two are the same; with one, the known grid starts empty and obstacle cells are copied in
+//! from the world as they come within range, and the planner's distance field is updated
+//! incrementally over the changed cells only.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::field::DistanceField;
+use crate::fuzzy::FuzzySystem;
+use crate::grid::{CellRect, Grid};
+use crate::naive::distance_point_square;
+use crate::params::{ParamError, Params};
+use crate::planner::{CycleRecord, PlanRequest, Planner};
+use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Within the goal tolerance.
+    Reached,
+    /// An executed pose had clearance ≤ 0 (possible only with obstacles the planner had not
+    /// seen, or a start inside an obstacle).
+    Collided,
+    /// The pose is less than 0.1 m from the pose 100 cycles ago.
+    Stuck,
+    /// `max_steps` cycles without any of the above.
+    Timeout,
+}
+
+impl Outcome {
+    /// The lowercase name (`reached`, `collided`, `stuck`, `timeout`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Collided => "collided",
+            Outcome::Stuck => "stuck",
+            Outcome::Timeout => "timeout",
+        }
+    }
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The metrics of SPEC section 6, so far or final. Keys serialise in snake_case as named.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// `None` while the run goes on.
+    pub outcome: Option<Outcome>,
+    /// Control cycles executed.
+    pub steps: usize,
+    /// `steps · dt`.
+    pub time_s: f64,
+    /// Sum of the distances between consecutive executed poses.
+    pub path_length_m: f64,
+    /// Minimum over the executed poses (start included) of their clearance in the world.
+    pub min_clearance_m: f64,
+    /// `path_length / time` (0 before the first cycle).
+    pub mean_speed_mps: f64,
+    /// Mean |Δv| between consecutive commands, the first one against the start velocity 0.
+    pub mean_abs_dv: f64,
+    /// Flips of the sign of Δv (|Δv| ≤ 1e-9 counts as no change) per 100 cycles.
+    pub accel_sign_changes_per_100: f64,
+    /// Σ |Δθ| = Σ |ω| dt.
+    pub total_turn_rad: f64,
+}
+
+/// |Δv| at or below this is "no change" for counting acceleration sign flips (the lattice
+/// reproduces a speed only to rounding).
+const DV_EPS_MPS: f64 = 1e-9;
+/// Stuck: moved less than this over `STUCK_CYCLES`.
+const STUCK_DISTANCE_M: f64 = 0.1;
+const STUCK_CYCLES: usize = 100;
+
+/// What the planner knows when a sensor range is set: its own grid and distance field.
+#[derive(Clone, Debug)]
+struct Known {
+    grid: Grid,
+    field: DistanceField,
+}
+
+/// One simulated run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    params: Params,
+    fuzzy: FuzzySystem,
+    planner: Planner,
+    start: Pose,
+    goal: [f64; 2],
+    start_goal_m: f64,
+    world: Grid,
+    world_field: DistanceField,
+    known: Option<Known>,
+    pose: Pose,
+    twist: Twist,
+    steps: usize,
+    trail: Vec<Pose>,
+    trace: Vec<CycleRecord>,
+    outcome: Option<Outcome>,
+    capture: bool,
+    path_length_m: f64,
+    min_clearance_m: f64,
+    sum_abs_dv: f64,
+    sign_changes: usize,
+    last_dv_sign: f64,
+    total_turn_rad: f64,
+}
+
+impl Run {
+    /// A run on `grid` from `start` (at rest) to `goal`.
+    pub fn from_parts(
+        grid: Grid,
+        start: Pose,
+        goal: [f64; 2],
+        params: Params,
+        fuzzy: FuzzySystem,
+    ) -> Result<Run, ParamError> {
+        let planner = Planner::new(params.clone(), &fuzzy)?;
+        for (what, value) in [
+            ("start.x", start.x),
+            ("start.y", start.y),
+            ("start.heading_rad", start.heading_rad),
+            ("goal.x", goal[0]),
+            ("goal.y", goal[1]),
+        ] {
+            if !value.is_finite() {
+                return Err(ParamError {
+                    parameter: if what.starts_with("start") {
+                        "start"
+                    } else {
+                        "goal"
+                    },
+                    message: format!("{what} must be finite, got {value}"),
+                });
+            }
+        }
+        let world_field = DistanceField::new(&grid);
+        let min_clearance_m = world_field.distance_m(start.x, start.y) - params.robot_radius_m;
+        let mut run = Run {
+            start_goal_m: start.distance_to_point(goal),
+            known: None,
+            world: grid,
+            world_field,
+            planner,
+            fuzzy,
+            start,
+            goal,
+            pose: start,
+            twist: Twist::default(),
+            steps: 0,
+            trail: vec![start],
+            trace: Vec::new(),
+            outcome: None,
+            capture: false,
+            path_length_m: 0.0,
+            min_clearance_m,
+            sum_abs_dv: 0.0,
+            sign_changes: 0,
+            last_dv_sign: 0.0,
+            total_turn_rad: 0.0,
+            params,
+        };
+        run.reset_knowledge();
+        Ok(run)
+    }
+
+    /// Rebuilds the known grid from nothing (sensor) or drops it (no sensor).
+    fn reset_knowledge(&mut self) {
+        self.known = self.params.sensor_range_m.map(|_| {
+            let grid = Grid::new(
+                self.world.width(),
+                self.world.height(),
+                self.world.resolution_m(),
+                self.world.origin_m(),
+            );
+            let field = DistanceField::new(&grid);
+            Known { grid, field }
+        });
+        self.sense(None);
+    }
+
+    /// Copies the world's cells within sensor range of the robot into the known grid, plus
+    /// `also` (cells already changed in the known grid), and updates the known field.
+    fn sense(&mut self, also: Option<CellRect>) {
+        let (Some(range), Some(known)) = (self.params.sensor_range_m, self.known.as_mut()) else {
+            return;
+        };
+        let mut changed = also.unwrap_or(CellRect {
+            min_ix: 0,
+            min_iy: 0,
+            max_ix: 0,
+            max_iy: 0,
+        });
+        let res = self.world.resolution_m();
+        let [x0, y0] = self.world.origin_m();
+        let (px, py) = (self.pose.x, self.pose.y);
+        let cell_range = |lo: f64, origin: f64, n: usize| -> usize {
+            let f = ((lo - origin) / res).floor();
+            if f <= 0.0 {
+                0
+            } else {
+                (f as usize).min(n)
+            }
+        };
+        let ix_lo = cell_range(px - range, x0, self.world.width());
+        let ix_hi = (cell_range(px + range, x0, self.world.width()) + 1).min(self.world.width());
+        let iy_lo = cell_range(py - range, y0, self.world.height());
+        let iy_hi = (cell_range(py + range, y0, self.world.height()) + 1).min(self.world.height());
+        for iy in iy_lo..iy_hi {
+            for ix in ix_lo..ix_hi {
+                let [cx, cy] = self.world.cell_min_corner_m(ix, iy);
+                if distance_point_square(px, py, cx, cy, res) <= range
+                    && known.grid.set(ix, iy, self.world.is_obstacle(ix, iy))
+                {
+                    changed = changed.union(&CellRect::cell(ix, iy));
+                }
+            }
+        }
+        if !changed.is_empty() {
+            known.field.update(&known.grid, changed);
+        }
+    }
+
+    /// Turns candidate capture on or off (off by default; off costs nothing).
+    pub fn set_capture_candidates(&mut self, on: bool) {
+        self.capture = on;
+        self.planner.set_exact_clearance(on);
+    }
+
+    /// Whether candidates are captured into the trace.
+    pub fn capture_candidates(&self) -> bool {
+        self.capture
+    }
+
+    /// Ends the run with `outcome` if `condition`.
+    fn end_if(&mut self, condition: bool, outcome: Outcome) -> bool {
+        if condition && self.outcome.is_none() {
+            self.outcome = Some(outcome);
+        }
+        self.outcome.is_some()
+    }
+
+    /// One control cycle. Once the run has ended, a no-op returning the outcome.
+    pub fn step(&mut self) -> Option<Outcome> {
+        if self.outcome.is_some() {
+            return self.outcome;
+        }
+        let r = self.params.robot_radius_m;
+        if self.steps == 0 {
+            // The start pose counts as executed: a start inside an obstacle is a collision,
+            // a start within tolerance of the goal is already there.
+            let c = self.world_field.distance_m(self.pose.x, self.pose.y) - r;
+            if self.end_if(!(c > 0.0), Outcome::Collided)
+                || self.end_if(
+                    self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
+                    Outcome::Reached,
+                )
+            {
+                return self.outcome;
+            }
+        }
+        self.sense(None);
+        let field = match &self.known {
+            Some(known) => &known.field,
+            None => &self.world_field,
+        };
+        let request = PlanRequest {
+            pose: self.pose,
+            twist: self.twist,
+            goal: self.goal,
+            start_goal_m: self.start_goal_m,
+            field,
+        };
+        let decision = self.planner.plan(&request);
+        let candidates = self.capture.then(|| self.planner.candidates());
+        self.trace.push(CycleRecord {
+            time_s: self.steps as f64 * self.params.dt_s,
+            pose: self.pose,
+            twist: decision.twist,
+            clearance_m: decision.clearance_m,
+            d_o_m: decision.d_o_m,
+            d_g_m: decision.d_g_m,
+            weights: decision.weights,
+            rule_strengths: self.planner.rule_strengths().to_vec(),
+            window: decision.window,
+            candidate_count: decision.candidate_count,
+            admissible_count: decision.admissible_count,
+            braked: decision.braked,
+            chosen_index: decision.chosen_index,
+            candidates,
+        });
+
+        // Apply the command for one cycle (Eq. 1).
+        let twist = decision.twist;
+        let moved = step_pose(self.pose, twist, self.params.dt_s);
+        let next = Pose::new(moved.x, moved.y, wrap_angle_rad(moved.heading_rad));
+        self.path_length_m += self.pose.distance_to(&next);
+        self.total_turn_rad += twist.omega_radps.abs() * self.params.dt_s;
+        let dv = twist.v_mps - self.twist.v_mps;
+        self.sum_abs_dv += dv.abs();
+        if dv.abs() > DV_EPS_MPS {
+            let sign = dv.signum();
+            if self.last_dv_sign != 0.0 && sign != self.last_dv_sign {
+                self.sign_changes += 1;
+            }
+            self.last_dv_sign = sign;
+        }
+        self.pose = next;
+        self.twist = twist;
+        self.steps += 1;
+        self.trail.push(next);
+
+        let clearance = self.world_field.distance_m(next.x, next.y) - r;
+        self.min_clearance_m = self.min_clearance_m.min(clearance);
+        let stuck = self.steps >= STUCK_CYCLES
+            && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
+        let _ = self.end_if(!(clearance > 0.0), Outcome::Collided)
+            || self.end_if(
+                next.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
+                Outcome::Reached,
+            )
+            || self.end_if(stuck, Outcome::Stuck)
+            || self.end_if(self.steps >= self.params.max_steps, Outcome::Timeout);
+        self.outcome
+    }
+
+    /// Steps until the run ends; returns the final metrics.
+    pub fn run_to_end(&mut self) -> Metrics {
+        while self.step().is_none() {}
+        self.metrics()
+    }
+
+    /// The metrics so far (final once the run has ended).
+    pub fn metrics(&self) -> Metrics {
+        let steps = self.steps;
+        let time_s = steps as f64 * self.params.dt_s;
+        let per_step = |x: f64| if steps > 0 { x / steps as f64 } else { 0.0 };
+        Metrics {
+            outcome: self.outcome,
+            steps,
+            time_s,
+            path_length_m: self.path_length_m,
+            min_clearance_m: self.min_clearance_m,
+            mean_speed_mps: if time_s > 0.0 {
+                self.path_length_m / time_s
+            } else {
+                0.0
+            },
+            mean_abs_dv: per_step(self.sum_abs_dv),
+            accel_sign_changes_per_100: per_step(100.0 * self.sign_changes as f64),
+            total_turn_rad: self.total_turn_rad,
+        }
+    }
+
+    /// The outcome, `None` while running.
+    pub fn outcome(&self) -> Option<Outcome> {
+        self.outcome
+    }
+
+    /// The pose now.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The velocity now (the last command).
+    pub fn twist(&self) -> Twist {
+        self.twist
+    }
+
+    /// Control cycles executed so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// One record per executed cycle.
+    pub fn trace(&self) -> &[CycleRecord] {
+        &self.trace
+    }
+
+    /// The executed poses, start included.
+    pub fn trail(&self) -> &[Pose] {
+        &self.trail
+    }
+
+    /// The true map.
+    pub fn world_grid(&self) -> &Grid {
+        &self.world
+    }
+
+    /// What the planner knows (the world itself without a sensor range).
+    pub fn known_grid(&self) -> &Grid {
+        match &self.known {
+            Some(known) => &known.grid,
+            None => &self.world,
+        }
+    }
+
+    /// The planner's distance field (of the known grid).
+    pub fn field(&self) -> &DistanceField {
+        match &self.known {
+            Some(known) => &known.field,
+            None => &self.world_field,
+        }
+    }
+
+    /// The distance field of the world grid (used for collisions and the metrics).
+    pub fn world_field(&self) -> &DistanceField {
+        &self.world_field
+    }
+
+    pub fn goal(&self) -> [f64; 2] {
+        self.goal
+    }
+
+    pub fn start(&self) -> Pose {
+        self.start
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn fuzzy(&self) -> &FuzzySystem {
+        &self.fuzzy
+    }
+
+    /// The planner (for its last cycle's candidates and rule strengths).
+    pub fn planner(&self) -> &Planner {
+        &self.planner
+    }
+
+    /// Paints (`occupied`) or erases the cells of `rect` (clipped to the grid) in the world.
+    /// Without a sensor the planner knows it at once. With one, painted cells become known
+    /// when seen, erased cells are forgotten at once (the planner keeps no phantom
+    /// obstacles). The next cycle sees the change.
+    pub fn set_cells(&mut self, rect: CellRect, occupied: bool) {
+        let rect = CellRect {
+            min_ix: rect.min_ix.min(self.world.width()),
+            min_iy: rect.min_iy.min(self.world.height()),
+            max_ix: rect.max_ix.min(self.world.width()),
+            max_iy: rect.max_iy.min(self.world.height()),
+        };
+        if rect.is_empty() {
+            return;
+        }
+        let mut changed = false;
+        for iy in rect.min_iy..rect.max_iy {
+            for ix in rect.min_ix..rect.max_ix {
+                changed |= self.world.set(ix, iy, occupied);
+            }
+        }
+        if changed {
+            self.world_field.update(&self.world, rect);
+        }
+        let mut known_changed = None;
+        if let Some(known) = self.known.as_mut() {
+            if !occupied {
+                let mut any = false;
+                for iy in rect.min_iy..rect.max_iy {
+                    for ix in rect.min_ix..rect.max_ix {
+                        any |= known.grid.set(ix, iy, false);
+                    }
+                }
+                known_changed = any.then_some(rect);
+            }
+        }
+        self.sense(known_changed);
+    }
+
+    /// Replaces the world grid (e.g. a new map in the editor); the run keeps its pose.
+    pub fn replace_grid(&mut self, grid: Grid) {
+        self.world_field = DistanceField::new(&grid);
+        self.world = grid;
+        self.reset_knowledge();
+    }
+}
