@@ -643,6 +643,18 @@ fn fll_import_refuses_other_semantics() {
     );
 }
 
+#[test]
+fn fll_written_by_fuzzylite_reads_back_as_the_paper() {
+    // Our export, loaded and exported again by pyfuzzylite 8.0.6 (its number format, its key
+    // order). pyfuzzylite also agreed with our exact centroid to within 1e-7 on a 21 x 21
+    // grid (checked by hand with `examples/fuzzy_fll_export.rs`; fuzzylite is not a dependency).
+    let text = include_str!("testdata/paper-exported-by-pyfuzzylite-8.0.6.fll");
+    assert_eq!(
+        FuzzySystem::from_fll_str(text).unwrap(),
+        FuzzySystem::paper()
+    );
+}
+
 // ---------------------------------------------------------------- properties
 
 proptest! {
@@ -668,6 +680,11 @@ proptest! {
         prop_assert!(o.beta.is_finite() && o.gamma.is_finite() && o.theta.is_finite());
         prop_assert!(o.rule_strengths.iter().all(|s| s.is_finite()));
     }
+}
+
+proptest! {
+    // Each case runs three 10 001-point brute-force centroids: fewer cases keep debug tests fast.
+    #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
     fn prop_matches_brute_force_in_range(d_o in 0.0f64..=2.0, d_g in 0.0f64..=15.0) {
@@ -679,7 +696,9 @@ proptest! {
             prop_assert!((got[k] - want).abs() < 1e-3);
         }
     }
+}
 
+proptest! {
     #[test]
     fn prop_random_systems_are_finite_and_in_range(seed in any::<u64>(), x in any::<f64>(), y in any::<f64>()) {
         let system = random_system(seed);
