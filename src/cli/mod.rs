@@ -1,1 +1,142 @@
 //! The `dwa-studio` command line (SPEC section 8): one file per command.
+//!
+//! Every command returns `Result<(), CliError>`; [`main`] turns an error into one line on
+//! stderr and the exit code it carries (2 for bad input, 1 for a failed check or a missing
+//! capability). Nothing a user types or feeds in may panic.
+
+pub mod args;
+pub mod convert;
+pub mod error;
+pub mod experiment;
+pub mod info;
+pub mod maps;
+pub mod open;
+pub mod run;
+pub mod soak;
+pub mod trace_csv;
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use error::CliError;
+
+/// `dwa-studio`: the original and the fuzzy-weighted improved Dynamic Window Approach,
+/// live in a window or headless.
+#[derive(Debug, Parser)]
+#[command(
+    name = "dwa-studio",
+    version,
+    about = "Dynamic Window Approach planner studio: the original DWA and the fuzzy-weighted improved DWA",
+    long_about = "Dynamic Window Approach planner studio: the original DWA and the fuzzy-weighted \
+                  improved DWA of \"A Local Path Planning Algorithm for Robots Based on Improved DWA\".\n\n\
+                  Without a command, opens the app on MAP (or on the built-in Map 1).",
+    args_conflicts_with_subcommands = true
+)]
+pub struct Cli {
+    /// Map to open in the app: RON, ROS map_server YAML, MovingAI .map or PNG.
+    #[arg(value_name = "MAP")]
+    pub map: Option<PathBuf>,
+
+    /// Start pose override for the app.
+    #[command(flatten)]
+    pub overrides: args::PoseOverrides,
+
+    /// A headless command; without one the app opens.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The headless commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// One headless run; prints the metrics.
+    Run(run::RunArgs),
+    /// The paper's table (Tables 5-6) for a map: five fixed (β, γ) pairs and the improved planner.
+    Experiment(experiment::ExperimentArgs),
+    /// Size, resolution, obstacle count, start and goal of a map.
+    Info(info::InfoArgs),
+    /// Convert a map between formats, by file extension.
+    Convert(convert::ConvertArgs),
+    /// Soak test: N random maps, both planners; fails on any panic, NaN or broken invariant.
+    Soak(soak::SoakArgs),
+}
+
+/// Parses the process arguments, runs the command, and returns the process exit code.
+pub fn main() -> ExitCode {
+    main_with_args(std::env::args_os())
+}
+
+/// [`main`] with explicit arguments (the first one is the program name).
+pub fn main_with_args<I, T>(arguments: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(arguments) {
+        Ok(cli) => cli,
+        Err(error) => return report_clap_error(error),
+    };
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("dwa-studio: error: {}", error.message);
+            ExitCode::from(error.exit_code)
+        }
+    }
+}
+
+/// Runs the parsed command line.
+pub fn dispatch(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        None => open::open_app(cli.map, &cli.overrides),
+        Some(Command::Run(arguments)) => run::run(&arguments),
+        Some(Command::Experiment(arguments)) => experiment::run(&arguments),
+        Some(Command::Info(arguments)) => info::run(&arguments),
+        Some(Command::Convert(arguments)) => convert::run(&arguments),
+        Some(Command::Soak(arguments)) => soak::run(&arguments),
+    }
+}
+
+/// `--help` and `--version` print as clap prints them (exit 0); every real parse error becomes
+/// the one-line error of SPEC section 8 with exit code 2.
+fn report_clap_error(error: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match error.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // Printing help can only fail when stdout is closed; nothing useful is left to do then.
+            let _ = error.print();
+            ExitCode::SUCCESS
+        }
+        _ => {
+            eprintln!(
+                "dwa-studio: error: {} (see --help)",
+                clap_error_line(&error)
+            );
+            ExitCode::from(error::EXIT_BAD_INPUT)
+        }
+    }
+}
+
+/// clap's message folded onto one line: its lines up to the usage block, without the
+/// "error: " prefix.
+fn clap_error_line(error: &clap::Error) -> String {
+    let rendered = error.render().to_string();
+    let parts: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .take_while(|line| !line.starts_with("Usage:") && !line.starts_with("For more information"))
+        .filter(|line| !line.is_empty())
+        .collect();
+    let line = parts.join(" ");
+    let line = line.strip_prefix("error: ").unwrap_or(&line).to_string();
+    if line.is_empty() {
+        "invalid command line".to_string()
+    } else {
+        line
+    }
+}

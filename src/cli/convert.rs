@@ -1,0 +1,39 @@
+//! `dwa-studio convert IN OUT`: between the map formats, by file extension (SPEC section 8).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::args::{load_map_with_overrides, PoseOverrides};
+use super::CliError;
+
+/// Flags of `dwa-studio convert`.
+#[derive(Clone, Debug, Args)]
+pub struct ConvertArgs {
+    /// The map to read: RON, ROS map_server YAML, MovingAI .map or PNG.
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+
+    /// The file to write; its extension picks the format (.ron, or .yaml for ROS map_server
+    /// with its image beside it).
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+
+    /// Start and goal for formats without them (written into a RON output).
+    #[command(flatten)]
+    pub overrides: PoseOverrides,
+}
+
+/// `dwa-studio convert`.
+pub fn run(arguments: &ConvertArgs) -> Result<(), CliError> {
+    let map = load_map_with_overrides(&arguments.input, &arguments.overrides)?;
+    super::maps::save_map(&arguments.output, &map)?;
+    println!(
+        "{} -> {} ({} × {} cells)",
+        arguments.input.display(),
+        arguments.output.display(),
+        map.grid.width(),
+        map.grid.height()
+    );
+    Ok(())
+}

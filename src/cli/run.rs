@@ -1,0 +1,271 @@
+//! `dwa-studio run`: one headless run; prints the metrics (SPEC section 8).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use dwa_planner::{FuzzySystem, Metrics, ParamError, Params, Run, PAPER_PAIRS};
+use serde::Serialize;
+
+use super::args::{parse_non_negative, parse_positive, MapArgs};
+use super::maps::Map;
+use super::{trace_csv, CliError};
+
+/// Which planner drives the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlannerKind {
+    /// The paper's improved DWA, Eq. (9): vel', the goal term and fuzzy weights.
+    Improved,
+    /// The original DWA, Eq. (6), with fixed weights.
+    Original,
+}
+
+impl PlannerKind {
+    /// The name used in output and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Improved => "improved",
+            PlannerKind::Original => "original",
+        }
+    }
+}
+
+/// Flags of `dwa-studio run`.
+#[derive(Clone, Debug, Args)]
+pub struct RunArgs {
+    /// The map and optional start/goal overrides.
+    #[command(flatten)]
+    pub map: MapArgs,
+
+    /// The planner.
+    #[arg(long, value_enum, default_value_t = PlannerKind::Improved)]
+    pub planner: PlannerKind,
+
+    /// Fixed β (dist weight). Original: default 0.8 (Table 5's first pair). Improved: fixes β,
+    /// γ and θ instead of taking them from the fuzzy controller.
+    #[arg(long, value_name = "B", value_parser = parse_non_negative, allow_hyphen_values = true)]
+    pub beta: Option<f64>,
+
+    /// Fixed γ (velocity weight). Original: default 0.3. Improved: as --beta.
+    #[arg(long, value_name = "G", value_parser = parse_non_negative, allow_hyphen_values = true)]
+    pub gamma: Option<f64>,
+
+    /// α (heading weight; default 0.5, Table 4).
+    #[arg(long, value_name = "A", value_parser = parse_non_negative, allow_hyphen_values = true)]
+    pub alpha: Option<f64>,
+
+    /// Fixed θ (goal-term weight, improved planner only): fixes the weights as --beta does.
+    #[arg(long, value_name = "T", value_parser = parse_non_negative, allow_hyphen_values = true)]
+    pub theta: Option<f64>,
+
+    /// Maximum control cycles before the run ends as `timeout` (default 3000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub max_steps: Option<u64>,
+
+    /// Sensor range in metres: the planner knows only obstacles seen within it so far.
+    #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub sensor_range: Option<f64>,
+
+    /// Write the per-cycle trace as CSV (one row per cycle, a header row).
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The planner settings a run was made with, as reported beside its metrics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerSetup {
+    /// `"improved"` or `"original"`.
+    pub planner: &'static str,
+    /// β and γ where they are fixed (always for the original planner).
+    pub fixed_beta_gamma: Option<(f64, f64)>,
+    /// The parameters of the run.
+    pub params: Params,
+}
+
+/// Builds the parameters of a run from the flags.
+pub fn planner_setup(arguments: &RunArgs) -> Result<PlannerSetup, CliError> {
+    let (mut params, fixed_beta_gamma) = match arguments.planner {
+        PlannerKind::Original => {
+            if arguments.theta.is_some() {
+                return Err(CliError::bad_input(
+                    "--theta applies to the improved planner only (the original DWA has no goal term)",
+                ));
+            }
+            let (default_beta, default_gamma) = PAPER_PAIRS[0];
+            let beta = arguments.beta.unwrap_or(default_beta);
+            let gamma = arguments.gamma.unwrap_or(default_gamma);
+            (Params::paper_original(beta, gamma), Some((beta, gamma)))
+        }
+        PlannerKind::Improved => {
+            let mut params = Params::paper_improved();
+            let fixes_weights =
+                arguments.beta.is_some() || arguments.gamma.is_some() || arguments.theta.is_some();
+            if fixes_weights {
+                // Fixed weights replace the fuzzy controller; vel' and the goal term stay on.
+                params.improvements.fuzzy_weights = false;
+                params.beta = arguments.beta.unwrap_or(params.beta);
+                params.gamma = arguments.gamma.unwrap_or(params.gamma);
+                params.theta = arguments.theta.unwrap_or(params.theta);
+                let pair = (params.beta, params.gamma);
+                (params, Some(pair))
+            } else {
+                (params, None)
+            }
+        }
+    };
+    if let Some(alpha) = arguments.alpha {
+        params.alpha = alpha;
+    }
+    if let Some(max_steps) = arguments.max_steps {
+        params.max_steps = usize::try_from(max_steps)
+            .map_err(|_| CliError::bad_input("--max-steps is too large for this machine"))?;
+    }
+    if let Some(range_m) = arguments.sensor_range {
+        params.sensor_range_m = Some(range_m);
+    }
+    params
+        .validate()
+        .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
+    Ok(PlannerSetup {
+        planner: arguments.planner.name(),
+        fixed_beta_gamma,
+        params,
+    })
+}
+
+/// The JSON object of one run: SPEC section 6's metric names, `planner`, and `beta`, `gamma`
+/// where they are fixed. Written out field by field so that the keys stay exactly SPEC's even
+/// if `Metrics` grows.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunReport {
+    /// `reached`, `collided`, `stuck` or `timeout`.
+    pub outcome: String,
+    /// Control cycles executed.
+    pub steps: usize,
+    /// Simulated time, seconds.
+    pub time_s: f64,
+    /// Length of the executed path, metres.
+    pub path_length_m: f64,
+    /// Minimum clearance over the executed poses, metres.
+    pub min_clearance_m: f64,
+    /// Mean linear speed, m/s.
+    pub mean_speed_mps: f64,
+    /// Mean |Δv| between cycles, m/s.
+    pub mean_abs_dv: f64,
+    /// Sign flips of Δv per 100 cycles.
+    pub accel_sign_changes_per_100: f64,
+    /// Σ|Δθ|, radians.
+    pub total_turn_rad: f64,
+    /// `improved` or `original`.
+    pub planner: String,
+    /// β where it is fixed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// γ where it is fixed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+}
+
+impl RunReport {
+    /// The report of finished metrics.
+    pub fn new(metrics: &Metrics, planner: &str, fixed_beta_gamma: Option<(f64, f64)>) -> Self {
+        Self {
+            outcome: metrics
+                .outcome
+                .map_or_else(|| "running".to_string(), |outcome| outcome.to_string()),
+            steps: metrics.steps,
+            time_s: metrics.time_s,
+            path_length_m: metrics.path_length_m,
+            min_clearance_m: metrics.min_clearance_m,
+            mean_speed_mps: metrics.mean_speed_mps,
+            mean_abs_dv: metrics.mean_abs_dv,
+            accel_sign_changes_per_100: metrics.accel_sign_changes_per_100,
+            total_turn_rad: metrics.total_turn_rad,
+            planner: planner.to_string(),
+            beta: fixed_beta_gamma.map(|pair| pair.0),
+            gamma: fixed_beta_gamma.map(|pair| pair.1),
+        }
+    }
+
+    /// Human-readable lines, one metric per line.
+    pub fn text(&self) -> String {
+        let mut text = String::new();
+        let weights = match (self.beta, self.gamma) {
+            (Some(beta), Some(gamma)) => format!(" (fixed β = {beta}, γ = {gamma})"),
+            _ => " (fuzzy weights)".to_string(),
+        };
+        text.push_str(&format!(
+            "planner                     {}{weights}\n",
+            self.planner
+        ));
+        text.push_str(&format!("outcome                     {}\n", self.outcome));
+        text.push_str(&format!("steps                       {}\n", self.steps));
+        text.push_str(&format!("time_s                      {:.1}\n", self.time_s));
+        text.push_str(&format!(
+            "path_length_m               {:.3}\n",
+            self.path_length_m
+        ));
+        text.push_str(&format!(
+            "min_clearance_m             {:.4}\n",
+            self.min_clearance_m
+        ));
+        text.push_str(&format!(
+            "mean_speed_mps              {:.4}\n",
+            self.mean_speed_mps
+        ));
+        text.push_str(&format!(
+            "mean_abs_dv                 {:.5}\n",
+            self.mean_abs_dv
+        ));
+        text.push_str(&format!(
+            "accel_sign_changes_per_100  {:.2}\n",
+            self.accel_sign_changes_per_100
+        ));
+        text.push_str(&format!(
+            "total_turn_rad              {:.3}\n",
+            self.total_turn_rad
+        ));
+        text
+    }
+}
+
+/// A run on `map` from its start, at rest.
+pub fn start_run(map: &Map, params: Params, fuzzy: FuzzySystem) -> Result<Run, ParamError> {
+    Run::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)
+}
+
+/// One complete run on a loaded map; returns the run (for its trace) and its report.
+pub fn run_once(map: &Map, setup: &PlannerSetup) -> Result<(Run, RunReport), CliError> {
+    let mut run = start_run(map, setup.params.clone(), FuzzySystem::paper())
+        .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
+    let metrics = run.run_to_end();
+    let report = RunReport::new(&metrics, setup.planner, setup.fixed_beta_gamma);
+    Ok((run, report))
+}
+
+/// `dwa-studio run`.
+pub fn run(arguments: &RunArgs) -> Result<(), CliError> {
+    let map = arguments.map.load()?;
+    let setup = planner_setup(arguments)?;
+    let (run, report) = run_once(&map, &setup)?;
+    if let Some(path) = &arguments.log {
+        let file = File::create(path).map_err(|error| CliError::file(path, "create", &error))?;
+        let mut writer = BufWriter::new(file);
+        trace_csv::write_trace_csv(&mut writer, run.trace())
+            .and_then(|()| writer.flush())
+            .map_err(|error| CliError::file(path, "write", &error))?;
+    }
+    if arguments.json {
+        let json = serde_json::to_string_pretty(&report)
+            .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))?;
+        println!("{json}");
+    } else {
+        print!("{}", report.text());
+    }
+    Ok(())
+}
