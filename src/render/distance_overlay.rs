@@ -1,0 +1,191 @@
+//! Layer: the distance-field overlay, an R32Float texture of per-cell distances shaded warm
+//! near obstacles and fading out with distance, with contour lines. Uploaded whole when its
+//! revision changes (the field changes only when the map is edited).
+
+use super::gpu_util::{self, TargetConfig};
+use super::scene::DistanceImage;
+
+/// Colour near obstacles (sRGB, straight alpha).
+const NEAR: [u8; 4] = [230, 85, 40, 150];
+/// Colour at `max_m` (its alpha fades to zero there anyway).
+const FAR: [u8; 4] = [70, 130, 220, 90];
+/// Contour lines.
+const CONTOUR: [u8; 4] = [90, 40, 20, 110];
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct DistanceParams {
+    origin_m: [f32; 2],
+    resolution_m: f32,
+    max_m: f32,
+    size: [u32; 2],
+    contour_step_m: f32,
+    _pad: f32,
+    near: [f32; 4],
+    far: [f32; 4],
+    contour: [f32; 4],
+}
+
+struct ValuesTexture {
+    texture: wgpu::Texture,
+    bind_group: wgpu::BindGroup,
+    width: u32,
+    height: u32,
+    revision: u64,
+}
+
+/// GPU state of the distance overlay layer.
+pub(crate) struct DistanceLayer {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    params: wgpu::Buffer,
+    values: Option<ValuesTexture>,
+    visible: bool,
+}
+
+impl DistanceLayer {
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        view_layout: &wgpu::BindGroupLayout,
+        target: TargetConfig,
+    ) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("distance overlay layer"),
+            entries: &[gpu_util::uniform_entry(0), gpu_util::texture_entry(1)],
+        });
+        let module = gpu_util::shader_module(device, "distance_overlay.wgsl");
+        let pipeline = gpu_util::layer_pipeline(
+            device,
+            "distance overlay layer",
+            &module,
+            &[Some(view_layout), Some(&layout)],
+            &[],
+            target,
+        );
+        let params = gpu_util::uniform_buffer(device, "distance params", &make_params(None));
+        Self {
+            pipeline,
+            layout,
+            params,
+            values: None,
+            visible: false,
+        }
+    }
+
+    pub(crate) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        overlay: Option<&DistanceImage>,
+    ) {
+        let max_dim = device.limits().max_texture_dimension_2d;
+        let overlay =
+            overlay.filter(|o| o.is_consistent() && o.width <= max_dim && o.height <= max_dim);
+        self.visible = overlay.is_some();
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&make_params(overlay)));
+        let Some(overlay) = overlay else {
+            return;
+        };
+        let reuse = self
+            .values
+            .as_ref()
+            .is_some_and(|v| v.width == overlay.width && v.height == overlay.height);
+        if !reuse {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("distance values"),
+                size: wgpu::Extent3d {
+                    width: overlay.width,
+                    height: overlay.height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::R32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("distance overlay layer"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.params.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                ],
+            });
+            self.values = Some(ValuesTexture {
+                texture,
+                bind_group,
+                width: overlay.width,
+                height: overlay.height,
+                // Forces the upload below.
+                revision: overlay.revision.wrapping_add(1),
+            });
+        }
+        let Some(values) = self.values.as_mut() else {
+            return;
+        };
+        if values.revision != overlay.revision {
+            values.revision = overlay.revision;
+            queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &values.texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                bytemuck::cast_slice(&overlay.values_m),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(overlay.width * 4),
+                    rows_per_image: Some(overlay.height),
+                },
+                wgpu::Extent3d {
+                    width: overlay.width,
+                    height: overlay.height,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+    }
+
+    pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let (true, Some(values)) = (self.visible, &self.values) else {
+            return;
+        };
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(1, &values.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+fn make_params(overlay: Option<&DistanceImage>) -> DistanceParams {
+    let (origin_m, resolution_m, size, max_m, contour_step_m) = match overlay {
+        Some(o) => (
+            o.origin_m,
+            o.resolution_m,
+            [o.width, o.height],
+            o.max_m,
+            o.contour_step_m,
+        ),
+        None => ([0.0, 0.0], 1.0, [0, 0], 1.0, 0.0),
+    };
+    DistanceParams {
+        origin_m,
+        resolution_m,
+        max_m: if max_m.is_finite() && max_m > 0.0 { max_m } else { 1.0 },
+        size,
+        contour_step_m: if contour_step_m.is_finite() { contour_step_m } else { 0.0 },
+        _pad: 0.0,
+        near: gpu_util::color_vec4(NEAR),
+        far: gpu_util::color_vec4(FAR),
+        contour: gpu_util::color_vec4(CONTOUR),
+    }
+}

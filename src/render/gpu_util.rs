@@ -1,0 +1,278 @@
+//! Small shared pieces of the layers: the view uniform, grow-only buffers, shader loading and
+//! the pipeline settings every layer uses.
+
+use wgpu::util::DeviceExt;
+
+use super::camera::Camera;
+use super::palette::Rgba8;
+
+/// The WGSL prelude every layer shader is appended to (see `shaders/common.wgsl`).
+pub const COMMON_WGSL: &str = include_str!("../../shaders/common.wgsl");
+
+/// Every layer shader as `(file name, source without the prelude)`. The renderer and the
+/// shader-validation test both use this list.
+pub const LAYER_SHADERS: &[(&str, &str)] = &[
+    ("grid.wgsl", include_str!("../../shaders/grid.wgsl")),
+    ("grid_lines.wgsl", include_str!("../../shaders/grid_lines.wgsl")),
+    (
+        "distance_overlay.wgsl",
+        include_str!("../../shaders/distance_overlay.wgsl"),
+    ),
+    ("lines.wgsl", include_str!("../../shaders/lines.wgsl")),
+    ("markers.wgsl", include_str!("../../shaders/markers.wgsl")),
+];
+
+/// The full WGSL of a layer shader: the prelude followed by the layer's own source.
+pub fn shader_source(layer_source: &str) -> String {
+    let mut s = String::with_capacity(COMMON_WGSL.len() + layer_source.len() + 1);
+    s.push_str(COMMON_WGSL);
+    s.push('\n');
+    s.push_str(layer_source);
+    s
+}
+
+/// Compiles the layer shader called `name` (one of [`LAYER_SHADERS`]).
+pub(crate) fn shader_module(device: &wgpu::Device, name: &str) -> wgpu::ShaderModule {
+    let source = LAYER_SHADERS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
+        // Internal invariant: layers only name shaders from the list above.
+        .unwrap_or_else(|| panic!("unknown layer shader {name}"));
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(name),
+        source: wgpu::ShaderSource::Wgsl(shader_source(source).into()),
+    })
+}
+
+/// The size of the area drawn into.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viewport {
+    /// Width and height in screen points — the unit the [`Camera`] uses.
+    pub size_pt: [f32; 2],
+    /// Physical pixels per point (egui's `pixels_per_point`; 1 for offscreen images).
+    pub pixels_per_point: f32,
+}
+
+impl Viewport {
+    /// A viewport of `width_px` × `height_px` physical pixels at one pixel per point.
+    pub fn from_pixels(width_px: u32, height_px: u32) -> Self {
+        Self {
+            size_pt: [width_px as f32, height_px as f32],
+            pixels_per_point: 1.0,
+        }
+    }
+
+    /// The size in physical pixels.
+    pub fn size_px(&self) -> [f32; 2] {
+        [
+            self.size_pt[0] * self.pixels_per_point,
+            self.size_pt[1] * self.pixels_per_point,
+        ]
+    }
+}
+
+/// The uniform shared by every layer (`View` in `shaders/common.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct ViewUniform {
+    clip_from_world: [[f32; 4]; 4],
+    world_from_clip: [[f32; 4]; 4],
+    viewport_px: [f32; 2],
+    px_per_m: f32,
+    px_per_point: f32,
+    srgb_target: u32,
+    _pad: [u32; 3],
+}
+
+impl ViewUniform {
+    pub(crate) fn new(camera: &Camera, viewport: Viewport, srgb_target: bool) -> Self {
+        let ppp = if viewport.pixels_per_point.is_finite() && viewport.pixels_per_point > 0.0 {
+            viewport.pixels_per_point
+        } else {
+            1.0
+        };
+        Self {
+            clip_from_world: camera.clip_from_world(viewport.size_pt),
+            world_from_clip: camera.world_from_clip(viewport.size_pt),
+            viewport_px: [
+                (viewport.size_pt[0] * ppp).max(1.0),
+                (viewport.size_pt[1] * ppp).max(1.0),
+            ],
+            px_per_m: (camera.pixels_per_m * f64::from(ppp)) as f32,
+            px_per_point: ppp,
+            srgb_target: u32::from(srgb_target),
+            _pad: [0; 3],
+        }
+    }
+}
+
+/// A colour as the `vec4<f32>` the shaders expect (sRGB values, straight alpha).
+pub(crate) fn color_vec4(c: Rgba8) -> [f32; 4] {
+    c.map(|v| f32::from(v) / 255.0)
+}
+
+/// A uniform buffer with its contents.
+pub(crate) fn uniform_buffer<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    label: &str,
+    value: &T,
+) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytemuck::bytes_of(value),
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+/// A bind-group-layout entry for a uniform buffer seen by both stages.
+pub(crate) fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// A bind-group-layout entry for an unfiltered float texture read with `textureLoad`.
+pub(crate) fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// What every layer pipeline must agree on with the render pass it draws into.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetConfig {
+    /// Colour format of the pass.
+    pub format: wgpu::TextureFormat,
+    /// MSAA sample count of the pass (1: none).
+    pub sample_count: u32,
+    /// Depth format of the pass, if it has a depth attachment (the layers neither test nor
+    /// write depth).
+    pub depth_format: Option<wgpu::TextureFormat>,
+}
+
+impl TargetConfig {
+    /// A plain colour target: no MSAA, no depth.
+    pub fn color_only(format: wgpu::TextureFormat) -> Self {
+        Self {
+            format,
+            sample_count: 1,
+            depth_format: None,
+        }
+    }
+}
+
+/// Builds a layer pipeline: alpha-blended (premultiplied), no culling, triangle list.
+pub(crate) fn layer_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+    vertex_buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    target: TargetConfig,
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: layouts,
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: vertex_buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            ..wgpu::PrimitiveState::default()
+        },
+        depth_stencil: target.depth_format.map(|format| wgpu::DepthStencilState {
+            format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Always),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: target.sample_count.max(1),
+            ..wgpu::MultisampleState::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target.format,
+                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A vertex/instance buffer that only ever grows, so steady frames allocate nothing.
+pub(crate) struct GrowBuffer {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl GrowBuffer {
+    pub(crate) fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        Self {
+            label,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            buffer: None,
+        }
+    }
+
+    /// Uploads `bytes` to the start of the buffer, growing it (to a power of two) if needed.
+    pub(crate) fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) {
+        if bytes.is_empty() {
+            return;
+        }
+        let needed = bytes.len() as u64;
+        let too_small = self.buffer.as_ref().is_none_or(|b| b.size() < needed);
+        if too_small {
+            let size = needed.next_power_of_two().max(4096);
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size,
+                usage: self.usage,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(buffer) = &self.buffer {
+            queue.write_buffer(buffer, 0, bytes);
+        }
+    }
+
+    pub(crate) fn buffer(&self) -> Option<&wgpu::Buffer> {
+        self.buffer.as_ref()
+    }
+
+    /// Current capacity in bytes (0 before the first write).
+    pub(crate) fn capacity(&self) -> u64 {
+        self.buffer.as_ref().map_or(0, |b| b.size())
+    }
+}

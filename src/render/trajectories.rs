@@ -1,0 +1,166 @@
+//! Layer: the candidate trajectories of the current cycle.
+//!
+//! Draw order, bottom to top: non-admissible (grey, thin), admissible from the lowest score to
+//! the highest (coloured by [`score_color`](super::palette::score_color)), colliding (red,
+//! dashed), then the chosen one (orange on a white outline, thick), so the best ones are never
+//! hidden under worse ones.
+
+use super::lines::{push_polyline, LineBatch, LineInstance, LinePipeline, Stroke};
+use super::palette;
+use super::scene::{CandidateKind, CandidatePath, LineStyle};
+
+/// Dash period of colliding candidates, points.
+const COLLIDING_DASH_PT: f32 = 7.0;
+
+/// GPU state of the trajectory layer.
+pub(crate) struct TrajectoryLayer {
+    batch: LineBatch,
+    scratch: Vec<LineInstance>,
+    order: Vec<usize>,
+}
+
+impl TrajectoryLayer {
+    pub(crate) fn new() -> Self {
+        Self {
+            batch: LineBatch::new("candidate segments"),
+            scratch: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+
+    pub(crate) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        candidates: &[CandidatePath],
+        style: &LineStyle,
+    ) {
+        build_instances(candidates, style, &mut self.order, &mut self.scratch);
+        self.batch.upload(device, queue, &self.scratch);
+    }
+
+    pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {
+        self.batch.paint(pass, pipeline);
+    }
+
+    pub(crate) fn segment_count(&self) -> u32 {
+        self.batch.count()
+    }
+
+    pub(crate) fn capacity_bytes(&self) -> u64 {
+        self.batch.capacity_bytes()
+    }
+}
+
+/// The strokes of one candidate (the chosen one has two: outline, then colour).
+fn strokes(c: &CandidatePath, style: &LineStyle) -> [Option<Stroke>; 2] {
+    match c.kind {
+        CandidateKind::NonAdmissible => [
+            Some(Stroke {
+                color: palette::NON_ADMISSIBLE,
+                width_pt: style.rejected_width_pt,
+                dash_pt: 0.0,
+            }),
+            None,
+        ],
+        CandidateKind::Admissible => [
+            Some(Stroke {
+                color: palette::score_color(c.score),
+                width_pt: style.candidate_width_pt,
+                dash_pt: 0.0,
+            }),
+            None,
+        ],
+        CandidateKind::Colliding => [
+            Some(Stroke {
+                color: palette::COLLIDING,
+                width_pt: style.rejected_width_pt.max(1.25),
+                dash_pt: COLLIDING_DASH_PT,
+            }),
+            None,
+        ],
+        CandidateKind::Chosen => [
+            Some(Stroke {
+                color: palette::CHOSEN_OUTLINE,
+                width_pt: style.chosen_width_pt + 2.0,
+                dash_pt: 0.0,
+            }),
+            Some(Stroke {
+                color: palette::CHOSEN,
+                width_pt: style.chosen_width_pt,
+                dash_pt: 0.0,
+            }),
+        ],
+    }
+}
+
+/// Fills `out` with the segments of all candidates in draw order (`order` is scratch space).
+pub(crate) fn build_instances(
+    candidates: &[CandidatePath],
+    style: &LineStyle,
+    order: &mut Vec<usize>,
+    out: &mut Vec<LineInstance>,
+) {
+    order.clear();
+    order.extend(0..candidates.len());
+    // Stable sort: ties keep the planner's lattice order. NaN scores sort as 0.
+    let key = |c: &CandidatePath| {
+        let s = if c.score.is_nan() { 0.0 } else { c.score };
+        (c.kind, s)
+    };
+    order.sort_by(|&a, &b| {
+        let (ka, sa) = key(&candidates[a]);
+        let (kb, sb) = key(&candidates[b]);
+        ka.cmp(&kb).then(sa.total_cmp(&sb))
+    });
+    out.clear();
+    let chosen_start = order
+        .iter()
+        .position(|&i| candidates[i].kind == CandidateKind::Chosen)
+        .unwrap_or(order.len());
+    for &i in &order[..chosen_start] {
+        if let [Some(s), _] = strokes(&candidates[i], style) {
+            push_polyline(out, &candidates[i].points_m, s);
+        }
+    }
+    // All chosen outlines first, then all chosen colours, so an outline never covers a colour.
+    for pass in 0..2 {
+        for &i in &order[chosen_start..] {
+            if let Some(s) = strokes(&candidates[i], style)[pass] {
+                push_polyline(out, &candidates[i].points_m, s);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn path(kind: CandidateKind, score: f32, y: f32) -> CandidatePath {
+        CandidatePath {
+            points_m: vec![[0.0, y], [1.0, y]],
+            kind,
+            score,
+        }
+    }
+
+    #[test]
+    fn draw_order_puts_best_and_chosen_on_top() {
+        let candidates = vec![
+            path(CandidateKind::Chosen, 1.0, 0.0),
+            path(CandidateKind::Admissible, 0.9, 1.0),
+            path(CandidateKind::Colliding, 0.0, 2.0),
+            path(CandidateKind::Admissible, 0.1, 3.0),
+            path(CandidateKind::NonAdmissible, 0.0, 4.0),
+        ];
+        let (mut order, mut out) = (Vec::new(), Vec::new());
+        build_instances(&candidates, &LineStyle::default(), &mut order, &mut out);
+        let ys: Vec<f32> = out.iter().map(|l| bytemuck::cast::<_, [f32; 8]>(*l)[1]).collect();
+        assert_eq!(ys, vec![4.0, 3.0, 1.0, 2.0, 0.0, 0.0]);
+        let last: [u32; 8] = bytemuck::cast(out[5]);
+        assert_eq!(last[4], palette::pack(palette::CHOSEN));
+        let outline: [u32; 8] = bytemuck::cast(out[4]);
+        assert_eq!(outline[4], palette::pack(palette::CHOSEN_OUTLINE));
+    }
+}
