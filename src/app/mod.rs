@@ -4,6 +4,8 @@
 //! Architecture invariant: the state ([`state`]) and the frame's ui know nothing of winit or
 //! wgpu, so tests drive them headless with egui_kittest; only the shell touches the window.
 
+pub mod shell;
+
 use std::path::PathBuf;
 
 /// What the command line hands to the app (`dwa-studio [MAP] [--start ..] [--goal ..]`).

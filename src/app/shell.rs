@@ -1,0 +1,454 @@
+//! The winit shell: the window, the wgpu surface and device, egui-winit input and the
+//! egui-wgpu renderer. It knows nothing of maps or planners: it drives any [`ShellApp`].
+//!
+//! What windows do and how the shell answers:
+//! - minimised (a zero-size surface): nothing is rendered until the window has a size again;
+//! - resized: the surface is reconfigured to the new size;
+//! - surface `Outdated` / `Suboptimal`: reconfigured; `Lost`: recreated from the window;
+//! - device lost or an uncaptured GPU error: the loop ends with a clear message, no hang;
+//! - no display: refused before any window is tried, with a message that says what to do.
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
+use winit::window::{Window, WindowId};
+
+/// What the shell needs from the app it runs.
+pub trait ShellApp {
+    /// Builds the whole frame.
+    fn ui(&mut self, ui: &mut egui::Ui);
+    /// The window title.
+    fn title(&self) -> String;
+    /// The window's close button was pressed. `true`: close now; `false`: the app asks first
+    /// (it shows a prompt and later answers `true` from [`ShellApp::wants_to_quit`]).
+    fn close_requested(&mut self) -> bool;
+    /// The app decided to quit (its quit prompt was confirmed).
+    fn wants_to_quit(&self) -> bool;
+    /// The GPU is ready: install custom paint resources into the egui renderer.
+    fn gpu_ready(&mut self, render_state: &egui_wgpu::RenderState);
+    /// How long the last frame's work took (ui, tessellation, rendering), for the status bar.
+    fn frame_work(&mut self, work: Duration);
+    /// The loop is ending (for a last autosave).
+    fn exiting(&mut self);
+}
+
+/// Events sent to the loop from other threads.
+#[derive(Debug)]
+enum ShellEvent {
+    /// The device was lost or raised an uncaptured error: the message to show.
+    GpuFatal(String),
+}
+
+/// Checks for a display before winit is asked for one, so the user reads what is missing
+/// instead of a backend error.
+pub fn check_display() -> Result<(), String> {
+    if cfg!(all(
+        unix,
+        not(target_os = "macos"),
+        not(target_os = "android")
+    )) {
+        let has = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+        if !has("DISPLAY") && !has("WAYLAND_DISPLAY") {
+            return Err(
+                "no display: the DWA Studio window needs a graphical session \
+                 (DISPLAY or WAYLAND_DISPLAY is not set); headless, use \
+                 `dwa-studio run` or `dwa-studio render --ui`"
+                    .to_string(),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Runs `app` in a window until it quits. Errors are one-line, user-facing messages.
+pub fn run_shell<A: ShellApp>(app: A) -> Result<(), String> {
+    check_display()?;
+    let event_loop = EventLoop::<ShellEvent>::with_user_event()
+        .build()
+        .map_err(|e| format!("cannot open a window: {e}"))?;
+    let proxy = event_loop.create_proxy();
+    let mut shell = Shell {
+        app,
+        proxy,
+        window: None,
+        gpu: None,
+        egui_state: None,
+        ctx: egui::Context::default(),
+        fatal: None,
+        next_repaint: None,
+    };
+    event_loop
+        .run_app(&mut shell)
+        .map_err(|e| format!("the window's event loop failed: {e}"))?;
+    match shell.fatal {
+        Some(message) => Err(message),
+        None => Ok(()),
+    }
+}
+
+/// The wgpu objects of the window.
+struct Gpu {
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    /// Instance, adapter, device, queue and the egui renderer, shared with paint callbacks.
+    render_state: egui_wgpu::RenderState,
+}
+
+struct Shell<A: ShellApp> {
+    app: A,
+    proxy: EventLoopProxy<ShellEvent>,
+    window: Option<Arc<Window>>,
+    gpu: Option<Gpu>,
+    egui_state: Option<egui_winit::State>,
+    ctx: egui::Context,
+    /// Set when the loop must end with an error.
+    fatal: Option<String>,
+    /// When egui next wants a frame (`None`: only on input).
+    next_repaint: Option<Instant>,
+}
+
+/// The message for "no adapter", with what to install on Linux.
+fn no_adapter_message(detail: &str) -> String {
+    format!(
+        "no graphics adapter found ({detail}); on Linux without a GPU install \
+         mesa-vulkan-drivers (software Vulkan) and try again"
+    )
+}
+
+fn create_gpu(
+    event_loop: &ActiveEventLoop,
+    window: Arc<Window>,
+    proxy: EventLoopProxy<ShellEvent>,
+) -> Result<Gpu, String> {
+    let descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+        event_loop.owned_display_handle(),
+    ));
+    let instance = wgpu::Instance::new(descriptor);
+    let surface = instance
+        .create_surface(window.clone())
+        .map_err(|e| format!("cannot create a drawing surface for the window: {e}"))?;
+    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference:
+            wgpu::PowerPreference::from_env().unwrap_or(wgpu::PowerPreference::HighPerformance),
+        force_fallback_adapter: false,
+        compatible_surface: Some(&surface),
+        apply_limit_buckets: false,
+    }))
+    .map_err(|e| no_adapter_message(&e.to_string()))?;
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("dwa-studio"),
+        required_limits: adapter.limits(),
+        ..Default::default()
+    }))
+    .map_err(|e| format!("the graphics adapter refused a device: {e}"))?;
+
+    // A lost device cannot be recovered in place here; end the loop with a clear message.
+    let lost_proxy = proxy.clone();
+    device.set_device_lost_callback(move |reason, message| {
+        let _ = lost_proxy.send_event(ShellEvent::GpuFatal(format!(
+            "the graphics device was lost ({reason:?}): {message}"
+        )));
+    });
+    // wgpu's default handler panics; an error the app cannot fix becomes a clean exit.
+    let error_proxy = Mutex::new(proxy);
+    device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+        if let Ok(p) = error_proxy.lock() {
+            let _ = p.send_event(ShellEvent::GpuFatal(format!("graphics error: {error}")));
+        }
+    }));
+
+    let size = window.inner_size();
+    let caps = surface.get_capabilities(&adapter);
+    let format = egui_wgpu::preferred_framebuffer_format(&caps.formats)
+        .map_err(|e| format!("the window surface offers no usable format: {e}"))?;
+    let mut config = surface
+        .get_default_config(&adapter, size.width.max(1), size.height.max(1))
+        .ok_or_else(|| "the window surface is not supported by the adapter".to_string())?;
+    config.format = format;
+    config.present_mode = wgpu::PresentMode::AutoVsync;
+    if size.width > 0 && size.height > 0 {
+        surface.configure(&device, &config);
+    }
+    let renderer = egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
+    Ok(Gpu {
+        surface,
+        config,
+        render_state: egui_wgpu::RenderState {
+            available_adapters: vec![adapter.clone()],
+            adapter,
+            instance,
+            device,
+            queue,
+            target_format: format,
+            renderer: Arc::new(egui::epaint::mutex::RwLock::new(renderer)),
+        },
+    })
+}
+
+impl<A: ShellApp> Shell<A> {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, message: String) {
+        if self.fatal.is_none() {
+            self.fatal = Some(message);
+        }
+        self.app.exiting();
+        event_loop.exit();
+    }
+
+    fn resize(&mut self, width: u32, height: u32) {
+        if let Some(gpu) = &mut self.gpu {
+            if width > 0 && height > 0 {
+                gpu.config.width = width;
+                gpu.config.height = height;
+                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+            }
+        }
+    }
+
+    /// Recreates the surface after `Lost`.
+    fn recreate_surface(&mut self) -> Result<(), String> {
+        let (Some(gpu), Some(window)) = (&mut self.gpu, &self.window) else {
+            return Ok(());
+        };
+        gpu.surface = gpu
+            .render_state
+            .instance
+            .create_surface(window.clone())
+            .map_err(|e| format!("cannot recreate the window surface: {e}"))?;
+        let size = window.inner_size();
+        gpu.config.width = size.width.max(1);
+        gpu.config.height = size.height.max(1);
+        if size.width > 0 && size.height > 0 {
+            gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        }
+        Ok(())
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        let (Some(window), Some(egui_state)) = (self.window.clone(), self.egui_state.as_mut())
+        else {
+            return;
+        };
+        let size = window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            // Minimised: nothing to draw into. Input still reaches egui on the next frame.
+            return;
+        }
+        let work_start = Instant::now();
+        let raw_input = egui_state.take_egui_input(&window);
+        let app = &mut self.app;
+        let full_output = self.ctx.run_ui(raw_input, |ui| app.ui(ui));
+        egui_state.handle_platform_output(&window, full_output.platform_output);
+        window.set_title(&self.app.title());
+
+        let repaint_delay = full_output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .map_or(Duration::MAX, |v| v.repaint_delay);
+        self.next_repaint = Instant::now().checked_add(repaint_delay);
+
+        let pixels_per_point = full_output.pixels_per_point;
+        let primitives = self.ctx.tessellate(full_output.shapes, pixels_per_point);
+        let mut textures = full_output.textures_delta;
+        let Some(gpu) = self.gpu.as_mut() else {
+            return;
+        };
+        // Texture uploads happen even when this frame cannot be presented: the font atlas
+        // and images must not be lost.
+        let rs = &gpu.render_state;
+        for (id, deltas) in textures.set.drain() {
+            for delta in deltas {
+                rs.renderer
+                    .write()
+                    .update_texture(&rs.device, &rs.queue, id, &delta);
+            }
+        }
+
+        if gpu.config.width != size.width || gpu.config.height != size.height {
+            gpu.config.width = size.width;
+            gpu.config.height = size.height;
+            gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        }
+        let frame = match gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame) => Some(frame),
+            wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
+                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+                Some(frame)
+            }
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+                window.request_redraw();
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                if let Err(message) = self.recreate_surface() {
+                    self.fail(event_loop, message);
+                    return;
+                }
+                window.request_redraw();
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
+            wgpu::CurrentSurfaceTexture::Validation => {
+                self.fail(
+                    event_loop,
+                    "the window surface raised a validation error".to_string(),
+                );
+                return;
+            }
+        };
+        let Some(gpu) = self.gpu.as_mut() else {
+            return;
+        };
+        if let Some(frame) = frame {
+            let screen = egui_wgpu::ScreenDescriptor {
+                size_in_pixels: [gpu.config.width, gpu.config.height],
+                pixels_per_point,
+            };
+            let rs = &gpu.render_state;
+            let mut renderer = rs.renderer.write();
+            let mut encoder = rs
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("dwa-studio frame"),
+                });
+            let user_buffers =
+                renderer.update_buffers(&rs.device, &rs.queue, &mut encoder, &primitives, &screen);
+            let view = frame
+                .texture
+                .create_view(&wgpu::TextureViewDescriptor::default());
+            {
+                let mut pass = encoder
+                    .begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: Some("egui"),
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &view,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                                store: wgpu::StoreOp::Store,
+                            },
+                            depth_slice: None,
+                        })],
+                        ..Default::default()
+                    })
+                    .forget_lifetime();
+                renderer.render(&mut pass, &primitives, &screen);
+            }
+            rs.queue.submit(
+                user_buffers
+                    .into_iter()
+                    .chain(std::iter::once(encoder.finish())),
+            );
+            window.pre_present_notify();
+            rs.queue.present(frame);
+        }
+        let mut renderer = gpu.render_state.renderer.write();
+        for id in textures.free.drain() {
+            renderer.free_texture(&id);
+        }
+        drop(renderer);
+        self.app.frame_work(work_start.elapsed());
+    }
+}
+
+impl<A: ShellApp> ApplicationHandler<ShellEvent> for Shell<A> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_some() {
+            return;
+        }
+        let attributes = Window::default_attributes()
+            .with_title(self.app.title())
+            .with_inner_size(winit::dpi::LogicalSize::new(1440.0, 900.0))
+            .with_min_inner_size(winit::dpi::LogicalSize::new(900.0, 560.0));
+        let window = match event_loop.create_window(attributes) {
+            Ok(window) => Arc::new(window),
+            Err(e) => {
+                self.fail(event_loop, format!("cannot open a window: {e}"));
+                return;
+            }
+        };
+        let gpu = match create_gpu(event_loop, window.clone(), self.proxy.clone()) {
+            Ok(gpu) => gpu,
+            Err(message) => {
+                self.fail(event_loop, message);
+                return;
+            }
+        };
+        self.app.gpu_ready(&gpu.render_state);
+        let max_texture_side = gpu.render_state.device.limits().max_texture_dimension_2d as usize;
+        self.egui_state = Some(egui_winit::State::new(
+            self.ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            window.theme(),
+            Some(max_texture_side),
+        ));
+        self.gpu = Some(gpu);
+        window.request_redraw();
+        self.window = Some(window);
+    }
+
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, event: ShellEvent) {
+        match event {
+            ShellEvent::GpuFatal(message) => self.fail(event_loop, message),
+        }
+    }
+
+    fn window_event(
+        &mut self,
+        event_loop: &ActiveEventLoop,
+        _window_id: WindowId,
+        event: WindowEvent,
+    ) {
+        let Some(window) = self.window.clone() else {
+            return;
+        };
+        if let Some(state) = self.egui_state.as_mut() {
+            let response = state.on_window_event(&window, &event);
+            if response.repaint {
+                window.request_redraw();
+            }
+        }
+        match event {
+            WindowEvent::CloseRequested => {
+                if self.app.close_requested() {
+                    self.app.exiting();
+                    event_loop.exit();
+                } else {
+                    window.request_redraw();
+                }
+            }
+            WindowEvent::Resized(size) => {
+                self.resize(size.width, size.height);
+                window.request_redraw();
+            }
+            WindowEvent::RedrawRequested => {
+                self.redraw(event_loop);
+                if self.app.wants_to_quit() {
+                    self.app.exiting();
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(window) = &self.window else {
+            return;
+        };
+        match self.next_repaint {
+            Some(at) if at <= Instant::now() => {
+                self.next_repaint = None;
+                window.request_redraw();
+                event_loop.set_control_flow(ControlFlow::Wait);
+            }
+            Some(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at)),
+            None => event_loop.set_control_flow(ControlFlow::Wait),
+        }
+    }
+}
