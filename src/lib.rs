@@ -6,5 +6,6 @@
 
 pub mod app;
 pub mod cli;
-pub mod render;
 pub mod editor;
+pub mod render;
+pub mod ui;

@@ -1,0 +1,465 @@
+//! The planner panel: preset (original / improved), the three improvements as switches, and
+//! every parameter of the paper's Tables 2–4 plus what the SPEC adds (l, k, fixed weights,
+//! footprint, tolerances, sensor range, normalisation, angular admissibility).
+//!
+//! Every control has a range chosen so that no combination it allows fails
+//! [`Params::validate`]: the user cannot type an invalid planner. Angles are shown in degrees
+//! (as in the paper's tables) and stored in radians.
+
+use std::ops::RangeInclusive;
+
+use dwa_planner::{Improvements, Normalization, Params};
+use egui::{CollapsingHeader, DragValue, Grid, RichText, Ui};
+
+use super::help;
+use super::palette;
+
+/// Upper bound on the samples per window axis the resolution controls allow. With both axes
+/// at this bound a cycle has about 810 000 candidates, below the planner's limit of 1 000 000.
+const MAX_AXIS_SAMPLES: f64 = 900.0;
+
+/// Which named preset the switches amount to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// The original DWA, Eq. (6): no improvement on.
+    Original,
+    /// The improved DWA, Eq. (9): all three on.
+    Improved,
+    /// Some improvements on, some off (an ablation).
+    Custom,
+}
+
+impl Preset {
+    /// The preset the switches of `improvements` amount to.
+    pub fn of(improvements: &Improvements) -> Self {
+        if *improvements == Improvements::ALL {
+            Preset::Improved
+        } else if *improvements == Improvements::NONE {
+            Preset::Original
+        } else {
+            Preset::Custom
+        }
+    }
+}
+
+/// The planner panel. Returns `true` when any parameter changed this frame (so the app can
+/// reset the run).
+pub fn params_ui(ui: &mut Ui, params: &mut Params) -> bool {
+    let before = params.clone();
+    preset_ui(ui, params);
+    ui.add_space(4.0);
+    CollapsingHeader::new("Weights (Eqs. 6, 9)")
+        .default_open(true)
+        .show(ui, |ui| weights_ui(ui, params));
+    CollapsingHeader::new("Robot (Table 2)")
+        .default_open(true)
+        .show(ui, |ui| robot_ui(ui, params));
+    CollapsingHeader::new("Sampling (Table 3)")
+        .default_open(true)
+        .show(ui, |ui| sampling_ui(ui, params));
+    CollapsingHeader::new("Cost terms and admissibility")
+        .default_open(true)
+        .show(ui, |ui| cost_ui(ui, params));
+    CollapsingHeader::new("Run and sensor")
+        .default_open(true)
+        .show(ui, |ui| run_ui(ui, params));
+    ui.add_space(4.0);
+    ui.horizontal(|ui| {
+        if ui
+            .button("Paper defaults")
+            .on_hover_text(help::PAPER_DEFAULTS)
+            .clicked()
+        {
+            *params = Params::paper_improved();
+        }
+        if let Err(error) = params.validate() {
+            // The ranges above should make this unreachable; say so plainly if it is not.
+            ui.colored_label(palette::BAD, error.to_string());
+        }
+    });
+    *params != before
+}
+
+fn preset_ui(ui: &mut Ui, params: &mut Params) {
+    let preset = Preset::of(&params.improvements);
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("Planner").strong());
+        if ui
+            .selectable_label(preset == Preset::Original, "Original DWA")
+            .on_hover_text(help::PRESET_ORIGINAL)
+            .clicked()
+        {
+            params.improvements = Improvements::NONE;
+        }
+        if ui
+            .selectable_label(preset == Preset::Improved, "Improved DWA")
+            .on_hover_text(help::PRESET_IMPROVED)
+            .clicked()
+        {
+            params.improvements = Improvements::ALL;
+        }
+        if preset == Preset::Custom {
+            ui.weak("(ablation)");
+        }
+    });
+    let imp = &mut params.improvements;
+    ui.checkbox(&mut imp.smooth_velocity, "vel' smooth velocity (Eq. 7)")
+        .on_hover_text(help::SWITCH_SMOOTH_VELOCITY);
+    ui.checkbox(&mut imp.goal_term, "goal term θ·goal (Eq. 8)")
+        .on_hover_text(help::SWITCH_GOAL_TERM);
+    ui.checkbox(&mut imp.fuzzy_weights, "fuzzy weights β, γ, θ (Table 1)")
+        .on_hover_text(help::SWITCH_FUZZY);
+}
+
+/// One labelled row of a parameter grid: the label (with its help text) and a drag value
+/// named by the label, clamped to `range`.
+fn number_row(
+    ui: &mut Ui,
+    label: &str,
+    hint: &str,
+    value: &mut f64,
+    range: RangeInclusive<f64>,
+    speed: f64,
+    unit: &str,
+    enabled: bool,
+) {
+    let label_response = ui.label(label).on_hover_text(hint);
+    let drag = DragValue::new(value).range(range).speed(speed).suffix(unit);
+    ui.add_enabled(enabled, drag)
+        .labelled_by(label_response.id)
+        .on_hover_text(hint);
+    ui.end_row();
+}
+
+/// Like [`number_row`] for an angle or angular rate stored in radians and shown in degrees.
+///
+/// The value is written back only when it changed by more than rounding, so converting
+/// back and forth can never report a change the user did not make.
+fn degrees_row(
+    ui: &mut Ui,
+    label: &str,
+    hint: &str,
+    radians: &mut f64,
+    range_deg: RangeInclusive<f64>,
+    speed_deg: f64,
+    unit: &str,
+) {
+    let label_response = ui.label(label).on_hover_text(hint);
+    let old_deg = radians.to_degrees();
+    let mut deg = old_deg;
+    ui.add(
+        DragValue::new(&mut deg)
+            .range(range_deg)
+            .speed(speed_deg)
+            .suffix(unit),
+    )
+    .labelled_by(label_response.id)
+    .on_hover_text(hint);
+    if (deg - old_deg).abs() > 1e-9 * old_deg.abs().max(1.0) {
+        *radians = deg.to_radians();
+    }
+    ui.end_row();
+}
+
+fn weights_ui(ui: &mut Ui, params: &mut Params) {
+    let fuzzy = params.improvements.fuzzy_weights;
+    let goal = params.improvements.goal_term;
+    Grid::new("params_weights")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            number_row(
+                ui,
+                "α heading",
+                help::ALPHA,
+                &mut params.alpha,
+                0.0..=5.0,
+                0.01,
+                "",
+                true,
+            );
+            number_row(
+                ui,
+                "β clearance (fixed)",
+                help::BETA_FIXED,
+                &mut params.beta,
+                0.0..=5.0,
+                0.01,
+                "",
+                !fuzzy,
+            );
+            number_row(
+                ui,
+                "γ velocity (fixed)",
+                help::GAMMA_FIXED,
+                &mut params.gamma,
+                0.0..=5.0,
+                0.01,
+                "",
+                !fuzzy,
+            );
+            number_row(
+                ui,
+                "θ goal (fixed)",
+                help::THETA_FIXED,
+                &mut params.theta,
+                0.0..=5.0,
+                0.01,
+                "",
+                goal && !fuzzy,
+            );
+        });
+    if fuzzy {
+        ui.weak("β, γ, θ come from the fuzzy controller each cycle.");
+    }
+}
+
+fn robot_ui(ui: &mut Ui, params: &mut Params) {
+    Grid::new("params_robot")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let v_max = params.v_max_mps;
+            number_row(
+                ui,
+                "v max",
+                help::V_MAX,
+                &mut params.v_max_mps,
+                params.v_min_mps.max(0.05)..=5.0,
+                0.01,
+                " m/s",
+                true,
+            );
+            number_row(
+                ui,
+                "v min",
+                help::V_MIN,
+                &mut params.v_min_mps,
+                -2.0..=v_max.min(params.v_max_mps),
+                0.01,
+                " m/s",
+                true,
+            );
+            let omega_min_deg = params.omega_min_radps.to_degrees();
+            degrees_row(
+                ui,
+                "ω max",
+                help::OMEGA_MAX,
+                &mut params.omega_max_radps,
+                omega_min_deg.max(1.0)..=360.0,
+                0.5,
+                " °/s",
+            );
+            let omega_max_deg = params.omega_max_radps.to_degrees();
+            degrees_row(
+                ui,
+                "ω min",
+                help::OMEGA_MIN,
+                &mut params.omega_min_radps,
+                -360.0..=omega_max_deg,
+                0.5,
+                " °/s",
+            );
+            number_row(
+                ui,
+                "a_v linear accel.",
+                help::ACCEL_V,
+                &mut params.accel_v_mps2,
+                0.01..=2.0,
+                0.01,
+                " m/s²",
+                true,
+            );
+            degrees_row(
+                ui,
+                "a_ω angular accel.",
+                help::ACCEL_OMEGA,
+                &mut params.accel_omega_radps2,
+                1.0..=360.0,
+                0.5,
+                " °/s²",
+            );
+            number_row(
+                ui,
+                "robot radius",
+                help::ROBOT_RADIUS,
+                &mut params.robot_radius_m,
+                0.05..=1.0,
+                0.005,
+                " m",
+                true,
+            );
+        });
+}
+
+fn sampling_ui(ui: &mut Ui, params: &mut Params) {
+    Grid::new("params_sampling")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            number_row(
+                ui,
+                "dt control cycle",
+                help::DT,
+                &mut params.dt_s,
+                0.01..=0.5,
+                0.005,
+                " s",
+                true,
+            );
+            let dt = params.dt_s;
+            number_row(
+                ui,
+                "prediction time",
+                help::PREDICT_TIME,
+                &mut params.predict_time_s,
+                dt..=10.0,
+                0.05,
+                " s",
+                true,
+            );
+            // The window spans 2·a·dt on each axis; keep the samples per axis bounded so that the
+            // candidate count stays below the planner's limit whatever else is set.
+            let v_span = 2.0 * params.accel_v_mps2 * params.dt_s;
+            let v_res_min = (v_span / MAX_AXIS_SAMPLES).max(0.001);
+            number_row(
+                ui,
+                "v resolution",
+                help::V_RESOLUTION,
+                &mut params.v_resolution_mps,
+                v_res_min..=0.5,
+                0.001,
+                " m/s",
+                true,
+            );
+            let w_span_deg = (2.0 * params.accel_omega_radps2 * params.dt_s).to_degrees();
+            let w_res_min_deg = (w_span_deg / MAX_AXIS_SAMPLES).max(0.05);
+            degrees_row(
+                ui,
+                "ω resolution",
+                help::OMEGA_RESOLUTION,
+                &mut params.omega_resolution_radps,
+                w_res_min_deg..=30.0,
+                0.05,
+                " °/s",
+            );
+        });
+    let window_v =
+        (2.0 * params.accel_v_mps2 * params.dt_s / params.v_resolution_mps).floor() + 1.0;
+    let window_w = (2.0 * params.accel_omega_radps2 * params.dt_s / params.omega_resolution_radps)
+        .floor()
+        + 1.0;
+    ui.weak(format!(
+        "≈ {:.0} × {:.0} candidates mid-window, {} poses each",
+        window_v + 1.0,
+        window_w + 1.0,
+        params.predict_steps()
+    ));
+}
+
+fn cost_ui(ui: &mut Ui, params: &mut Params) {
+    Grid::new("params_cost")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let smooth = params.improvements.smooth_velocity;
+            number_row(
+                ui,
+                "l velocity-change penalty",
+                help::L_PENALTY,
+                &mut params.l_penalty,
+                0.0..=0.99,
+                0.01,
+                "",
+                smooth,
+            );
+            number_row(
+                ui,
+                "k goal coefficient",
+                help::K_GOAL,
+                &mut params.k_goal,
+                0.0..=10.0,
+                0.01,
+                "",
+                params.improvements.goal_term,
+            );
+            number_row(
+                ui,
+                "dist cap",
+                help::DIST_CAP,
+                &mut params.dist_cap_m,
+                0.1..=10.0,
+                0.05,
+                " m",
+                true,
+            );
+            ui.label("normalisation").on_hover_text(help::NORMALIZATION);
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut params.normalization, Normalization::Sum, "sum")
+                    .on_hover_text(help::NORMALIZATION);
+                ui.radio_value(&mut params.normalization, Normalization::Bounds, "bounds")
+                    .on_hover_text(help::NORMALIZATION);
+            });
+            ui.end_row();
+        });
+    ui.checkbox(
+        &mut params.angular_admissibility,
+        "angular admissibility |ω| ≤ sqrt(2·c·a_ω)",
+    )
+    .on_hover_text(help::ANGULAR_ADMISSIBILITY);
+}
+
+/// The sensor range used when the switch is turned on and no range was set before.
+const DEFAULT_SENSOR_RANGE_M: f64 = 5.0;
+
+fn run_ui(ui: &mut Ui, params: &mut Params) {
+    Grid::new("params_run")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            number_row(
+                ui,
+                "goal tolerance",
+                help::GOAL_TOLERANCE,
+                &mut params.goal_tolerance_m,
+                0.05..=2.0,
+                0.01,
+                " m",
+                true,
+            );
+            let label_response = ui.label("max steps").on_hover_text(help::MAX_STEPS);
+            ui.add(
+                DragValue::new(&mut params.max_steps)
+                    .range(10..=100_000)
+                    .speed(10.0)
+                    .suffix(" cycles"),
+            )
+            .labelled_by(label_response.id)
+            .on_hover_text(help::MAX_STEPS);
+            ui.end_row();
+
+            let mut sensor_on = params.sensor_range_m.is_some();
+            if ui
+                .checkbox(&mut sensor_on, "sensor range")
+                .on_hover_text(help::SENSOR_RANGE)
+                .changed()
+            {
+                params.sensor_range_m = sensor_on.then_some(DEFAULT_SENSOR_RANGE_M);
+            }
+            match params.sensor_range_m.as_mut() {
+                Some(range_m) => {
+                    ui.add(
+                        DragValue::new(range_m)
+                            .range(0.5..=50.0)
+                            .speed(0.05)
+                            .suffix(" m"),
+                    )
+                    .on_hover_text(help::SENSOR_RANGE);
+                }
+                None => {
+                    ui.weak("off: the whole map is known");
+                }
+            }
+            ui.end_row();
+        });
+}
