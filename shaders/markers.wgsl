@@ -88,7 +88,7 @@ fn fs_main(in: MarkerOut) -> @location(0) vec4<f32> {
         let ring = abs(d - (r - 0.5 * stroke)) - 0.5 * stroke;
         color = over(color, with_alpha(in.stroke, cover(ring)));
         // Heading: from a third of the radius out to the rim, so the centre keeps the fill.
-        let half_w = max(0.09 * r, 0.75 * view.px_per_point);
+        let half_w = max(0.1 * r, 1.0 * view.px_per_point);
         let heading = segment_distance(p, dir * (0.33 * r), dir * (r - stroke)) - half_w;
         color = over(color, with_alpha(vec4<f32>(1.0, 1.0, 1.0, 1.0), cover(heading)));
     } else if in.kind == KIND_RING {

@@ -50,8 +50,10 @@ impl Camera {
     /// The screen point (y down, from the viewport's top-left corner) where the world point
     /// `world_m` (metres, y up) appears.
     pub fn screen_from_world(&self, world_m: [f64; 2], viewport_px: [f32; 2]) -> [f32; 2] {
-        let x = 0.5 * f64::from(viewport_px[0]) + (world_m[0] - self.center_m[0]) * self.pixels_per_m;
-        let y = 0.5 * f64::from(viewport_px[1]) - (world_m[1] - self.center_m[1]) * self.pixels_per_m;
+        let x =
+            0.5 * f64::from(viewport_px[0]) + (world_m[0] - self.center_m[0]) * self.pixels_per_m;
+        let y =
+            0.5 * f64::from(viewport_px[1]) - (world_m[1] - self.center_m[1]) * self.pixels_per_m;
         [x as f32, y as f32]
     }
 

@@ -180,9 +180,17 @@ fn make_params(overlay: Option<&DistanceImage>) -> DistanceParams {
     DistanceParams {
         origin_m,
         resolution_m,
-        max_m: if max_m.is_finite() && max_m > 0.0 { max_m } else { 1.0 },
+        max_m: if max_m.is_finite() && max_m > 0.0 {
+            max_m
+        } else {
+            1.0
+        },
         size,
-        contour_step_m: if contour_step_m.is_finite() { contour_step_m } else { 0.0 },
+        contour_step_m: if contour_step_m.is_finite() {
+            contour_step_m
+        } else {
+            0.0
+        },
         _pad: 0.0,
         near: gpu_util::color_vec4(NEAR),
         far: gpu_util::color_vec4(FAR),

@@ -36,7 +36,10 @@ struct CanvasRenderer(Renderer);
 /// to have no MSAA and no depth attachment (egui-wgpu's defaults); use [`install_with`]
 /// otherwise.
 pub fn install(render_state: &egui_wgpu::RenderState) {
-    install_with(render_state, TargetConfig::color_only(render_state.target_format));
+    install_with(
+        render_state,
+        TargetConfig::color_only(render_state.target_format),
+    );
 }
 
 /// Like [`install`], for an egui pass with MSAA or a depth attachment.
@@ -61,7 +64,14 @@ pub fn is_installed(render_state: &egui_wgpu::RenderState) -> bool {
 /// The paint callback that draws `scene` through `camera` (in points, origin at `rect.min`)
 /// into `rect`. Add it with `ui.painter().add(...)`.
 pub fn canvas_callback(rect: egui::Rect, scene: Arc<Scene>, camera: Camera) -> egui::PaintCallback {
-    egui_wgpu::Callback::new_paint_callback(rect, CanvasCallback { scene, camera, rect })
+    egui_wgpu::Callback::new_paint_callback(
+        rect,
+        CanvasCallback {
+            scene,
+            camera,
+            rect,
+        },
+    )
 }
 
 /// One frame's canvas: plain values only.

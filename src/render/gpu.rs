@@ -39,7 +39,10 @@ impl fmt::Display for GpuError {
         match self {
             GpuError::NoAdapter { detail } => write!(f, "{NO_ADAPTER_HINT} ({detail})"),
             GpuError::Device { adapter, detail } => {
-                write!(f, "GPU adapter {adapter} could not create a device: {detail}")
+                write!(
+                    f,
+                    "GPU adapter {adapter} could not create a device: {detail}"
+                )
             }
         }
     }
@@ -55,7 +58,8 @@ impl std::error::Error for GpuError {}
 /// [`GpuError::NoAdapter`] when no adapter exists (its message says which packages to
 /// install), [`GpuError::Device`] when the adapter refuses to create a device.
 pub fn headless_device() -> Result<HeadlessGpu, GpuError> {
-    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
         power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
         // No surface: any adapter that can render offscreen will do.

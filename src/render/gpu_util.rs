@@ -13,7 +13,10 @@ pub const COMMON_WGSL: &str = include_str!("../../shaders/common.wgsl");
 /// shader-validation test both use this list.
 pub const LAYER_SHADERS: &[(&str, &str)] = &[
     ("grid.wgsl", include_str!("../../shaders/grid.wgsl")),
-    ("grid_lines.wgsl", include_str!("../../shaders/grid_lines.wgsl")),
+    (
+        "grid_lines.wgsl",
+        include_str!("../../shaders/grid_lines.wgsl"),
+    ),
     (
         "distance_overlay.wgsl",
         include_str!("../../shaders/distance_overlay.wgsl"),

@@ -265,7 +265,13 @@ pub(crate) fn changed_box(old: &[u8], new: &[u8], width: u32) -> Option<CellBox>
             continue;
         }
         let first = a.iter().zip(b).position(|(x, y)| x != y).unwrap_or(0);
-        let last = w - 1 - a.iter().rev().zip(b.iter().rev()).position(|(x, y)| x != y).unwrap_or(0);
+        let last = w
+            - 1
+            - a.iter()
+                .rev()
+                .zip(b.iter().rev())
+                .position(|(x, y)| x != y)
+                .unwrap_or(0);
         let iy = iy as u32;
         let row = CellBox {
             min_ix: first as u32,

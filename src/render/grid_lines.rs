@@ -45,7 +45,8 @@ impl GridLinesLayer {
             &[],
             target,
         );
-        let params = gpu_util::uniform_buffer(device, "grid lines params", &make_params(None, false));
+        let params =
+            gpu_util::uniform_buffer(device, "grid lines params", &make_params(None, false));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("grid lines layer"),
             layout: &layout,
@@ -62,10 +63,19 @@ impl GridLinesLayer {
         }
     }
 
-    pub(crate) fn prepare(&mut self, queue: &wgpu::Queue, grid: Option<&GridImage>, cell_lines: bool) {
+    pub(crate) fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        grid: Option<&GridImage>,
+        cell_lines: bool,
+    ) {
         let grid = grid.filter(|g| g.is_consistent());
         self.visible = grid.is_some();
-        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&make_params(grid, cell_lines)));
+        queue.write_buffer(
+            &self.params,
+            0,
+            bytemuck::bytes_of(&make_params(grid, cell_lines)),
+        );
     }
 
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {

@@ -99,8 +99,14 @@ impl LineBatch {
         }
     }
 
-    pub(crate) fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lines: &[LineInstance]) {
-        self.buffer.write(device, queue, bytemuck::cast_slice(lines));
+    pub(crate) fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        lines: &[LineInstance],
+    ) {
+        self.buffer
+            .write(device, queue, bytemuck::cast_slice(lines));
         self.count = lines.len() as u32;
     }
 

@@ -49,7 +49,17 @@ pub(crate) fn build_instances(scene: &Scene, out: &mut Vec<MarkerInstance>) {
     for robot in scene.robots.iter().filter(|r| finite(r.position_m)) {
         if let Some(range_m) = robot.sensor_range_m.filter(|r| r.is_finite() && *r > 0.0) {
             let color = palette::with_alpha(robot.color, palette::SENSOR[3]);
-            out.push(marker(KIND_RING, robot.position_m, range_m, 0.0, color, color, 1.5, 0.0, 9.0));
+            out.push(marker(
+                KIND_RING,
+                robot.position_m,
+                range_m,
+                0.0,
+                color,
+                color,
+                1.5,
+                0.0,
+                9.0,
+            ));
         }
     }
     if let Some(goal) = scene.goal.filter(|g| finite(g.position_m)) {
@@ -137,7 +147,8 @@ impl MarkerLayer {
 
     pub(crate) fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         build_instances(scene, &mut self.scratch);
-        self.buffer.write(device, queue, bytemuck::cast_slice(&self.scratch));
+        self.buffer
+            .write(device, queue, bytemuck::cast_slice(&self.scratch));
         self.count = self.scratch.len() as u32;
     }
 

@@ -153,7 +153,13 @@ pub fn render_to_image(
         view_formats: &[],
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    renderer.prepare(device, queue, scene, camera, Viewport::from_pixels(width, height));
+    renderer.prepare(
+        device,
+        queue,
+        scene,
+        camera,
+        Viewport::from_pixels(width, height),
+    );
 
     // Rows of a texture-to-buffer copy must start at multiples of 256 bytes.
     let unpadded_row = width * 4;
@@ -278,9 +284,7 @@ pub fn save_png(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
 /// The camera that fits `scene`'s world bounds into a `width` × `height` image (a 10 m square
 /// around the origin for an empty scene).
 pub fn fit_camera(scene: &Scene, width: u32, height: u32) -> Camera {
-    let (min_m, max_m) = scene
-        .world_bounds()
-        .unwrap_or(([-5.0, -5.0], [5.0, 5.0]));
+    let (min_m, max_m) = scene.world_bounds().unwrap_or(([-5.0, -5.0], [5.0, 5.0]));
     Camera::fit(
         [f64::from(min_m[0]), f64::from(min_m[1])],
         [f64::from(max_m[0]), f64::from(max_m[1])],

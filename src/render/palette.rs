@@ -98,7 +98,9 @@ mod tests {
 
     #[test]
     fn score_color_brightens_monotonically() {
-        let luma = |c: Rgba8| 0.2126 * f32::from(c[0]) + 0.7152 * f32::from(c[1]) + 0.0722 * f32::from(c[2]);
+        let luma = |c: Rgba8| {
+            0.2126 * f32::from(c[0]) + 0.7152 * f32::from(c[1]) + 0.0722 * f32::from(c[2])
+        };
         let mut last = -1.0;
         for i in 0..=20 {
             let l = luma(score_color(i as f32 / 20.0));

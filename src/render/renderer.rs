@@ -110,10 +110,12 @@ impl Renderer {
         let grid = scene.grid.as_deref();
         self.grid.prepare(device, queue, grid);
         self.grid_lines.prepare(queue, grid, scene.grid_lines);
-        self.distance.prepare(device, queue, scene.distance.as_deref());
+        self.distance
+            .prepare(device, queue, scene.distance.as_deref());
         self.trajectories
             .prepare(device, queue, &scene.candidates, &scene.style);
-        self.trail.prepare(device, queue, &scene.trails, &scene.style);
+        self.trail
+            .prepare(device, queue, &scene.trails, &scene.style);
         self.markers.prepare(device, queue, scene);
         self.stats = PrepareStats {
             grid_upload: self.grid.last_upload(),

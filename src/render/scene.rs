@@ -227,7 +227,7 @@ pub struct LineStyle {
     pub candidate_width_pt: f32,
     /// Non-admissible and colliding candidates.
     pub rejected_width_pt: f32,
-    /// The chosen candidate (its white outline adds 2 points).
+    /// The chosen candidate (its white outline adds 3 points).
     pub chosen_width_pt: f32,
     /// Executed trails.
     pub trail_width_pt: f32,

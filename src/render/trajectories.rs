@@ -82,7 +82,7 @@ fn strokes(c: &CandidatePath, style: &LineStyle) -> [Option<Stroke>; 2] {
         CandidateKind::Chosen => [
             Some(Stroke {
                 color: palette::CHOSEN_OUTLINE,
-                width_pt: style.chosen_width_pt + 2.0,
+                width_pt: style.chosen_width_pt + 3.0,
                 dash_pt: 0.0,
             }),
             Some(Stroke {
@@ -156,7 +156,10 @@ mod tests {
         ];
         let (mut order, mut out) = (Vec::new(), Vec::new());
         build_instances(&candidates, &LineStyle::default(), &mut order, &mut out);
-        let ys: Vec<f32> = out.iter().map(|l| bytemuck::cast::<_, [f32; 8]>(*l)[1]).collect();
+        let ys: Vec<f32> = out
+            .iter()
+            .map(|l| bytemuck::cast::<_, [f32; 8]>(*l)[1])
+            .collect();
         assert_eq!(ys, vec![4.0, 3.0, 1.0, 2.0, 0.0, 0.0]);
         let last: [u32; 8] = bytemuck::cast(out[5]);
         assert_eq!(last[4], palette::pack(palette::CHOSEN));

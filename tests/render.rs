@@ -1,0 +1,460 @@
+//! Offscreen pixel tests of the renderer: render a hand-built scene, read the image back, and
+//! check that things are where the camera says and have the palette's colours.
+
+#[path = "common/gpu.rs"]
+mod gpu;
+
+use std::sync::Arc;
+
+
+use dwa_studio::render::palette;
+use dwa_studio::render::scene::cell;
+use dwa_studio::render::{
+    save_png, score_color, Camera, CellBox, CandidateKind, CandidatePath, DistanceImage, GoalMarker,
+    GridImage, RobotMarker, Scene, StartMarker, Trail,
+};
+use image::RgbaImage;
+
+const W: u32 = 200;
+const H: u32 = 160;
+
+/// An 8 × 6 m map of 1 m cells with a few obstacles, seen at 20 px/m centred on the map, so
+/// the map covers pixels x 20..180, y 20..140.
+fn test_grid() -> GridImage {
+    let mut g = GridImage::new(8, 6, 1.0, [0.0, 0.0]);
+    g.set(0, 5, cell::OBSTACLE); // top-left cell
+    g.set(3, 2, cell::OBSTACLE);
+    g.set(4, 2, cell::OBSTACLE);
+    g.set(7, 0, cell::UNSEEN_OBSTACLE); // bottom-right cell
+    g
+}
+
+fn camera() -> Camera {
+    Camera::new([4.0, 3.0], 20.0)
+}
+
+fn pixel_at(img: &RgbaImage, world_m: [f64; 2], cam: &Camera) -> [u8; 4] {
+    let s = cam.screen_from_world(world_m, [W as f32, H as f32]);
+    img.get_pixel(s[0].floor() as u32, s[1].floor() as u32).0
+}
+
+/// The world point at the centre of pixel (x, y).
+fn world_at_pixel(x: u32, y: u32, cam: &Camera) -> [f32; 2] {
+    let w = cam.world_from_screen([x as f32 + 0.5, y as f32 + 0.5], [W as f32, H as f32]);
+    [w[0] as f32, w[1] as f32]
+}
+
+fn close(a: [u8; 4], b: [u8; 4], tol: u8) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= tol)
+}
+
+#[test]
+fn cells_have_the_obstacle_free_and_background_colours() {
+    let mut off = gpu::offscreen();
+    let scene = Scene::with_grid(test_grid());
+    let cam = camera();
+    let img = off.render(&scene, &cam, W, H).expect("render");
+
+    // Worked out by hand, not through the camera: cell (0, 5) spans x 20..40 and, because
+    // world y points up, the top rows y 20..40.
+    assert_eq!(img.get_pixel(30, 30).0, palette::OBSTACLE, "top-left cell");
+    assert_eq!(img.get_pixel(30, 130).0, palette::FREE, "bottom-left cell");
+    assert_eq!(img.get_pixel(170, 130).0, palette::UNSEEN_OBSTACLE, "bottom-right cell");
+    assert_eq!(img.get_pixel(5, 5).0, palette::BACKGROUND, "outside the map");
+    assert_eq!(img.get_pixel(195, 80).0, palette::BACKGROUND, "outside the map");
+
+    // Every cell centre through the camera.
+    let grid = scene.grid.as_ref().expect("grid");
+    for iy in 0..grid.height {
+        for ix in 0..grid.width {
+            let c = grid.cell_center_m(ix, iy);
+            let got = pixel_at(&img, [f64::from(c[0]), f64::from(c[1])], &cam);
+            let want = match grid.get(ix, iy) {
+                Some(cell::OBSTACLE) => palette::OBSTACLE,
+                Some(cell::UNSEEN_OBSTACLE) => palette::UNSEEN_OBSTACLE,
+                _ => palette::FREE,
+            };
+            assert_eq!(got, want, "cell ({ix}, {iy})");
+        }
+    }
+}
+
+#[test]
+fn grid_lines_darken_cell_edges_only_when_on() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = true;
+    let on = off.render(&scene, &cam, W, H).expect("render");
+    scene.grid_lines = false;
+    let off_img = off.render(&scene, &cam, W, H).expect("render");
+    // x = 60 is the edge between cells 1 and 2; pixel column 60 straddles it.
+    assert_ne!(on.get_pixel(60, 90).0, palette::FREE, "a line on the edge");
+    assert_eq!(on.get_pixel(70, 90).0, palette::FREE, "cell middle stays free");
+    assert_eq!(off_img.get_pixel(60, 90).0, palette::FREE, "no lines when off");
+    // The map outline is drawn either way.
+    assert_ne!(off_img.get_pixel(20, 90).0, palette::FREE);
+}
+
+#[test]
+fn robot_disc_is_where_its_world_position_maps() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = false;
+    // Robot centres on pixel centres, so the heading lines run through pixel centres too.
+    let a = world_at_pixel(66, 106, &cam);
+    let b = world_at_pixel(132, 55, &cam);
+    scene.robots.push(RobotMarker {
+        position_m: a,
+        heading_rad: 0.0,
+        radius_m: 0.4,
+        color: palette::ROBOT_A,
+        sensor_range_m: None,
+    });
+    scene.robots.push(RobotMarker {
+        position_m: b,
+        heading_rad: std::f32::consts::FRAC_PI_2,
+        radius_m: 0.4,
+        color: palette::ROBOT_B,
+        sensor_range_m: None,
+    });
+    let img = off.render(&scene, &cam, W, H).expect("render");
+    let at = |p: [f32; 2], dx: f64, dy: f64| {
+        pixel_at(&img, [f64::from(p[0]) + dx, f64::from(p[1]) + dy], &cam)
+    };
+    // The robot at pixel (66, 106) by hand: world (x, y) = (66.5 - 100) / 20 + 4, ...
+    assert!((a[0] - 2.325).abs() < 1e-5 && (a[1] - 1.675).abs() < 1e-5);
+
+    assert_eq!(at(a, 0.0, 0.0), palette::ROBOT_A, "centre has the robot colour");
+    assert_eq!(at(a, 0.0, 0.25), palette::ROBOT_A, "inside, beside the heading line");
+    assert_eq!(at(a, 0.6, 0.0), palette::FREE, "beyond the radius");
+    assert_eq!(at(a, 0.25, 0.0), palette::HEADING, "heading line points along +x");
+    assert_eq!(at(a, -0.25, 0.0), palette::ROBOT_A, "no heading line behind");
+
+    assert_eq!(at(b, 0.0, 0.0), palette::ROBOT_B);
+    assert_eq!(at(b, 0.0, 0.25), palette::HEADING, "heading π/2 points up");
+    assert_eq!(at(b, 0.25, 0.0), palette::ROBOT_B);
+    assert_eq!(at(b, 0.0, -0.25), palette::ROBOT_B);
+}
+
+#[test]
+fn candidates_are_coloured_by_kind_and_the_chosen_one_is_highlighted() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = false;
+    // Horizontal candidates through pixel-row centres, from x = 40 to x = 160 px.
+    let row = |y_px: u32| [world_at_pixel(40, y_px, &cam), world_at_pixel(160, y_px, &cam)];
+    let path = |y_px: u32, kind, score| CandidatePath {
+        points_m: row(y_px).to_vec(),
+        kind,
+        score,
+    };
+    scene.candidates = vec![
+        path(50, CandidateKind::Chosen, 1.0),
+        path(70, CandidateKind::Admissible, 0.5),
+        path(90, CandidateKind::Admissible, 0.0),
+        path(110, CandidateKind::NonAdmissible, 0.0),
+        path(130, CandidateKind::Colliding, 0.0),
+        // Drawn in the list before the chosen one but with a higher score: still underneath.
+        path(50, CandidateKind::Admissible, 0.99),
+    ];
+    let img = off.render(&scene, &cam, W, H).expect("render");
+
+    assert_eq!(img.get_pixel(100, 50).0, palette::CHOSEN, "chosen on top");
+    assert_eq!(img.get_pixel(100, 49).0, palette::CHOSEN, "chosen is thick");
+    assert_eq!(img.get_pixel(100, 51).0, palette::CHOSEN, "chosen is thick");
+    let halo = img.get_pixel(100, 53).0;
+    assert!(halo.iter().all(|&c| c >= 252), "white outline beside it: {halo:?}");
+    assert_eq!(img.get_pixel(100, 70).0, score_color(0.5));
+    assert_eq!(img.get_pixel(100, 90).0, score_color(0.0));
+    assert_eq!(img.get_pixel(100, 93).0, palette::FREE, "thin lines stay thin");
+
+    // Translucent grey over the free colour.
+    let grey = img.get_pixel(100, 110).0;
+    let blend = |c: u8, a: u8, d: u8| {
+        ((f32::from(c) * f32::from(a) + f32::from(d) * (255.0 - f32::from(a))) / 255.0).round() as u8
+    };
+    let a = palette::NON_ADMISSIBLE[3];
+    let want: [u8; 4] = [0, 1, 2, 3].map(|i| {
+        if i == 3 {
+            255
+        } else {
+            blend(palette::NON_ADMISSIBLE[i], a, palette::FREE[i])
+        }
+    });
+    assert!(close(grey, want, 2), "{grey:?} vs {want:?}");
+
+    // Colliding is dashed: along its row some pixels are red-ish and some stay free.
+    let red_ish = |p: [u8; 4]| p[0] > p[1].saturating_add(60);
+    let colliding: Vec<[u8; 4]> = (45..155).map(|x| img.get_pixel(x, 130).0).collect();
+    assert!(colliding.iter().any(|&p| red_ish(p)), "red dashes");
+    assert!(colliding.iter().any(|&p| p == palette::FREE), "gaps between dashes");
+}
+
+#[test]
+fn grid_texture_update_touches_only_the_edited_cell() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut grid = test_grid();
+    let mut scene = Scene::with_grid(grid.clone());
+    scene.grid_lines = false;
+    let before = off.render(&scene, &cam, W, H).expect("render");
+    let full = off.renderer().stats().grid_upload.expect("first frame uploads");
+    assert_eq!(full.cell_count(), 48, "first upload is the whole grid");
+
+    let again = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(off.renderer().stats().grid_upload, None, "same revision: no upload");
+    assert_eq!(before, again);
+
+    grid.set(6, 4, cell::OBSTACLE);
+    scene.grid = Some(Arc::new(grid.clone()));
+    let after = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(
+        off.renderer().stats().grid_upload,
+        Some(CellBox {
+            min_ix: 6,
+            min_iy: 4,
+            max_ix: 7,
+            max_iy: 5
+        })
+    );
+    // Cell (6, 4) covers x 140..160 and y 40..60 (rows counted from the top).
+    for (x, y, p) in after.enumerate_pixels() {
+        let in_cell = (140..160).contains(&x) && (40..60).contains(&y);
+        if in_cell {
+            assert_eq!(p.0, palette::OBSTACLE, "edited cell at ({x}, {y})");
+        } else {
+            assert_eq!(p.0, before.get_pixel(x, y).0, "unchanged pixel ({x}, {y})");
+        }
+    }
+
+    // A new revision with identical cells uploads nothing.
+    grid.touch();
+    scene.grid = Some(Arc::new(grid));
+    off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(off.renderer().stats().grid_upload, None);
+}
+
+#[test]
+fn markers_and_trail_are_drawn() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = false;
+    let y = world_at_pixel(0, 120, &cam)[1];
+    scene.trails.push(Trail {
+        points_m: vec![[0.5, y], [2.0, y], [3.0, y]],
+        color: palette::ROBOT_A,
+    });
+    scene.goal = Some(GoalMarker {
+        position_m: [6.5, 4.5],
+        tolerance_m: 0.5,
+    });
+    scene.start = Some(StartMarker {
+        position_m: [1.0, 4.5],
+        heading_rad: 0.0,
+    });
+    let img = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(pixel_at(&img, [1.5, f64::from(y)], &cam), palette::ROBOT_A, "trail");
+    assert_eq!(pixel_at(&img, [6.5, 4.5], &cam), palette::GOAL, "goal dot");
+    let area = pixel_at(&img, [6.5 + 0.3, 4.5], &cam);
+    assert!(area != palette::FREE && area[1] > area[0], "translucent green goal area");
+    let ring = pixel_at(&img, [1.0 + 0.3, 4.5], &cam);
+    assert_ne!(ring, palette::FREE, "start ring and heading tick");
+}
+
+#[test]
+fn distance_overlay_tints_near_obstacles_and_fades_far_away() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let grid = test_grid();
+    let mut values = Vec::new();
+    for iy in 0..grid.height {
+        for ix in 0..grid.width {
+            // Distance from the column x = 0 (a stand-in for a real field).
+            values.push(if grid.get(ix, iy) == Some(cell::OBSTACLE) { 0.0 } else { ix as f32 });
+        }
+    }
+    let mut scene = Scene::with_grid(grid.clone());
+    scene.grid_lines = false;
+    scene.distance = Some(Arc::new(DistanceImage {
+        width: grid.width,
+        height: grid.height,
+        resolution_m: 1.0,
+        origin_m: [0.0, 0.0],
+        values_m: values,
+        max_m: 3.0,
+        contour_step_m: 0.0,
+        revision: dwa_studio::render::scene::next_revision(),
+    }));
+    let img = off.render(&scene, &cam, W, H).expect("render");
+    let near = pixel_at(&img, [1.5, 0.5], &cam);
+    assert_ne!(near, palette::FREE, "tinted near x = 0");
+    assert!(near[0] > near[2], "warm tint");
+    assert_eq!(pixel_at(&img, [6.5, 0.5], &cam), palette::FREE, "beyond max_m: no tint");
+    assert_eq!(pixel_at(&img, [3.5, 2.5], &cam), palette::OBSTACLE, "obstacles untouched");
+}
+
+#[test]
+fn many_candidates_reuse_their_buffer() {
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    // About the dense setting of SPEC §9: 3 700 candidates of 30 poses.
+    for i in 0..3700 {
+        let omega = -0.8 + 1.6 * (i as f32 / 3699.0);
+        let (mut x, mut y, mut th) = (1.0f32, 3.0f32, 0.0f32);
+        let mut pts = vec![[x, y]];
+        for _ in 0..30 {
+            x += 0.1 * th.cos();
+            y += 0.1 * th.sin();
+            th += omega * 0.1;
+            pts.push([x, y]);
+        }
+        scene.candidates.push(CandidatePath {
+            points_m: pts,
+            kind: CandidateKind::Admissible,
+            score: i as f32 / 3699.0,
+        });
+    }
+    off.render(&scene, &cam, W, H).expect("render");
+    let first = off.renderer().stats();
+    assert_eq!(first.candidate_segments, 3700 * 30);
+    scene.candidates.truncate(100);
+    off.render(&scene, &cam, W, H).expect("render");
+    let second = off.renderer().stats();
+    assert_eq!(second.candidate_segments, 100 * 30);
+    assert_eq!(second.candidate_capacity_bytes, first.candidate_capacity_bytes, "no shrink, no realloc");
+}
+
+#[test]
+fn bad_sizes_are_errors_not_panics() {
+    let mut off = gpu::offscreen();
+    let scene = Scene::default();
+    let err = off.render(&scene, &camera(), 0, 10).expect_err("zero width");
+    assert!(err.to_string().contains("0x10"), "{err}");
+    let err = off.render(&scene, &camera(), 10, 1_000_000).expect_err("too tall");
+    assert!(err.to_string().contains("1000000"), "{err}");
+}
+
+#[test]
+fn odd_widths_read_back_without_row_padding() {
+    // 37 px × 4 bytes = 148 bytes per row, padded to 256 on the GPU side.
+    let mut off = gpu::offscreen();
+    let cam = Camera::new([0.5, 0.5], 16.0);
+    let mut grid = GridImage::new(1, 1, 1.0, [0.0, 0.0]);
+    grid.set(0, 0, cell::OBSTACLE);
+    let mut scene = Scene::with_grid(grid);
+    scene.grid_lines = false;
+    let img = off.render(&scene, &cam, 37, 23).expect("render");
+    assert_eq!((img.width(), img.height()), (37, 23));
+    // The cell spans x 10.5..26.5 and y 3.5..19.5 (its outline blends the pixels beside).
+    assert_eq!(img.get_pixel(14, 7).0, palette::OBSTACLE);
+    assert_eq!(img.get_pixel(22, 16).0, palette::OBSTACLE);
+    assert_eq!(img.get_pixel(2, 11).0, palette::BACKGROUND);
+    assert_eq!(img.get_pixel(34, 11).0, palette::BACKGROUND);
+    assert_eq!(img.get_pixel(18, 0).0, palette::BACKGROUND);
+}
+
+/// A scene like the app shows mid-run, saved as PNG and read back. Set DWA_RENDER_SAMPLE to
+/// keep the PNG at that path (to look at it).
+#[test]
+fn sample_scene_saves_as_png() {
+    let mut off = gpu::offscreen();
+    let mut grid = GridImage::new(48, 48, 0.25, [0.0, 0.0]);
+    for (cx, cy, r) in [(14, 30, 4), (30, 16, 5), (34, 36, 3), (22, 10, 2)] {
+        for iy in 0..48u32 {
+            for ix in 0..48u32 {
+                let (dx, dy) = (ix as i32 - cx, iy as i32 - cy);
+                if dx * dx + dy * dy <= r * r {
+                    grid.set(ix, iy, cell::OBSTACLE);
+                }
+            }
+        }
+    }
+    for ix in 0..10 {
+        grid.set(20 + ix, 42, cell::UNSEEN_OBSTACLE);
+    }
+    let mut scene = Scene::with_grid(grid);
+    let pose = ([3.0f32, 3.6f32], 0.6f32);
+    for vi in 0..6 {
+        for wi in 0..19 {
+            let v = 0.3 + 0.1 * vi as f32;
+            let w = -0.785 + wi as f32 * (1.57 / 18.0);
+            let (mut x, mut y, mut th) = (pose.0[0], pose.0[1], pose.1);
+            let mut pts = vec![[x, y]];
+            for _ in 0..30 {
+                x += v * th.cos() * 0.1;
+                y += v * th.sin() * 0.1;
+                th += w * 0.1;
+                pts.push([x, y]);
+            }
+            let kind = if vi == 5 && wi < 6 {
+                CandidateKind::Colliding
+            } else if vi == 5 {
+                CandidateKind::NonAdmissible
+            } else if vi == 3 && wi == 11 {
+                CandidateKind::Chosen
+            } else {
+                CandidateKind::Admissible
+            };
+            let score = (1.0 - (wi as f32 - 11.0).abs() / 11.0) * (0.4 + 0.15 * vi as f32);
+            scene.candidates.push(CandidatePath { points_m: pts, kind, score: score.clamp(0.0, 1.0) });
+        }
+    }
+    scene.trails.push(Trail {
+        points_m: vec![[1.0, 1.0], [1.5, 1.6], [2.1, 2.3], [2.6, 3.0], [3.0, 3.6]],
+        color: palette::ROBOT_A,
+    });
+    scene.trails.push(Trail {
+        points_m: vec![[1.0, 1.0], [1.8, 1.2], [2.6, 1.7], [3.3, 2.2]],
+        color: palette::ROBOT_B,
+    });
+    scene.robots.push(RobotMarker {
+        position_m: pose.0,
+        heading_rad: pose.1,
+        radius_m: 0.2,
+        color: palette::ROBOT_A,
+        sensor_range_m: Some(2.5),
+    });
+    scene.robots.push(RobotMarker {
+        position_m: [3.3, 2.2],
+        heading_rad: 0.5,
+        radius_m: 0.2,
+        color: palette::ROBOT_B,
+        sensor_range_m: None,
+    });
+    scene.start = Some(StartMarker {
+        position_m: [1.0, 1.0],
+        heading_rad: 0.314,
+    });
+    scene.goal = Some(GoalMarker {
+        position_m: [10.5, 10.0],
+        tolerance_m: 0.25,
+    });
+    let (w, h) = (640, 640);
+    let cam = dwa_studio::render::offscreen::fit_camera(&scene, w, h);
+    let img = off.render(&scene, &cam, w, h).expect("render");
+
+    let keep = std::env::var_os("DWA_RENDER_SAMPLE");
+    let path = keep
+        .clone()
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::env::temp_dir().join(format!("dwa-render-sample-{}.png", std::process::id())));
+    save_png(&img, &path).expect("save");
+    let back = image::open(&path).expect("read back").to_rgba8();
+    assert_eq!(back, img, "PNG round trip is lossless");
+    if keep.is_none() {
+        std::fs::remove_file(&path).expect("remove temp");
+    }
+}
+
+#[test]
+fn save_png_names_the_file_on_error() {
+    let img = RgbaImage::new(2, 2);
+    let path = std::path::Path::new("/nonexistent-dir-for-dwa-test/out.png");
+    let err = save_png(&img, path).expect_err("directory does not exist");
+    assert!(err.to_string().contains("/nonexistent-dir-for-dwa-test/out.png"), "{err}");
+}
