@@ -6,6 +6,7 @@
 //!
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
 
+pub mod bench;
 pub mod cost;
 pub mod experiment;
 pub mod field;

@@ -1,0 +1,758 @@
+//! The planner timings of SPEC section 9, shared by `dwa-studio bench` and the criterion
+//! benches in `benches/planner.rs`.
+//!
+//! Everything here is single-threaded and uses only `std`: [`std::time::Instant`] around short
+//! batches of repetitions, the median over the batches, and [`std::hint::black_box`] so that
+//! the optimiser cannot drop or hoist the work. The set-up functions (fixed mid-run states,
+//! the random maps) are public so that the criterion benches time exactly the same inputs.
+//!
+//! Timings depend on the machine and its load; the report says nothing about either. Only the
+//! naive check ([`naive_check`]) is a correctness statement: the fast cycle and the naive
+//! reference must pick the same command, else [`run_benchmarks`] fails.
+
+use std::fmt::Write as _;
+use std::hint::black_box;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::experiment::try_experiment_on;
+use crate::field::DistanceField;
+use crate::fuzzy::{FuzzyController, FuzzySystem};
+use crate::grid::{CellRect, Grid};
+use crate::naive::naive_plan;
+use crate::params::Params;
+use crate::planner::{Decision, PlanRequest, Planner};
+use crate::robot::{Pose, Twist};
+use crate::run::Run;
+
+/// The figures of SPEC section 9 (JSON keys as named there), plus the absolute cycle time on
+/// the many-obstacles map behind its ratio.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchReport {
+    /// One improved-planner cycle, paper window (≈95 candidates × 30 poses), Map 1 mid-run.
+    pub cycle_paper_us: f64,
+    /// The same state with v resolution 0.001 m/s and ω resolution 0.1 °/s (≈3 700 candidates).
+    pub cycle_dense_us: f64,
+    /// The same cycle as `cycle_paper_us` by the naive reference ([`crate::naive::naive_plan`]).
+    pub cycle_paper_naive_us: f64,
+    /// `cycle_paper_naive_us / cycle_paper_us`.
+    pub speedup_vs_naive: f64,
+    /// The paper cycle on the 12 × 12 m, 0.05 m, 40 %-occupied map.
+    pub cycle_many_obstacles_us: f64,
+    /// `cycle_many_obstacles_us / cycle_paper_us`.
+    pub cycle_many_obstacles_ratio: f64,
+    /// Building the distance field of a 240 × 240 grid (10 % random obstacles).
+    pub field_build_ms_240: f64,
+    /// Building the distance field of a 2000 × 2000 grid (10 % random obstacles).
+    pub field_build_ms_2000: f64,
+    /// Updating the 2000 × 2000 field after painting (or erasing) a 10 × 10 cell square.
+    pub field_update_ms_2000: f64,
+    /// One fuzzy inference (β, γ, θ) of the compiled controller, inputs varying.
+    pub fuzzy_infer_ns: f64,
+    /// A whole improved run on Map 1, from construction to the end.
+    pub run_map1_ms: f64,
+    /// The whole experiment table (five fixed pairs and the improved planner) on Map 1.
+    pub experiment_map1_ms: f64,
+    /// What was measured, for the human table (not serialised: the JSON has only figures).
+    #[serde(skip)]
+    pub notes: Vec<String>,
+}
+
+/// Whether a figure must stay at most or at least its goal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GoalKind {
+    AtMost,
+    AtLeast,
+}
+
+/// The goals of issue 5, by JSON key (figures without a goal are not listed).
+pub const GOALS: [(&str, GoalKind, f64); 9] = [
+    ("cycle_paper_us", GoalKind::AtMost, 10.0),
+    ("cycle_dense_us", GoalKind::AtMost, 400.0),
+    ("speedup_vs_naive", GoalKind::AtLeast, 50.0),
+    ("cycle_many_obstacles_ratio", GoalKind::AtMost, 1.5),
+    ("field_build_ms_2000", GoalKind::AtMost, 100.0),
+    ("field_update_ms_2000", GoalKind::AtMost, 2.0),
+    ("fuzzy_infer_ns", GoalKind::AtMost, 2000.0),
+    ("run_map1_ms", GoalKind::AtMost, 10.0),
+    ("experiment_map1_ms", GoalKind::AtMost, 60.0),
+];
+
+impl BenchReport {
+    /// Every figure as (JSON key, value), in the order of SPEC section 9.
+    pub fn figures(&self) -> [(&'static str, f64); 12] {
+        [
+            ("cycle_paper_us", self.cycle_paper_us),
+            ("cycle_dense_us", self.cycle_dense_us),
+            ("cycle_paper_naive_us", self.cycle_paper_naive_us),
+            ("speedup_vs_naive", self.speedup_vs_naive),
+            ("cycle_many_obstacles_us", self.cycle_many_obstacles_us),
+            (
+                "cycle_many_obstacles_ratio",
+                self.cycle_many_obstacles_ratio,
+            ),
+            ("field_build_ms_240", self.field_build_ms_240),
+            ("field_build_ms_2000", self.field_build_ms_2000),
+            ("field_update_ms_2000", self.field_update_ms_2000),
+            ("fuzzy_infer_ns", self.fuzzy_infer_ns),
+            ("run_map1_ms", self.run_map1_ms),
+            ("experiment_map1_ms", self.experiment_map1_ms),
+        ]
+    }
+
+    /// The keys whose figure misses its goal (empty when all are met).
+    pub fn missed_goals(&self) -> Vec<&'static str> {
+        let figures = self.figures();
+        GOALS
+            .iter()
+            .filter(|(key, kind, limit)| {
+                let value = figures
+                    .iter()
+                    .find(|(k, _)| k == key)
+                    .map_or(f64::NAN, |&(_, v)| v);
+                !meets(value, *kind, *limit)
+            })
+            .map(|&(key, _, _)| key)
+            .collect()
+    }
+
+    /// The human table: figure, value, goal and whether it is met, then the notes.
+    pub fn table(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "{:<28} {:>12}  {:<10} ", "figure", "value", "goal");
+        for (key, value) in self.figures() {
+            let goal = GOALS.iter().find(|(k, _, _)| *k == key);
+            let (goal_text, verdict) = match goal {
+                Some(&(_, kind, limit)) => (
+                    format!(
+                        "{} {limit}",
+                        if kind == GoalKind::AtMost { "<=" } else { ">=" }
+                    ),
+                    if meets(value, kind, limit) {
+                        "ok"
+                    } else {
+                        "MISSED"
+                    },
+                ),
+                None => (String::new(), ""),
+            };
+            let _ = writeln!(out, "{key:<28} {value:>12.3}  {goal_text:<10} {verdict}");
+        }
+        for note in &self.notes {
+            let _ = writeln!(out, "  {note}");
+        }
+        out
+    }
+}
+
+fn meets(value: f64, kind: GoalKind, limit: f64) -> bool {
+    match kind {
+        GoalKind::AtMost => value <= limit,
+        GoalKind::AtLeast => value >= limit,
+    }
+}
+
+/// How long to measure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BenchOptions {
+    /// Few, short batches: for tests and smoke checks (the figures are then rough).
+    pub quick: bool,
+}
+
+impl BenchOptions {
+    /// The real measurement (a few seconds to a minute, depending on the machine).
+    pub fn full() -> Self {
+        Self { quick: false }
+    }
+
+    /// A smoke run: every figure, measured once or twice.
+    pub fn quick() -> Self {
+        Self { quick: true }
+    }
+}
+
+/// Median-of-batches timing: each batch repeats the work enough times to last about
+/// `batch_s`, the figure is the median over the batches of the time per repetition.
+#[derive(Clone, Copy, Debug)]
+struct Timer {
+    batches: usize,
+    /// Batches for work that takes longer than a batch by itself: at most this many, fewer
+    /// (but at least 3) when they would take longer than `slow_budget_s` together.
+    slow_batches: usize,
+    slow_budget_s: f64,
+    batch_s: f64,
+}
+
+impl Timer {
+    fn new(options: &BenchOptions) -> Self {
+        if options.quick {
+            Self {
+                batches: 3,
+                slow_batches: 1,
+                slow_budget_s: 0.0,
+                batch_s: 2e-4,
+            }
+        } else {
+            Self {
+                batches: 31,
+                slow_batches: 11,
+                slow_budget_s: 3.0,
+                batch_s: 0.01,
+            }
+        }
+    }
+
+    /// Seconds per call of `work`, the median over the batches.
+    fn seconds_per_call(&self, mut work: impl FnMut()) -> f64 {
+        // Warm caches and branch predictors once, then calibrate on a second call.
+        work();
+        let t = Instant::now();
+        work();
+        let once_s = t.elapsed().as_secs_f64();
+        let (batches, calls) = if once_s >= self.batch_s {
+            let affordable = (self.slow_budget_s / once_s) as usize;
+            (
+                affordable
+                    .clamp(3, self.slow_batches.max(3))
+                    .min(self.slow_batches),
+                1,
+            )
+        } else {
+            let calls = (self.batch_s / once_s.max(1e-9)).ceil();
+            (self.batches, calls.min(1e7) as usize)
+        };
+        let mut per_call_s: Vec<f64> = (0..batches)
+            .map(|_| {
+                let t = Instant::now();
+                for _ in 0..calls {
+                    work();
+                }
+                t.elapsed().as_secs_f64() / calls as f64
+            })
+            .collect();
+        median(&mut per_call_s)
+    }
+}
+
+/// The median (the upper one of an even count). `values` must not be empty.
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// SplitMix64: a tiny seeded generator, so that every run times the same random maps.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A `side × side` grid at `resolution_m` (origin 0, 0) with each cell an obstacle with
+/// probability `density`, from `seed`.
+pub fn random_grid(side: usize, resolution_m: f64, density: f64, seed: u64) -> Grid {
+    let mut rng = SplitMix64(seed);
+    let mut grid = Grid::new(side, side, resolution_m, [0.0, 0.0]);
+    for iy in 0..side {
+        for ix in 0..side {
+            if rng.unit() < density {
+                grid.set(ix, iy, true);
+            }
+        }
+    }
+    grid
+}
+
+/// Frees every cell that comes within `radius_m` of `(x, y)`.
+pub fn clear_disc(grid: &mut Grid, x: f64, y: f64, radius_m: f64) {
+    let res = grid.resolution_m();
+    for iy in 0..grid.height() {
+        for ix in 0..grid.width() {
+            let [cx, cy] = grid.cell_min_corner_m(ix, iy);
+            if crate::naive::distance_point_square(x, y, cx, cy, res) < radius_m {
+                grid.set(ix, iy, false);
+            }
+        }
+    }
+}
+
+/// A map as the benchmarks use it: grid, start pose and goal.
+#[derive(Clone, Debug)]
+pub struct BenchMap {
+    pub name: String,
+    pub grid: Grid,
+    pub start: Pose,
+    pub goal: [f64; 2],
+}
+
+/// Map 1 of the paper (12 × 12 m at 0.5 m, start (1, 1) heading 18°, goal (11, 10)).
+///
+/// TEMPORARY: until the map module with the built-in Map 1 lands, a stand-in of the same
+/// size, resolution, start and goal with 12 % seeded random obstacles (start and goal cleared).
+pub fn map1() -> BenchMap {
+    let start = Pose::new(1.0, 1.0, 18f64.to_radians());
+    let goal = [11.0, 10.0];
+    let mut grid = random_grid(24, 0.5, 0.12, 0x4D41_5031);
+    clear_disc(&mut grid, start.x, start.y, 1.0);
+    clear_disc(&mut grid, goal[0], goal[1], 1.0);
+    BenchMap {
+        name: "Map 1 (stand-in)".to_string(),
+        grid,
+        start,
+        goal,
+    }
+}
+
+/// One planner input frozen for timing: the field of what the planner knows, the robot's pose
+/// and velocity, the goal, and the parameters of the cycle.
+#[derive(Clone, Debug)]
+pub struct CycleState {
+    /// What the state stands for (for the table).
+    pub label: String,
+    pub grid: Grid,
+    pub field: DistanceField,
+    pub pose: Pose,
+    /// The robot's velocity now (the last command).
+    pub twist: Twist,
+    pub goal: [f64; 2],
+    /// d of Eq. (8): from the run's start to the goal.
+    pub start_goal_m: f64,
+    pub params: Params,
+    pub fuzzy: FuzzySystem,
+}
+
+impl CycleState {
+    /// The planner's request for this state.
+    pub fn request(&self) -> PlanRequest<'_> {
+        PlanRequest {
+            pose: self.pose,
+            twist: self.twist,
+            goal: self.goal,
+            start_goal_m: self.start_goal_m,
+            field: &self.field,
+        }
+    }
+
+    /// A fast planner for this state's parameters.
+    pub fn planner(&self) -> Result<Planner, String> {
+        Planner::new(self.params.clone(), &self.fuzzy).map_err(|e| e.to_string())
+    }
+
+    /// One cycle of the fast planner (allocates the planner; for checks, not for timing).
+    pub fn plan_once(&self) -> Result<Decision, String> {
+        Ok(self.planner()?.plan(&self.request()))
+    }
+}
+
+/// The state halfway through the improved planner's run on `map` with `params`: the run is
+/// driven to its end once, then replayed for half its cycles (at least one).
+pub fn mid_run_state(map: &BenchMap, params: &Params, label: &str) -> Result<CycleState, String> {
+    let fuzzy = FuzzySystem::paper();
+    let new_run = || {
+        Run::from_parts(
+            map.grid.clone(),
+            map.start,
+            map.goal,
+            params.clone(),
+            fuzzy.clone(),
+        )
+        .map_err(|e| e.to_string())
+    };
+    let steps = new_run()?.run_to_end().steps;
+    let mut run = new_run()?;
+    for _ in 0..(steps / 2).max(1) {
+        if run.step().is_some() {
+            break;
+        }
+    }
+    Ok(CycleState {
+        label: format!(
+            "{label}: {} after {} of {steps} cycles, pose ({:.2}, {:.2}), v {:.2} m/s",
+            map.name,
+            run.steps(),
+            run.pose().x,
+            run.pose().y,
+            run.twist().v_mps
+        ),
+        grid: run.known_grid().clone(),
+        field: run.field().clone(),
+        pose: run.pose(),
+        twist: run.twist(),
+        goal: map.goal,
+        start_goal_m: map.start.distance_to_point(map.goal),
+        params: params.clone(),
+        fuzzy,
+    })
+}
+
+/// [`mid_run_state`] on Map 1 with the paper's improved parameters.
+pub fn paper_state() -> Result<CycleState, String> {
+    mid_run_state(&map1(), &Params::paper_improved(), "paper cycle")
+}
+
+/// The paper parameters with the dense window: v every 0.001 m/s, ω every 0.1 °/s.
+pub fn dense_params() -> Params {
+    Params {
+        v_resolution_mps: 0.001,
+        omega_resolution_radps: 0.1f64.to_radians(),
+        ..Params::paper_improved()
+    }
+}
+
+/// The paper state (same pose and velocity) planned with [`dense_params`].
+pub fn dense_state() -> Result<CycleState, String> {
+    let mut state = paper_state()?;
+    state.params = dense_params();
+    state.label = state.label.replacen("paper cycle", "dense cycle", 1);
+    Ok(state)
+}
+
+/// Radius of the discs freed around the start, the goal and the robot on the
+/// many-obstacles map.
+pub const MANY_OBSTACLES_CLEAR_RADIUS_M: f64 = 1.5;
+
+/// The 12 × 12 m map at 0.05 m (240 × 240 cells) with 40 % of the cells occupied, seeded, and
+/// discs of [`MANY_OBSTACLES_CLEAR_RADIUS_M`] freed around Map 1's start and goal and around
+/// `robot` (the pose the cycle is timed at).
+pub fn many_obstacles_grid(robot: Pose) -> Grid {
+    let map = map1();
+    let mut grid = random_grid(240, 0.05, 0.40, 0x4F42_5354);
+    for (x, y) in [
+        (map.start.x, map.start.y),
+        (map.goal[0], map.goal[1]),
+        (robot.x, robot.y),
+    ] {
+        clear_disc(&mut grid, x, y, MANY_OBSTACLES_CLEAR_RADIUS_M);
+    }
+    grid
+}
+
+/// The paper state (same pose, velocity, goal and parameters) moved onto
+/// [`many_obstacles_grid`]: the same window and candidates, about 23 000 obstacle cells.
+pub fn many_obstacles_state() -> Result<CycleState, String> {
+    let mut state = paper_state()?;
+    state.grid = many_obstacles_grid(state.pose);
+    state.field = DistanceField::new(&state.grid);
+    state.label = format!(
+        "many obstacles: 240x240 @ 0.05 m, {} obstacle cells, the paper cycle's pose and velocity",
+        state.grid.obstacle_count()
+    );
+    Ok(state)
+}
+
+/// Runs the naive reference on `state` and the fast planner, and fails unless both pick the
+/// same command (bit for bit) and the same candidate.
+pub fn naive_check(state: &CycleState) -> Result<(), String> {
+    let controller = FuzzyController::new(&state.fuzzy).map_err(|e| e.to_string())?;
+    let naive = naive_plan(
+        &state.grid,
+        state.pose,
+        state.twist,
+        state.goal,
+        state.start_goal_m,
+        &state.params,
+        &controller,
+    );
+    let fast = state.plan_once()?;
+    let same_twist = naive.twist.v_mps.to_bits() == fast.twist.v_mps.to_bits()
+        && naive.twist.omega_radps.to_bits() == fast.twist.omega_radps.to_bits();
+    if same_twist && naive.chosen_index == fast.chosen_index {
+        Ok(())
+    } else {
+        Err(format!(
+            "naive check failed ({}): fast planner chose {:?} (candidate {:?}), naive reference {:?} (candidate {:?})",
+            state.label, fast.twist, fast.chosen_index, naive.twist, naive.chosen_index
+        ))
+    }
+}
+
+/// Microseconds per fast cycle on `state`.
+fn time_cycle_us(timer: &Timer, state: &CycleState) -> Result<f64, String> {
+    let mut planner = state.planner()?;
+    let request = state.request();
+    Ok(timer.seconds_per_call(|| {
+        black_box(planner.plan(black_box(&request)));
+    }) * 1e6)
+}
+
+/// Microseconds per naive reference cycle on `state`.
+fn time_naive_us(timer: &Timer, state: &CycleState) -> Result<f64, String> {
+    let controller = FuzzyController::new(&state.fuzzy).map_err(|e| e.to_string())?;
+    Ok(timer.seconds_per_call(|| {
+        black_box(naive_plan(
+            black_box(&state.grid),
+            state.pose,
+            state.twist,
+            state.goal,
+            state.start_goal_m,
+            &state.params,
+            &controller,
+        ));
+    }) * 1e6)
+}
+
+/// Density of the random grids whose fields are built and updated.
+pub const FIELD_DENSITY: f64 = 0.10;
+/// Resolution of those grids (metres per cell): 240² is Map 1's 12 × 12 m at 0.05 m.
+pub const FIELD_RESOLUTION_M: f64 = 0.05;
+
+/// The random grid of the field benchmarks (`side × side`, [`FIELD_DENSITY`]).
+pub fn field_grid(side: usize) -> Grid {
+    random_grid(
+        side,
+        FIELD_RESOLUTION_M,
+        FIELD_DENSITY,
+        0x4649_454C + side as u64,
+    )
+}
+
+/// The 10 × 10 cell square painted for the update benchmark: the middle of the grid.
+pub fn brush_rect(grid: &Grid) -> CellRect {
+    let (cx, cy) = (grid.width() / 2, grid.height() / 2);
+    CellRect {
+        min_ix: cx.saturating_sub(5),
+        min_iy: cy.saturating_sub(5),
+        max_ix: (cx + 5).min(grid.width()),
+        max_iy: (cy + 5).min(grid.height()),
+    }
+}
+
+/// Paints (`occupied`) or erases `rect` in `grid` and updates `field`: one brush stroke.
+pub fn brush_stroke(grid: &mut Grid, field: &mut DistanceField, rect: CellRect, occupied: bool) {
+    for iy in rect.min_iy..rect.max_iy {
+        for ix in rect.min_ix..rect.max_ix {
+            grid.set(ix, iy, occupied);
+        }
+    }
+    field.update(grid, rect);
+}
+
+/// Fuzzy inputs spread over the ranges of the paper system (d_o, d_g), seeded.
+pub fn fuzzy_inputs(count: usize) -> Vec<(f64, f64)> {
+    let mut rng = SplitMix64(0x46_5A5A);
+    (0..count)
+        .map(|_| (rng.unit() * 2.0, rng.unit() * 15.0))
+        .collect()
+}
+
+/// Every figure of SPEC section 9. Fails if a set-up fails or the naive check does.
+pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
+    let timer = Timer::new(options);
+    let mut notes = Vec::new();
+
+    // Cycles.
+    let paper = paper_state()?;
+    naive_check(&paper)?;
+    let cycle_paper_us = time_cycle_us(&timer, &paper)?;
+    let cycle_paper_naive_us = time_naive_us(&timer, &paper)?;
+    notes.push(format!(
+        "{} ({} candidates); naive check: same command",
+        paper.label,
+        paper.planner()?.plan(&paper.request()).candidate_count
+    ));
+
+    let dense = dense_state()?;
+    let cycle_dense_us = time_cycle_us(&timer, &dense)?;
+    notes.push(format!(
+        "dense window: {} candidates",
+        dense.plan_once()?.candidate_count
+    ));
+
+    let many = many_obstacles_state()?;
+    if !options.quick {
+        // A scan of 57 600 cells per pose: seconds in a debug build, so full runs only.
+        naive_check(&many)?;
+    }
+    let cycle_many_obstacles_us = time_cycle_us(&timer, &many)?;
+    notes.push(format!(
+        "{}{}",
+        many.label,
+        if options.quick {
+            ""
+        } else {
+            "; naive check: same command"
+        }
+    ));
+
+    // Distance field.
+    let grid_240 = field_grid(240);
+    let field_build_ms_240 = timer.seconds_per_call(|| {
+        black_box(DistanceField::new(black_box(&grid_240)));
+    }) * 1e3;
+    // A debug-build test cannot afford 2000² builds: quick runs time a 400² grid instead.
+    let large_side = if options.quick { 400 } else { 2000 };
+    let mut grid_2000 = field_grid(large_side);
+    let field_build_ms_2000 = timer.seconds_per_call(|| {
+        black_box(DistanceField::new(black_box(&grid_2000)));
+    }) * 1e3;
+    let mut field_2000 = DistanceField::new(&grid_2000);
+    let rect = brush_rect(&grid_2000);
+    let mut paint = true;
+    // Alternately paint and erase the square, so that every update has a real change.
+    let field_update_ms_2000 = timer.seconds_per_call(|| {
+        brush_stroke(&mut grid_2000, &mut field_2000, rect, paint);
+        paint = !paint;
+        black_box(&field_2000);
+    }) * 1e3;
+    notes.push(format!(
+        "fields: random grids at {FIELD_RESOLUTION_M} m, {:.0} % obstacles; update: a 10x10 square painted/erased alternately{}",
+        FIELD_DENSITY * 100.0,
+        if options.quick { "; QUICK: the *_2000 figures are of a 400x400 grid" } else { "" }
+    ));
+
+    // Fuzzy inference.
+    let controller = FuzzyController::new(&FuzzySystem::paper()).map_err(|e| e.to_string())?;
+    let inputs = fuzzy_inputs(256);
+    let mut strengths = vec![0.0; controller.rule_count()];
+    let fuzzy_infer_ns = timer.seconds_per_call(|| {
+        for &(d_o, d_g) in &inputs {
+            black_box(controller.infer_into(black_box(d_o), black_box(d_g), &mut strengths));
+        }
+    }) * 1e9
+        / inputs.len() as f64;
+
+    // Whole runs.
+    let map = map1();
+    let params = Params::paper_improved();
+    let fuzzy = FuzzySystem::paper();
+    let run_map1_ms = timer.seconds_per_call(|| {
+        let run = Run::from_parts(
+            map.grid.clone(),
+            map.start,
+            map.goal,
+            params.clone(),
+            fuzzy.clone(),
+        );
+        if let Ok(mut run) = run {
+            black_box(run.run_to_end());
+        }
+    }) * 1e3;
+    // Construction cannot fail for the paper parameters; make sure it did not.
+    Run::from_parts(
+        map.grid.clone(),
+        map.start,
+        map.goal,
+        params.clone(),
+        fuzzy.clone(),
+    )
+    .map_err(|e| e.to_string())?;
+    let experiment_map1_ms = timer.seconds_per_call(|| {
+        black_box(try_experiment_on(&map.grid, map.start, map.goal, &params, &fuzzy).ok());
+    }) * 1e3;
+    notes.push(format!(
+        "runs on {}: improved planner; experiment: 5 fixed pairs + improved, one thread",
+        map.name
+    ));
+
+    Ok(BenchReport {
+        cycle_paper_us,
+        cycle_dense_us,
+        cycle_paper_naive_us,
+        speedup_vs_naive: cycle_paper_naive_us / cycle_paper_us,
+        cycle_many_obstacles_us,
+        cycle_many_obstacles_ratio: cycle_many_obstacles_us / cycle_paper_us,
+        field_build_ms_240,
+        field_build_ms_2000,
+        field_update_ms_2000,
+        fuzzy_infer_ns,
+        run_map1_ms,
+        experiment_map1_ms,
+        notes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quick_report_has_every_figure_finite_and_positive() {
+        let report = run_benchmarks(&BenchOptions::quick()).expect("benchmarks run");
+        for (key, value) in report.figures() {
+            assert!(
+                value.is_finite() && value > 0.0,
+                "{key} = {value} is not a positive finite figure"
+            );
+        }
+        // The table names every figure and the goals.
+        let table = report.table();
+        for (key, _) in report.figures() {
+            assert!(table.contains(key), "table lacks {key}");
+        }
+        // Goals refer only to figures that exist.
+        let keys: Vec<&str> = report.figures().iter().map(|(k, _)| *k).collect();
+        for (key, _, _) in GOALS {
+            assert!(keys.contains(&key), "goal for unknown figure {key}");
+        }
+    }
+
+    #[test]
+    fn naive_check_passes_on_the_paper_state_and_fails_when_the_worlds_differ() {
+        let state = paper_state().expect("paper state");
+        naive_check(&state).expect("fast and naive agree");
+        let fast = state.plan_once().expect("plan");
+        assert!(
+            fast.chosen_index.is_some(),
+            "mid-run, some candidate is admissible"
+        );
+        // The naive reference on a fully occupied grid brakes, while the fast planner keeps
+        // the real field and chooses a candidate: the check must report the difference.
+        let mut other = state.clone();
+        for iy in 0..other.grid.height() {
+            for ix in 0..other.grid.width() {
+                other.grid.set(ix, iy, true);
+            }
+        }
+        let error = naive_check(&other).expect_err("different worlds must be caught");
+        assert!(error.contains("naive check failed"), "{error}");
+    }
+
+    #[test]
+    fn states_are_mid_run_and_have_the_expected_windows() {
+        let paper = paper_state().expect("paper state");
+        let decision = paper.plan_once().expect("plan");
+        assert!(paper.twist.v_mps > 0.0, "mid-run: the robot moves");
+        assert!(
+            (50..=95).contains(&decision.candidate_count),
+            "paper window: {} candidates",
+            decision.candidate_count
+        );
+        let dense = dense_state().expect("dense state");
+        let count = dense.plan_once().expect("plan").candidate_count;
+        assert!(
+            (2_000..=4_000).contains(&count),
+            "dense window: {count} candidates"
+        );
+        let many = many_obstacles_state().expect("many-obstacles state");
+        let occupied = many.grid.obstacle_count() as f64 / (240.0 * 240.0);
+        assert!(
+            (0.30..0.40).contains(&occupied),
+            "about 40 % occupied less the cleared discs: {occupied}"
+        );
+        assert!(!many.grid.is_obstacle(20, 20), "start cleared");
+        assert_eq!(
+            many.plan_once().expect("plan").candidate_count,
+            decision.candidate_count,
+            "same window as the paper cycle"
+        );
+    }
+
+    #[test]
+    fn median_takes_the_middle() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [5.0, 1.0, 4.0, 2.0]), 4.0);
+    }
+}

@@ -1,0 +1,98 @@
+//! `dwa-studio bench`: the planner timings of SPEC section 9 (measured by
+//! [`dwa_planner::bench`]), as a table or one JSON object.
+
+use clap::Args;
+use dwa_planner::bench::{run_benchmarks, BenchOptions, BenchReport};
+
+use super::CliError;
+
+/// Flags of `dwa-studio bench`.
+#[derive(Clone, Debug, Args)]
+pub struct BenchArgs {
+    /// Print one JSON object (the figures of SPEC section 9) instead of the table.
+    #[arg(long)]
+    pub json: bool,
+
+    /// A quick smoke run: every figure measured once or twice (rough; the 2000² field
+    /// figures then come from a 400² grid).
+    #[arg(long)]
+    pub quick: bool,
+}
+
+/// The report as one JSON object: exactly the keys of SPEC section 9 (plus
+/// `cycle_many_obstacles_us`).
+pub fn report_json(report: &BenchReport) -> Result<String, CliError> {
+    serde_json::to_string_pretty(report)
+        .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))
+}
+
+/// `dwa-studio bench`.
+pub fn run(arguments: &BenchArgs) -> Result<(), CliError> {
+    let options = if arguments.quick {
+        BenchOptions::quick()
+    } else {
+        BenchOptions::full()
+    };
+    // A failed set-up or naive check is a failed check (exit 1), not bad input.
+    let report = run_benchmarks(&options).map_err(CliError::failure)?;
+    if arguments.json {
+        println!("{}", report_json(&report)?);
+    } else {
+        println!(
+            "planner benchmarks (SPEC section 9): one thread, medians; release build expected"
+        );
+        print!("{}", report.table());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report() -> BenchReport {
+        BenchReport {
+            cycle_paper_us: 1.0,
+            cycle_dense_us: 2.0,
+            cycle_paper_naive_us: 3.0,
+            speedup_vs_naive: 4.0,
+            cycle_many_obstacles_us: 5.0,
+            cycle_many_obstacles_ratio: 6.0,
+            field_build_ms_240: 7.0,
+            field_build_ms_2000: 8.0,
+            field_update_ms_2000: 9.0,
+            fuzzy_infer_ns: 10.0,
+            run_map1_ms: 11.0,
+            experiment_map1_ms: 12.0,
+            notes: vec!["not in the JSON".to_string()],
+        }
+    }
+
+    #[test]
+    fn json_is_one_object_with_exactly_the_spec_keys() {
+        let json = report_json(&report()).expect("encodes");
+        let value: serde_json::Value = serde_json::from_str(&json).expect("parses");
+        let object = value.as_object().expect("one object");
+        let mut keys: Vec<&str> = object.keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        let mut expected = vec![
+            "cycle_paper_us",
+            "cycle_dense_us",
+            "cycle_paper_naive_us",
+            "speedup_vs_naive",
+            "cycle_many_obstacles_us",
+            "cycle_many_obstacles_ratio",
+            "field_build_ms_240",
+            "field_build_ms_2000",
+            "field_update_ms_2000",
+            "fuzzy_infer_ns",
+            "run_map1_ms",
+            "experiment_map1_ms",
+        ];
+        expected.sort_unstable();
+        assert_eq!(keys, expected);
+        // Values are the figures, by key.
+        assert_eq!(object["fuzzy_infer_ns"].as_f64(), Some(10.0));
+        assert_eq!(object["cycle_paper_us"].as_f64(), Some(1.0));
+    }
+}
