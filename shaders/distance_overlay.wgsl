@@ -50,7 +50,12 @@ fn fs_main(in: FullscreenOut) -> @location(0) vec4<f32> {
     let bands = d_m / step_m;
     let width = max(fwidth(bands), 1e-6);
     let to_line = abs(fract(bands + 0.5) - 0.5) / width;
-    let contour_on = f32(params.contour_step_m > 0.0) * f32(d_m < params.max_m);
+    // On ridges and plateaus of the field (where two obstacles are equally near) the
+    // distance is flat, and a level that falls on it would fill a whole area: fade contours
+    // out where the slope (metres per metre) is small.
+    let slope = fwidth(d_m) * view.px_per_m;
+    let contour_on = f32(params.contour_step_m > 0.0) * f32(d_m < params.max_m)
+        * smoothstep(0.15, 0.4, slope);
     let contour_cov = clamp(1.0 - to_line, 0.0, 1.0) * contour_on;
 
     let t = clamp(d_m / max(params.max_m, 1e-6), 0.0, 1.0);

@@ -6,12 +6,11 @@ mod gpu;
 
 use std::sync::Arc;
 
-
 use dwa_studio::render::palette;
 use dwa_studio::render::scene::cell;
 use dwa_studio::render::{
-    save_png, score_color, Camera, CellBox, CandidateKind, CandidatePath, DistanceImage, GoalMarker,
-    GridImage, RobotMarker, Scene, StartMarker, Trail,
+    save_png, score_color, Camera, CandidateKind, CandidatePath, CellBox, DistanceImage,
+    GoalMarker, GridImage, RobotMarker, Scene, StartMarker, Trail,
 };
 use image::RgbaImage;
 
@@ -59,9 +58,21 @@ fn cells_have_the_obstacle_free_and_background_colours() {
     // world y points up, the top rows y 20..40.
     assert_eq!(img.get_pixel(30, 30).0, palette::OBSTACLE, "top-left cell");
     assert_eq!(img.get_pixel(30, 130).0, palette::FREE, "bottom-left cell");
-    assert_eq!(img.get_pixel(170, 130).0, palette::UNSEEN_OBSTACLE, "bottom-right cell");
-    assert_eq!(img.get_pixel(5, 5).0, palette::BACKGROUND, "outside the map");
-    assert_eq!(img.get_pixel(195, 80).0, palette::BACKGROUND, "outside the map");
+    assert_eq!(
+        img.get_pixel(170, 130).0,
+        palette::UNSEEN_OBSTACLE,
+        "bottom-right cell"
+    );
+    assert_eq!(
+        img.get_pixel(5, 5).0,
+        palette::BACKGROUND,
+        "outside the map"
+    );
+    assert_eq!(
+        img.get_pixel(195, 80).0,
+        palette::BACKGROUND,
+        "outside the map"
+    );
 
     // Every cell centre through the camera.
     let grid = scene.grid.as_ref().expect("grid");
@@ -90,8 +101,16 @@ fn grid_lines_darken_cell_edges_only_when_on() {
     let off_img = off.render(&scene, &cam, W, H).expect("render");
     // x = 60 is the edge between cells 1 and 2; pixel column 60 straddles it.
     assert_ne!(on.get_pixel(60, 90).0, palette::FREE, "a line on the edge");
-    assert_eq!(on.get_pixel(70, 90).0, palette::FREE, "cell middle stays free");
-    assert_eq!(off_img.get_pixel(60, 90).0, palette::FREE, "no lines when off");
+    assert_eq!(
+        on.get_pixel(70, 90).0,
+        palette::FREE,
+        "cell middle stays free"
+    );
+    assert_eq!(
+        off_img.get_pixel(60, 90).0,
+        palette::FREE,
+        "no lines when off"
+    );
     // The map outline is drawn either way.
     assert_ne!(off_img.get_pixel(20, 90).0, palette::FREE);
 }
@@ -126,11 +145,27 @@ fn robot_disc_is_where_its_world_position_maps() {
     // The robot at pixel (66, 106) by hand: world (x, y) = (66.5 - 100) / 20 + 4, ...
     assert!((a[0] - 2.325).abs() < 1e-5 && (a[1] - 1.675).abs() < 1e-5);
 
-    assert_eq!(at(a, 0.0, 0.0), palette::ROBOT_A, "centre has the robot colour");
-    assert_eq!(at(a, 0.0, 0.25), palette::ROBOT_A, "inside, beside the heading line");
+    assert_eq!(
+        at(a, 0.0, 0.0),
+        palette::ROBOT_A,
+        "centre has the robot colour"
+    );
+    assert_eq!(
+        at(a, 0.0, 0.25),
+        palette::ROBOT_A,
+        "inside, beside the heading line"
+    );
     assert_eq!(at(a, 0.6, 0.0), palette::FREE, "beyond the radius");
-    assert_eq!(at(a, 0.25, 0.0), palette::HEADING, "heading line points along +x");
-    assert_eq!(at(a, -0.25, 0.0), palette::ROBOT_A, "no heading line behind");
+    assert_eq!(
+        at(a, 0.25, 0.0),
+        palette::HEADING,
+        "heading line points along +x"
+    );
+    assert_eq!(
+        at(a, -0.25, 0.0),
+        palette::ROBOT_A,
+        "no heading line behind"
+    );
 
     assert_eq!(at(b, 0.0, 0.0), palette::ROBOT_B);
     assert_eq!(at(b, 0.0, 0.25), palette::HEADING, "heading π/2 points up");
@@ -145,7 +180,12 @@ fn candidates_are_coloured_by_kind_and_the_chosen_one_is_highlighted() {
     let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
     scene.grid_lines = false;
     // Horizontal candidates through pixel-row centres, from x = 40 to x = 160 px.
-    let row = |y_px: u32| [world_at_pixel(40, y_px, &cam), world_at_pixel(160, y_px, &cam)];
+    let row = |y_px: u32| {
+        [
+            world_at_pixel(40, y_px, &cam),
+            world_at_pixel(160, y_px, &cam),
+        ]
+    };
     let path = |y_px: u32, kind, score| CandidatePath {
         points_m: row(y_px).to_vec(),
         kind,
@@ -166,15 +206,23 @@ fn candidates_are_coloured_by_kind_and_the_chosen_one_is_highlighted() {
     assert_eq!(img.get_pixel(100, 49).0, palette::CHOSEN, "chosen is thick");
     assert_eq!(img.get_pixel(100, 51).0, palette::CHOSEN, "chosen is thick");
     let halo = img.get_pixel(100, 53).0;
-    assert!(halo.iter().all(|&c| c >= 252), "white outline beside it: {halo:?}");
+    assert!(
+        halo.iter().all(|&c| c >= 252),
+        "white outline beside it: {halo:?}"
+    );
     assert_eq!(img.get_pixel(100, 70).0, score_color(0.5));
     assert_eq!(img.get_pixel(100, 90).0, score_color(0.0));
-    assert_eq!(img.get_pixel(100, 93).0, palette::FREE, "thin lines stay thin");
+    assert_eq!(
+        img.get_pixel(100, 93).0,
+        palette::FREE,
+        "thin lines stay thin"
+    );
 
     // Translucent grey over the free colour.
     let grey = img.get_pixel(100, 110).0;
     let blend = |c: u8, a: u8, d: u8| {
-        ((f32::from(c) * f32::from(a) + f32::from(d) * (255.0 - f32::from(a))) / 255.0).round() as u8
+        ((f32::from(c) * f32::from(a) + f32::from(d) * (255.0 - f32::from(a))) / 255.0).round()
+            as u8
     };
     let a = palette::NON_ADMISSIBLE[3];
     let want: [u8; 4] = [0, 1, 2, 3].map(|i| {
@@ -190,7 +238,7 @@ fn candidates_are_coloured_by_kind_and_the_chosen_one_is_highlighted() {
     let red_ish = |p: [u8; 4]| p[0] > p[1].saturating_add(60);
     let colliding: Vec<[u8; 4]> = (45..155).map(|x| img.get_pixel(x, 130).0).collect();
     assert!(colliding.iter().any(|&p| red_ish(p)), "red dashes");
-    assert!(colliding.iter().any(|&p| p == palette::FREE), "gaps between dashes");
+    assert!(colliding.contains(&palette::FREE), "gaps between dashes");
 }
 
 #[test]
@@ -201,11 +249,19 @@ fn grid_texture_update_touches_only_the_edited_cell() {
     let mut scene = Scene::with_grid(grid.clone());
     scene.grid_lines = false;
     let before = off.render(&scene, &cam, W, H).expect("render");
-    let full = off.renderer().stats().grid_upload.expect("first frame uploads");
+    let full = off
+        .renderer()
+        .stats()
+        .grid_upload
+        .expect("first frame uploads");
     assert_eq!(full.cell_count(), 48, "first upload is the whole grid");
 
     let again = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(off.renderer().stats().grid_upload, None, "same revision: no upload");
+    assert_eq!(
+        off.renderer().stats().grid_upload,
+        None,
+        "same revision: no upload"
+    );
     assert_eq!(before, again);
 
     grid.set(6, 4, cell::OBSTACLE);
@@ -257,10 +313,17 @@ fn markers_and_trail_are_drawn() {
         heading_rad: 0.0,
     });
     let img = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(pixel_at(&img, [1.5, f64::from(y)], &cam), palette::ROBOT_A, "trail");
+    assert_eq!(
+        pixel_at(&img, [1.5, f64::from(y)], &cam),
+        palette::ROBOT_A,
+        "trail"
+    );
     assert_eq!(pixel_at(&img, [6.5, 4.5], &cam), palette::GOAL, "goal dot");
     let area = pixel_at(&img, [6.5 + 0.3, 4.5], &cam);
-    assert!(area != palette::FREE && area[1] > area[0], "translucent green goal area");
+    assert!(
+        area != palette::FREE && area[1] > area[0],
+        "translucent green goal area"
+    );
     let ring = pixel_at(&img, [1.0 + 0.3, 4.5], &cam);
     assert_ne!(ring, palette::FREE, "start ring and heading tick");
 }
@@ -274,7 +337,11 @@ fn distance_overlay_tints_near_obstacles_and_fades_far_away() {
     for iy in 0..grid.height {
         for ix in 0..grid.width {
             // Distance from the column x = 0 (a stand-in for a real field).
-            values.push(if grid.get(ix, iy) == Some(cell::OBSTACLE) { 0.0 } else { ix as f32 });
+            values.push(if grid.get(ix, iy) == Some(cell::OBSTACLE) {
+                0.0
+            } else {
+                ix as f32
+            });
         }
     }
     let mut scene = Scene::with_grid(grid.clone());
@@ -293,8 +360,16 @@ fn distance_overlay_tints_near_obstacles_and_fades_far_away() {
     let near = pixel_at(&img, [1.5, 0.5], &cam);
     assert_ne!(near, palette::FREE, "tinted near x = 0");
     assert!(near[0] > near[2], "warm tint");
-    assert_eq!(pixel_at(&img, [6.5, 0.5], &cam), palette::FREE, "beyond max_m: no tint");
-    assert_eq!(pixel_at(&img, [3.5, 2.5], &cam), palette::OBSTACLE, "obstacles untouched");
+    assert_eq!(
+        pixel_at(&img, [6.5, 0.5], &cam),
+        palette::FREE,
+        "beyond max_m: no tint"
+    );
+    assert_eq!(
+        pixel_at(&img, [3.5, 2.5], &cam),
+        palette::OBSTACLE,
+        "obstacles untouched"
+    );
 }
 
 #[test]
@@ -326,16 +401,23 @@ fn many_candidates_reuse_their_buffer() {
     off.render(&scene, &cam, W, H).expect("render");
     let second = off.renderer().stats();
     assert_eq!(second.candidate_segments, 100 * 30);
-    assert_eq!(second.candidate_capacity_bytes, first.candidate_capacity_bytes, "no shrink, no realloc");
+    assert_eq!(
+        second.candidate_capacity_bytes, first.candidate_capacity_bytes,
+        "no shrink, no realloc"
+    );
 }
 
 #[test]
 fn bad_sizes_are_errors_not_panics() {
     let mut off = gpu::offscreen();
     let scene = Scene::default();
-    let err = off.render(&scene, &camera(), 0, 10).expect_err("zero width");
+    let err = off
+        .render(&scene, &camera(), 0, 10)
+        .expect_err("zero width");
     assert!(err.to_string().contains("0x10"), "{err}");
-    let err = off.render(&scene, &camera(), 10, 1_000_000).expect_err("too tall");
+    let err = off
+        .render(&scene, &camera(), 10, 1_000_000)
+        .expect_err("too tall");
     assert!(err.to_string().contains("1000000"), "{err}");
 }
 
@@ -401,7 +483,11 @@ fn sample_scene_saves_as_png() {
                 CandidateKind::Admissible
             };
             let score = (1.0 - (wi as f32 - 11.0).abs() / 11.0) * (0.4 + 0.15 * vi as f32);
-            scene.candidates.push(CandidatePath { points_m: pts, kind, score: score.clamp(0.0, 1.0) });
+            scene.candidates.push(CandidatePath {
+                points_m: pts,
+                kind,
+                score: score.clamp(0.0, 1.0),
+            });
         }
     }
     scene.trails.push(Trail {
@@ -442,7 +528,9 @@ fn sample_scene_saves_as_png() {
     let path = keep
         .clone()
         .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| std::env::temp_dir().join(format!("dwa-render-sample-{}.png", std::process::id())));
+        .unwrap_or_else(|| {
+            std::env::temp_dir().join(format!("dwa-render-sample-{}.png", std::process::id()))
+        });
     save_png(&img, &path).expect("save");
     let back = image::open(&path).expect("read back").to_rgba8();
     assert_eq!(back, img, "PNG round trip is lossless");
@@ -456,5 +544,101 @@ fn save_png_names_the_file_on_error() {
     let img = RgbaImage::new(2, 2);
     let path = std::path::Path::new("/nonexistent-dir-for-dwa-test/out.png");
     let err = save_png(&img, path).expect_err("directory does not exist");
-    assert!(err.to_string().contains("/nonexistent-dir-for-dwa-test/out.png"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("/nonexistent-dir-for-dwa-test/out.png"),
+        "{err}"
+    );
+}
+
+/// A 12 × 12 m map at 0.5 m with two blocks, for runs.
+fn run_on_test_map() -> dwa_planner::Run {
+    let mut rows = vec![vec![false; 24]; 24];
+    for row in rows.iter_mut().take(14).skip(8) {
+        for c in row.iter_mut().take(14).skip(9) {
+            *c = true;
+        }
+    }
+    for row in rows.iter_mut().take(6).skip(3) {
+        for c in row.iter_mut().take(20).skip(16) {
+            *c = true;
+        }
+    }
+    let grid = dwa_planner::Grid::from_rows_top_first(&rows, 0.5, [0.0, 0.0]).expect("rectangular");
+    let mut run = dwa_planner::Run::from_parts(
+        grid,
+        dwa_planner::Pose::new(1.0, 1.0, 18f64.to_radians()),
+        [11.0, 10.0],
+        dwa_planner::Params::paper_improved(),
+        dwa_planner::FuzzySystem::paper(),
+    )
+    .expect("paper parameters are valid");
+    run.set_capture_candidates(true);
+    run
+}
+
+#[test]
+fn scene_from_a_run_puts_robot_and_chosen_candidate_where_the_run_says() {
+    use dwa_studio::render::{fit_camera, scene_from_run, SceneOptions};
+    let mut run = run_on_test_map();
+    for _ in 0..40 {
+        run.step();
+    }
+    let options = SceneOptions {
+        distance_overlay: true,
+        ..SceneOptions::default()
+    };
+    let scene = scene_from_run(&run, &options);
+    let last = run.trace().last().expect("40 cycles ran");
+    assert_eq!(scene.candidates.len(), last.candidate_count);
+    let chosen: Vec<&CandidatePath> = scene
+        .candidates
+        .iter()
+        .filter(|c| c.kind == CandidateKind::Chosen)
+        .collect();
+    assert_eq!(chosen.len(), usize::from(last.chosen_index.is_some()));
+    assert_eq!(scene.trails[0].points_m.len(), run.trail().len());
+
+    let (w, h) = (480, 480);
+    let cam = fit_camera(&scene, w, h);
+    let mut off = gpu::offscreen();
+    let img = off.render(&scene, &cam, w, h).expect("render");
+    let pose = run.pose();
+    assert_eq!(
+        pixel_at_size(&img, [pose.x, pose.y], &cam, w, h),
+        palette::ROBOT_A
+    );
+    if let Some(c) = chosen.first() {
+        let end = c.points_m.last().expect("30 poses");
+        let got = pixel_at_size(&img, [f64::from(end[0]), f64::from(end[1])], &cam, w, h);
+        assert_eq!(got, palette::CHOSEN, "end of the chosen trajectory");
+    }
+    if let Some(path) = std::env::var_os("DWA_RENDER_SAMPLE_RUN") {
+        save_png(&img, std::path::Path::new(&path)).expect("save");
+    }
+}
+
+#[test]
+fn grid_image_follows_run_edits_and_keeps_its_revision_otherwise() {
+    use dwa_studio::render::scene_from_run::{grid_image, update_grid_image};
+    let mut run = run_on_test_map();
+    let mut image = grid_image(run.world_grid(), run.known_grid());
+    assert_eq!(
+        image.get(9, 10),
+        Some(cell::OBSTACLE),
+        "block row 13 from top is iy 10"
+    );
+    assert_eq!(image.get(0, 0), Some(cell::FREE));
+    let r0 = image.revision;
+    update_grid_image(&mut image, run.world_grid(), run.known_grid());
+    assert_eq!(image.revision, r0, "nothing changed");
+    run.set_cells(dwa_planner::CellRect::cell(2, 20), true);
+    update_grid_image(&mut image, run.world_grid(), run.known_grid());
+    assert_ne!(image.revision, r0);
+    assert_eq!(image.get(2, 20), Some(cell::OBSTACLE));
+}
+
+fn pixel_at_size(img: &RgbaImage, world_m: [f64; 2], cam: &Camera, w: u32, h: u32) -> [u8; 4] {
+    let s = cam.screen_from_world(world_m, [w as f32, h as f32]);
+    img.get_pixel(s[0].floor() as u32, s[1].floor() as u32).0
 }

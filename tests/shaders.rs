@@ -30,7 +30,11 @@ fn every_shader_file_on_disk_validates() {
         if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
             continue;
         }
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_owned();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_owned();
         let text = std::fs::read_to_string(&path).expect("readable shader");
         let full = if name == "common.wgsl" {
             text
@@ -46,7 +50,11 @@ fn every_shader_file_on_disk_validates() {
         }
         checked += 1;
     }
-    assert_eq!(checked, LAYER_SHADERS.len() + 1, "every layer shader plus common.wgsl");
+    assert_eq!(
+        checked,
+        LAYER_SHADERS.len() + 1,
+        "every layer shader plus common.wgsl"
+    );
 }
 
 #[test]
@@ -58,7 +66,8 @@ fn every_layer_shader_the_renderer_uses_validates() {
         let module = naga::front::wgsl::parse_str(&shader_source(source)).expect("parsed above");
         let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
         assert!(
-            stages.contains(&naga::ShaderStage::Vertex) && stages.contains(&naga::ShaderStage::Fragment),
+            stages.contains(&naga::ShaderStage::Vertex)
+                && stages.contains(&naga::ShaderStage::Fragment),
             "{name} needs vs_main and fs_main"
         );
     }
@@ -80,6 +89,9 @@ fn a_validation_error_is_caught() {
     let bad = format!(
         "{COMMON_WGSL}\n@fragment fn fs_bad(@builtin(vertex_index) i: u32) -> @location(0) vec4<f32> {{\n  return to_target(vec4<f32>(f32(i)));\n}}\n"
     );
-    assert!(naga::front::wgsl::parse_str(&bad).is_ok(), "the broken shader must parse");
+    assert!(
+        naga::front::wgsl::parse_str(&bad).is_ok(),
+        "the broken shader must parse"
+    );
     assert!(validate("bad.wgsl", &bad).is_err());
 }

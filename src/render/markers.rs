@@ -23,22 +23,30 @@ pub(crate) struct MarkerInstance {
     params: [f32; 4],
 }
 
+/// How a marker looks, apart from where it is.
+#[derive(Clone, Copy)]
+struct Look {
+    fill: Rgba8,
+    stroke: Rgba8,
+    stroke_pt: f32,
+    /// The radius never drops below this on screen, points.
+    min_radius_pt: f32,
+    /// Dash period of rings, points (0: solid).
+    dash_pt: f32,
+}
+
 fn marker(
     kind: f32,
     position_m: [f32; 2],
     radius_m: f32,
     heading_rad: f32,
-    fill: Rgba8,
-    stroke: Rgba8,
-    stroke_pt: f32,
-    min_radius_pt: f32,
-    dash_pt: f32,
+    look: Look,
 ) -> MarkerInstance {
     MarkerInstance {
         shape: [position_m[0], position_m[1], radius_m, heading_rad],
-        fill: palette::pack(fill),
-        stroke: palette::pack(stroke),
-        params: [kind, stroke_pt, min_radius_pt, dash_pt],
+        fill: palette::pack(look.fill),
+        stroke: palette::pack(look.stroke),
+        params: [kind, look.stroke_pt, look.min_radius_pt, look.dash_pt],
     }
 }
 
@@ -49,56 +57,58 @@ pub(crate) fn build_instances(scene: &Scene, out: &mut Vec<MarkerInstance>) {
     for robot in scene.robots.iter().filter(|r| finite(r.position_m)) {
         if let Some(range_m) = robot.sensor_range_m.filter(|r| r.is_finite() && *r > 0.0) {
             let color = palette::with_alpha(robot.color, palette::SENSOR[3]);
-            out.push(marker(
-                KIND_RING,
-                robot.position_m,
-                range_m,
-                0.0,
-                color,
-                color,
-                1.5,
-                0.0,
-                9.0,
-            ));
+            let look = Look {
+                fill: color,
+                stroke: color,
+                stroke_pt: 1.5,
+                min_radius_pt: 0.0,
+                dash_pt: 9.0,
+            };
+            out.push(marker(KIND_RING, robot.position_m, range_m, 0.0, look));
         }
     }
     if let Some(goal) = scene.goal.filter(|g| finite(g.position_m)) {
-        out.push(marker(
-            KIND_GOAL,
-            goal.position_m,
-            goal.tolerance_m.max(0.0),
-            0.0,
-            palette::GOAL_AREA,
-            palette::GOAL,
-            2.0,
-            7.0,
-            0.0,
-        ));
+        let look = Look {
+            fill: palette::GOAL_AREA,
+            stroke: palette::GOAL,
+            stroke_pt: 2.0,
+            min_radius_pt: 7.0,
+            dash_pt: 0.0,
+        };
+        let radius_m = goal.tolerance_m.max(0.0);
+        out.push(marker(KIND_GOAL, goal.position_m, radius_m, 0.0, look));
     }
     if let Some(start) = scene.start.filter(|s| finite(s.position_m)) {
+        let look = Look {
+            fill: palette::with_alpha(palette::START, 60),
+            stroke: palette::START,
+            stroke_pt: 2.0,
+            min_radius_pt: 6.0,
+            dash_pt: 0.0,
+        };
         out.push(marker(
             KIND_START,
             start.position_m,
             0.0,
             start.heading_rad,
-            palette::with_alpha(palette::START, 60),
-            palette::START,
-            2.0,
-            6.0,
-            0.0,
+            look,
         ));
     }
     for robot in scene.robots.iter().filter(|r| finite(r.position_m)) {
+        let look = Look {
+            fill: robot.color,
+            stroke: palette::MARKER_OUTLINE,
+            stroke_pt: 1.5,
+            min_radius_pt: 5.0,
+            dash_pt: 0.0,
+        };
+        let radius_m = robot.radius_m.max(0.0);
         out.push(marker(
             KIND_ROBOT,
             robot.position_m,
-            robot.radius_m.max(0.0),
+            radius_m,
             robot.heading_rad,
-            robot.color,
-            palette::MARKER_OUTLINE,
-            1.5,
-            5.0,
-            0.0,
+            look,
         ));
     }
 }

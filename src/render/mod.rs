@@ -27,6 +27,7 @@ pub mod offscreen;
 pub mod palette;
 mod renderer;
 pub mod scene;
+pub mod scene_from_run;
 mod trail;
 mod trajectories;
 
@@ -34,10 +35,11 @@ pub use camera::Camera;
 pub use gpu::{headless_device, GpuError, HeadlessGpu};
 pub use gpu_util::{shader_source, TargetConfig, Viewport, COMMON_WGSL, LAYER_SHADERS};
 pub use grid::CellBox;
-pub use offscreen::{render_scene_png, save_png, Offscreen, RenderError};
+pub use offscreen::{fit_camera, render_scene_png, save_png, Offscreen, RenderError};
 pub use palette::score_color;
 pub use renderer::{PrepareStats, Renderer};
 pub use scene::{
     CandidateKind, CandidatePath, DistanceImage, GoalMarker, GridImage, LineStyle, RobotMarker,
     Scene, StartMarker, Trail,
 };
+pub use scene_from_run::{scene_from_run, SceneOptions};

@@ -328,7 +328,7 @@ impl Scene {
 
 /// The default colour of robot `index` (0 or 1; later ones reuse these).
 pub fn robot_color(index: usize) -> Rgba8 {
-    if index % 2 == 0 {
+    if index.is_multiple_of(2) {
         palette::ROBOT_A
     } else {
         palette::ROBOT_B

@@ -1,0 +1,243 @@
+//! Builds [`Scene`]s from the planner's data: a [`dwa_planner::Run`], its grids, trail and the
+//! last cycle's candidates. Data flows map → planner → trace → scene; nothing here plans.
+//!
+//! The pieces are separate functions so that the app can cache the expensive ones (the grid
+//! image is updated in place and keeps its revision when nothing changed; the distance image
+//! only needs rebuilding when the map changes).
+
+use std::sync::Arc;
+
+use dwa_planner::robot::rollout;
+use dwa_planner::{CycleRecord, DistanceField, Grid, Params, Pose, Run};
+
+use super::palette::Rgba8;
+use super::scene::{
+    cell, next_revision, robot_color, CandidateKind, CandidatePath, DistanceImage, GoalMarker,
+    GridImage, RobotMarker, Scene, StartMarker, Trail,
+};
+
+/// What [`scene_from_run`] includes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneOptions {
+    /// The last cycle's candidates (needs candidate capture on the run).
+    pub candidates: bool,
+    /// The distance-field overlay of the planner's known grid.
+    pub distance_overlay: bool,
+    /// Cell grid lines.
+    pub grid_lines: bool,
+    /// The sensor-range circle, when the run has a sensor range.
+    pub sensor_circle: bool,
+}
+
+impl Default for SceneOptions {
+    fn default() -> Self {
+        Self {
+            candidates: true,
+            distance_overlay: false,
+            grid_lines: true,
+            sensor_circle: true,
+        }
+    }
+}
+
+/// Distances above this are not shaded by the overlay (the fuzzy input range of d_o).
+pub const OVERLAY_MAX_M: f32 = 2.0;
+/// Contour spacing of the overlay.
+pub const OVERLAY_CONTOUR_STEP_M: f32 = 0.25;
+
+fn cell_value(world: &Grid, known: &Grid, ix: usize, iy: usize) -> u8 {
+    if known.is_obstacle(ix, iy) {
+        cell::OBSTACLE
+    } else if world.is_obstacle(ix, iy) {
+        cell::UNSEEN_OBSTACLE
+    } else {
+        cell::FREE
+    }
+}
+
+/// The grid image of a run: obstacles the planner knows, and (lighter) world obstacles it has
+/// not seen yet. Pass the same grid twice when there is no sensor model.
+pub fn grid_image(world: &Grid, known: &Grid) -> GridImage {
+    let mut image = GridImage::new(
+        world.width() as u32,
+        world.height() as u32,
+        world.resolution_m() as f32,
+        [world.origin_m()[0] as f32, world.origin_m()[1] as f32],
+    );
+    update_grid_image(&mut image, world, known);
+    image
+}
+
+/// Brings `image` up to date with the grids, in place. It takes a new revision only if a cell
+/// (or the geometry) changed, so calling this every frame costs no GPU upload when nothing did.
+pub fn update_grid_image(image: &mut GridImage, world: &Grid, known: &Grid) {
+    let (w, h) = (world.width(), world.height());
+    let same_shape = known.width() == w && known.height() == h;
+    let geometry = (
+        w as u32,
+        h as u32,
+        world.resolution_m() as f32,
+        [world.origin_m()[0] as f32, world.origin_m()[1] as f32],
+    );
+    let mut changed = (
+        image.width,
+        image.height,
+        image.resolution_m,
+        image.origin_m,
+    ) != geometry;
+    if changed {
+        image.width = geometry.0;
+        image.height = geometry.1;
+        image.resolution_m = geometry.2;
+        image.origin_m = geometry.3;
+        image.cells = vec![cell::FREE; w * h];
+    }
+    for iy in 0..h {
+        for ix in 0..w {
+            let value = if same_shape {
+                cell_value(world, known, ix, iy)
+            } else if world.is_obstacle(ix, iy) {
+                cell::OBSTACLE
+            } else {
+                cell::FREE
+            };
+            let slot = &mut image.cells[iy * w + ix];
+            if *slot != value {
+                *slot = value;
+                changed = true;
+            }
+        }
+    }
+    if changed {
+        image.touch();
+    }
+}
+
+/// The distance overlay: `field` sampled at every cell centre of `grid`.
+pub fn distance_image(field: &DistanceField, grid: &Grid) -> DistanceImage {
+    let (w, h) = (grid.width(), grid.height());
+    let mut values_m = Vec::with_capacity(w * h);
+    for iy in 0..h {
+        for ix in 0..w {
+            let c = grid.cell_center_m(ix, iy);
+            values_m.push(field.distance_m(c[0], c[1]) as f32);
+        }
+    }
+    DistanceImage {
+        width: w as u32,
+        height: h as u32,
+        resolution_m: grid.resolution_m() as f32,
+        origin_m: [grid.origin_m()[0] as f32, grid.origin_m()[1] as f32],
+        values_m,
+        max_m: OVERLAY_MAX_M,
+        contour_step_m: OVERLAY_CONTOUR_STEP_M,
+        revision: next_revision(),
+    }
+}
+
+fn point(p: &Pose) -> [f32; 2] {
+    [p.x as f32, p.y as f32]
+}
+
+/// The candidates of one cycle as paths (each starting at the cycle's pose, then its predicted
+/// poses from `rollout`), with admissible scores rescaled to [0, 1] over the cycle. Empty when
+/// the cycle did not capture candidates.
+pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePath> {
+    let Some(candidates) = &record.candidates else {
+        return Vec::new();
+    };
+    let (lo, hi) = candidates
+        .iter()
+        .filter(|c| c.admissible && c.score.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+            (lo.min(c.score), hi.max(c.score))
+        });
+    candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let kind = if record.chosen_index == Some(i) {
+                CandidateKind::Chosen
+            } else if c.colliding {
+                CandidateKind::Colliding
+            } else if !c.admissible {
+                CandidateKind::NonAdmissible
+            } else {
+                CandidateKind::Admissible
+            };
+            let score = if c.score.is_finite() && hi > lo {
+                ((c.score - lo) / (hi - lo)) as f32
+            } else if c.score.is_finite() {
+                1.0
+            } else {
+                0.0
+            };
+            let poses = rollout(record.pose, c.twist, params);
+            let mut points_m = Vec::with_capacity(poses.len() + 1);
+            points_m.push(point(&record.pose));
+            points_m.extend(poses.iter().map(point));
+            CandidatePath {
+                points_m,
+                kind,
+                score,
+            }
+        })
+        .collect()
+}
+
+/// The executed trail of `run` in `color`.
+pub fn trail(run: &Run, color: Rgba8) -> Trail {
+    Trail {
+        points_m: run.trail().iter().map(point).collect(),
+        color,
+    }
+}
+
+/// The robot disc of `run` now, with its sensor circle if asked and the run has a range.
+pub fn robot_marker(run: &Run, color: Rgba8, sensor_circle: bool) -> RobotMarker {
+    let pose = run.pose();
+    RobotMarker {
+        position_m: point(&pose),
+        heading_rad: pose.heading_rad as f32,
+        radius_m: run.params().robot_radius_m as f32,
+        color,
+        sensor_range_m: run
+            .params()
+            .sensor_range_m
+            .filter(|_| sensor_circle)
+            .map(|r| r as f32),
+    }
+}
+
+/// A whole scene for one run: its grid (known obstacles dark, unseen ones light), the trail,
+/// the robot, start, goal and — if captured — the last cycle's candidates.
+pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
+    let mut scene = Scene::with_grid(grid_image(run.world_grid(), run.known_grid()));
+    scene.grid_lines = options.grid_lines;
+    if options.distance_overlay {
+        scene.distance = Some(Arc::new(distance_image(run.field(), run.known_grid())));
+    }
+    if options.candidates {
+        if let Some(last) = run.trace().last() {
+            scene.candidates = candidate_paths(last, run.params());
+        }
+    }
+    let start = run.start();
+    scene.start = Some(StartMarker {
+        position_m: point(&start),
+        heading_rad: start.heading_rad as f32,
+    });
+    let goal = run.goal();
+    scene.goal = Some(GoalMarker {
+        position_m: [goal[0] as f32, goal[1] as f32],
+        tolerance_m: run.params().goal_tolerance_m as f32,
+    });
+    add_robot(&mut scene, run, robot_color(0), options.sensor_circle);
+    scene
+}
+
+/// Adds a run's trail and robot to `scene` (the second robot of compare mode).
+pub fn add_robot(scene: &mut Scene, run: &Run, color: Rgba8, sensor_circle: bool) {
+    scene.trails.push(trail(run, color));
+    scene.robots.push(robot_marker(run, color, sensor_circle));
+}
