@@ -1,12 +1,28 @@
 //! The interactive app: the winit/wgpu shell, the app state, the frame's layout, files and
 //! autosave, and the offscreen whole-window render.
 //!
-//! Architecture invariant: the state ([`state`]) and the frame's ui know nothing of winit or
-//! wgpu, so tests drive them headless with egui_kittest; only the shell touches the window.
+//! Architecture invariant: the state ([`state`]) and the frame's ui ([`App::ui`]) know
+//! nothing of winit or wgpu, so tests drive them headless with egui_kittest; only [`shell`]
+//! touches the window and the surface.
 
+pub mod canvas;
+pub mod file_dialog;
+pub mod layout;
+pub mod notices;
+pub mod playback;
+pub mod recovery;
 pub mod shell;
+pub mod state;
 
 use std::path::PathBuf;
+use std::time::Duration;
+
+use dwa_planner::Pose;
+
+pub use layout::App;
+pub use state::AppState;
+
+use recovery::Recovery;
 
 /// What the command line hands to the app (`dwa-studio [MAP] [--start ..] [--goal ..]`).
 #[derive(Clone, Debug, Default)]
@@ -19,11 +35,66 @@ pub struct AppOptions {
     pub goal: Option<[f64; 2]>,
 }
 
+/// Builds the app for `opts`: the map (a file that does not load leaves a notice and the
+/// built-in map), the overrides, and `recovery` for autosave.
+pub fn build_app(opts: &AppOptions, recovery: Option<Recovery>) -> App {
+    let mut state = AppState::new(state::default_map(), recovery);
+    if let Some(path) = &opts.map {
+        state.open_path(path);
+    }
+    if opts.start.is_some() || opts.goal.is_some() {
+        let mut map = state.map.clone();
+        if let Some([x, y, heading_deg]) = opts.start {
+            map.start = Pose::new(x, y, heading_deg.to_radians());
+        }
+        if let Some(goal) = opts.goal {
+            map.goal = goal;
+        }
+        let file = state.file.clone();
+        state.install_map(map, file);
+    }
+    App::new(state)
+}
+
 /// Opens the app window and runs until it is closed.
 ///
 /// Returns a one-line, user-facing message when the app cannot start (no display, no
 /// graphics adapter, a lost device).
 pub fn run_app(opts: AppOptions) -> Result<(), String> {
-    let _ = opts;
-    Err("the app window is not built yet".to_string())
+    shell::check_display()?;
+    let app = build_app(&opts, Recovery::platform_default());
+    shell::run_shell(app)
+}
+
+impl shell::ShellApp for App {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        App::ui(self, ui);
+    }
+
+    fn title(&self) -> String {
+        App::title(self)
+    }
+
+    fn close_requested(&mut self) -> bool {
+        self.state.request_quit()
+    }
+
+    fn wants_to_quit(&self) -> bool {
+        self.state.quit
+    }
+
+    fn gpu_ready(&mut self, render_state: &egui_wgpu::RenderState) {
+        crate::render::egui_bridge::install(render_state);
+    }
+
+    fn frame_work(&mut self, work: Duration) {
+        self.frame_work = Some(work);
+    }
+
+    fn exiting(&mut self) {
+        // Unsaved edits that the user did not discard stay in the recovery file.
+        if self.state.dirty && !self.state.quit {
+            self.state.autosave();
+        }
+    }
 }

@@ -232,6 +232,11 @@ impl Editor {
         out
     }
 
+    /// Drops the gesture in progress (the map it was on was replaced).
+    pub fn cancel(&mut self) {
+        self.gesture = None;
+    }
+
     /// Whether a gesture is in progress.
     pub fn is_active(&self) -> bool {
         self.gesture.is_some()

@@ -1,0 +1,403 @@
+//! The world canvas: builds the renderer's plain-data [`Scene`] from the app state, hands it
+//! to the render bridge, and turns pointer input into camera moves and editor gestures.
+//!
+//! All screen↔world conversion goes through [`Camera`] (the one place that flips y).
+
+use std::sync::Arc;
+
+use dwa_planner::robot::rollout;
+use dwa_planner::CycleRecord;
+use egui::{PointerButton, Pos2, Rect, Sense, Stroke};
+
+use super::state::AppState;
+use crate::editor::{Preview, Tool};
+use crate::render::scene::{cell, next_revision, robot_color};
+use crate::render::{
+    egui_bridge, Camera, CandidateKind, CandidatePath, DistanceImage, GoalMarker, GridImage,
+    RobotMarker, Scene, StartMarker, Trail,
+};
+
+/// Free space around the map when it is fitted to the canvas, in points.
+const FIT_MARGIN_PT: f32 = 16.0;
+
+/// What the canvas shows besides the map.
+#[derive(Clone, Copy, Debug)]
+pub struct CanvasView {
+    pub candidates: bool,
+    pub distance_field: bool,
+    pub grid_lines: bool,
+}
+
+impl Default for CanvasView {
+    fn default() -> Self {
+        Self {
+            candidates: true,
+            distance_field: false,
+            grid_lines: true,
+        }
+    }
+}
+
+/// The canvas's own state: camera, caches and where it was last laid out.
+#[derive(Debug)]
+pub struct Canvas {
+    pub camera: Camera,
+    pub view: CanvasView,
+    /// The canvas rectangle of the last frame, in points (for tests and the status bar).
+    pub rect: Option<Rect>,
+    /// `AppState::map_revision` the camera was last fitted to (`None`: fit next frame).
+    fitted_revision: Option<u64>,
+    /// The canvas size at the last fit; while the user has not zoomed or panned since, a
+    /// new size (the first frames' layout, a window resize) fits again.
+    fitted_size: Option<[f32; 2]>,
+    grid_cache: Option<(u64, Arc<GridImage>)>,
+    distance_cache: Option<(u64, Arc<DistanceImage>)>,
+}
+
+impl Default for Canvas {
+    fn default() -> Self {
+        Self {
+            camera: Camera::default(),
+            view: CanvasView::default(),
+            rect: None,
+            fitted_revision: None,
+            fitted_size: None,
+            grid_cache: None,
+            distance_cache: None,
+        }
+    }
+}
+
+impl Canvas {
+    /// Fits the map to the canvas at the next frame.
+    pub fn request_fit(&mut self) {
+        self.fitted_revision = None;
+    }
+
+    /// The screen position (points) of world point `world_m`, if the canvas has been laid out.
+    pub fn screen_from_world(&self, world_m: [f64; 2]) -> Option<Pos2> {
+        let rect = self.rect?;
+        let [x, y] = self
+            .camera
+            .screen_from_world(world_m, [rect.width(), rect.height()]);
+        Some(Pos2::new(rect.min.x + x, rect.min.y + y))
+    }
+
+    /// The world point under screen position `pos` (points).
+    pub fn world_from_screen(&self, pos: Pos2) -> Option<[f64; 2]> {
+        let rect = self.rect?;
+        Some(self.camera.world_from_screen(
+            [pos.x - rect.min.x, pos.y - rect.min.y],
+            [rect.width(), rect.height()],
+        ))
+    }
+
+    /// Shows the canvas in all of `ui`'s remaining space.
+    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, Sense::click_and_drag());
+        self.rect = Some(rect);
+        if rect.width() < 1.0 || rect.height() < 1.0 {
+            return;
+        }
+        let size = [rect.width(), rect.height()];
+        let resized = self.fitted_size.is_some_and(|s| s != size);
+        if self.fitted_revision != Some(state.map_revision) || resized {
+            let grid = &state.map.grid;
+            let min = grid.origin_m();
+            let max = grid.max_corner_m();
+            self.camera = Camera::fit(min, max, size, FIT_MARGIN_PT);
+            self.fitted_revision = Some(state.map_revision);
+            self.fitted_size = Some(size);
+        }
+
+        self.handle_input(ui, &response, state);
+
+        let scene = self.scene(state);
+        ui.painter().add(egui_bridge::canvas_callback(
+            rect,
+            Arc::new(scene),
+            self.camera,
+        ));
+        self.overlay_ui(ui, state, rect);
+    }
+
+    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, state: &mut AppState) {
+        let rect = response.rect;
+        let size = [rect.width(), rect.height()];
+        let local = |p: Pos2| [p.x - rect.min.x, p.y - rect.min.y];
+
+        // Hover: the cursor position for the status bar.
+        state.cursor_world = response
+            .hover_pos()
+            .map(|p| self.camera.world_from_screen(local(p), size));
+
+        // Zoom at the cursor: the wheel, or a pinch / ctrl+wheel (egui's zoom delta).
+        if let Some(p) = response.hover_pos() {
+            let (scroll_y, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            let factor = f64::from(zoom) * (f64::from(scroll_y) * 0.0025).exp();
+            if (factor - 1.0).abs() > 1e-6 {
+                self.camera.zoom_at(local(p), factor, size);
+                self.fitted_size = None;
+            }
+        }
+
+        // Pan: middle or right drag.
+        if response.dragged_by(PointerButton::Middle)
+            || response.dragged_by(PointerButton::Secondary)
+        {
+            let d = response.drag_delta();
+            self.camera.pan_by([d.x, d.y]);
+            self.fitted_size = None;
+        }
+
+        // Tools: the primary button.
+        let world_at = |p: Pos2| self.camera.world_from_screen(local(p), size);
+        if response.clicked_by(PointerButton::Primary) {
+            if let Some(p) = response.interact_pointer_pos() {
+                let at = world_at(p);
+                let out = state.editor.press(&mut state.map, at);
+                state.take_editor_output(out);
+                let out = state.editor.release(&mut state.map, at);
+                state.take_editor_output(out);
+            }
+        } else if response.drag_started_by(PointerButton::Primary) {
+            let origin = ui
+                .input(|i| i.pointer.press_origin())
+                .or(response.interact_pointer_pos());
+            if let Some(p) = origin {
+                let out = state.editor.press(&mut state.map, world_at(p));
+                state.take_editor_output(out);
+            }
+            if let Some(p) = response.interact_pointer_pos() {
+                let out = state.editor.drag(&mut state.map, world_at(p));
+                state.take_editor_output(out);
+            }
+        } else if response.dragged_by(PointerButton::Primary) && state.editor.is_active() {
+            if let Some(p) = response.interact_pointer_pos() {
+                let out = state.editor.drag(&mut state.map, world_at(p));
+                state.take_editor_output(out);
+            }
+        }
+        if response.drag_stopped_by(PointerButton::Primary) && state.editor.is_active() {
+            let p = response
+                .interact_pointer_pos()
+                .or(ui.input(|i| i.pointer.latest_pos()));
+            if let Some(p) = p {
+                let out = state.editor.release(&mut state.map, world_at(p));
+                state.take_editor_output(out);
+            }
+        }
+    }
+
+    /// Editor previews and the brush outline, drawn with egui's painter over the GPU canvas.
+    fn overlay_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect) {
+        let painter = ui.painter_at(rect);
+        let size = [rect.width(), rect.height()];
+        let to_screen = |w: [f64; 2]| {
+            let [x, y] = self.camera.screen_from_world(w, size);
+            Pos2::new(rect.min.x + x, rect.min.y + y)
+        };
+        let grid = &state.map.grid;
+        let accent = Stroke::new(2.0, egui::Color32::from_rgb(255, 200, 40));
+        match state.editor.preview(&state.map) {
+            Some(Preview::Rect(r)) => {
+                let lo = grid.cell_min_corner_m(r.min_ix, r.min_iy);
+                let hi = grid.cell_min_corner_m(r.max_ix, r.max_iy);
+                painter.rect_stroke(
+                    Rect::from_two_pos(to_screen(lo), to_screen(hi)),
+                    0.0,
+                    accent,
+                    egui::StrokeKind::Middle,
+                );
+            }
+            Some(Preview::Start(pose)) => {
+                let p = to_screen([pose.x, pose.y]);
+                let tip = to_screen([
+                    pose.x + 0.6 * pose.heading_rad.cos(),
+                    pose.y + 0.6 * pose.heading_rad.sin(),
+                ]);
+                painter.circle_stroke(p, 6.0, accent);
+                painter.arrow(p, tip - p, accent);
+            }
+            None => {}
+        }
+        // The brush square under the cursor, so the user sees what a click paints.
+        if matches!(state.editor.tool, Tool::Paint | Tool::Erase) {
+            if let Some(at) = state.cursor_world {
+                let cells = crate::editor::paint::brush_cells(
+                    &state.map,
+                    at,
+                    state.editor.brush_size_cells,
+                );
+                if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
+                    let lo = grid.cell_min_corner_m(first.0, first.1);
+                    let hi = grid.cell_min_corner_m(last.0 + 1, last.1 + 1);
+                    painter.rect_stroke(
+                        Rect::from_two_pos(to_screen(lo), to_screen(hi)),
+                        0.0,
+                        Stroke::new(1.5, egui::Color32::from_white_alpha(180)),
+                        egui::StrokeKind::Middle,
+                    );
+                }
+            }
+        }
+    }
+
+    fn grid_image(&mut self, state: &AppState) -> Arc<GridImage> {
+        if let Some((rev, image)) = &self.grid_cache {
+            if *rev == state.grid_revision {
+                return image.clone();
+            }
+        }
+        let world = state.run.world_grid();
+        let known = state.run.known_grid();
+        let [ox, oy] = world.origin_m();
+        let mut image = GridImage::new(
+            world.width() as u32,
+            world.height() as u32,
+            world.resolution_m() as f32,
+            [ox as f32, oy as f32],
+        );
+        for (i, (&occupied, &seen)) in world.cells().iter().zip(known.cells()).enumerate() {
+            image.cells[i] = match (occupied, seen) {
+                (false, _) => cell::FREE,
+                (true, true) => cell::OBSTACLE,
+                (true, false) => cell::UNSEEN_OBSTACLE,
+            };
+        }
+        image.revision = next_revision();
+        let image = Arc::new(image);
+        self.grid_cache = Some((state.grid_revision, image.clone()));
+        image
+    }
+
+    fn distance_image(&mut self, state: &AppState) -> Arc<DistanceImage> {
+        if let Some((rev, image)) = &self.distance_cache {
+            if *rev == state.grid_revision {
+                return image.clone();
+            }
+        }
+        let grid = state.run.known_grid();
+        let field = state.run.field();
+        let mut values_m = Vec::with_capacity(grid.width() * grid.height());
+        for iy in 0..grid.height() {
+            for ix in 0..grid.width() {
+                let [x, y] = grid.cell_center_m(ix, iy);
+                values_m.push(field.distance_m(x, y) as f32);
+            }
+        }
+        let [ox, oy] = grid.origin_m();
+        let image = Arc::new(DistanceImage {
+            width: grid.width() as u32,
+            height: grid.height() as u32,
+            resolution_m: grid.resolution_m() as f32,
+            origin_m: [ox as f32, oy as f32],
+            values_m,
+            max_m: state.run.params().dist_cap_m as f32,
+            contour_step_m: 0.5,
+            revision: next_revision(),
+        });
+        self.distance_cache = Some((state.grid_revision, image.clone()));
+        image
+    }
+
+    /// The scene of this frame.
+    pub fn scene(&mut self, state: &AppState) -> Scene {
+        let run = &state.run;
+        let trace = run.trace();
+        let shown = crate::ui::shown_cycle(state.selected_cycle, trace.len());
+        let record = shown.and_then(|i| trace.get(i));
+        let mut scene = Scene {
+            grid: Some(self.grid_image(state)),
+            grid_lines: self.view.grid_lines,
+            ..Scene::default()
+        };
+        if self.view.distance_field {
+            scene.distance = Some(self.distance_image(state));
+        }
+        if self.view.candidates {
+            if let Some(record) = record {
+                scene.candidates = candidate_paths(record, run.params());
+            }
+        }
+        let trail_end = match (state.selected_cycle, shown) {
+            (Some(_), Some(i)) => (i + 1).min(run.trail().len()),
+            _ => run.trail().len(),
+        };
+        scene.trails.push(Trail {
+            points_m: run.trail()[..trail_end]
+                .iter()
+                .map(|p| [p.x as f32, p.y as f32])
+                .collect(),
+            color: robot_color(0),
+        });
+        let pose = match (state.selected_cycle, record) {
+            (Some(_), Some(r)) => r.pose,
+            _ => run.pose(),
+        };
+        scene.robots.push(RobotMarker {
+            position_m: [pose.x as f32, pose.y as f32],
+            heading_rad: pose.heading_rad as f32,
+            radius_m: run.params().robot_radius_m as f32,
+            color: robot_color(0),
+            sensor_range_m: run.params().sensor_range_m.map(|r| r as f32),
+        });
+        scene.start = Some(StartMarker {
+            position_m: [state.map.start.x as f32, state.map.start.y as f32],
+            heading_rad: state.map.start.heading_rad as f32,
+        });
+        scene.goal = Some(GoalMarker {
+            position_m: [state.map.goal[0] as f32, state.map.goal[1] as f32],
+            tolerance_m: run.params().goal_tolerance_m as f32,
+        });
+        scene
+    }
+}
+
+/// The candidate trajectories of one cycle, the chosen one last (drawn on top).
+pub fn candidate_paths(record: &CycleRecord, params: &dwa_planner::Params) -> Vec<CandidatePath> {
+    let Some(candidates) = &record.candidates else {
+        return Vec::new();
+    };
+    let (lo, hi) = candidates
+        .iter()
+        .filter(|c| c.admissible && c.score.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+            (lo.min(c.score), hi.max(c.score))
+        });
+    let mut paths: Vec<CandidatePath> = candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let kind = if Some(i) == record.chosen_index {
+                CandidateKind::Chosen
+            } else if c.colliding {
+                CandidateKind::Colliding
+            } else if !c.admissible {
+                CandidateKind::NonAdmissible
+            } else {
+                CandidateKind::Admissible
+            };
+            let score = if hi > lo {
+                ((c.score - lo) / (hi - lo)) as f32
+            } else {
+                1.0
+            };
+            let mut points_m = Vec::with_capacity(32);
+            points_m.push([record.pose.x as f32, record.pose.y as f32]);
+            points_m.extend(
+                rollout(record.pose, c.twist, params)
+                    .iter()
+                    .map(|p| [p.x as f32, p.y as f32]),
+            );
+            CandidatePath {
+                points_m,
+                kind,
+                score: score.clamp(0.0, 1.0),
+            }
+        })
+        .collect();
+    paths.sort_by_key(|p| p.kind == CandidateKind::Chosen);
+    paths
+}

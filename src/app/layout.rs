@@ -1,0 +1,724 @@
+//! [`App`]: the app state plus the frame's layout. `App::ui` builds the whole window, so a
+//! headless egui context (tests, `render --ui`) shows exactly what the real window shows.
+//!
+//! Layout: a toolbar on top (files, playback, undo, view), tools on the left, the planner
+//! and fuzzy panels on the right, plots and the timeline below, the status bar at the very
+//! bottom, the canvas in the middle.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use egui::{Key, KeyboardShortcut, Modifiers, RichText};
+
+use super::canvas::Canvas;
+use super::file_dialog::{FileDialog, Mode};
+use super::notices::Level;
+use super::playback::SPEEDS;
+use super::recovery::{Found, Recovery};
+use super::state::{AppState, Pending};
+use crate::editor::{generate, Tool};
+
+/// Unsaved edits are written to the recovery file this often.
+pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(5);
+
+/// Settings of the "New map" dialog.
+#[derive(Clone, Debug)]
+struct NewMapForm {
+    width_m: f64,
+    height_m: f64,
+    resolution_m: f64,
+}
+
+impl Default for NewMapForm {
+    fn default() -> Self {
+        Self {
+            width_m: 12.0,
+            height_m: 12.0,
+            resolution_m: 0.5,
+        }
+    }
+}
+
+/// Settings of the random-obstacles tool.
+#[derive(Clone, Debug)]
+struct RandomForm {
+    density: f64,
+    seed: u64,
+}
+
+/// The whole app: state, canvas and dialogs.
+pub struct App {
+    pub state: AppState,
+    pub canvas: Canvas,
+    file_dialog: Option<FileDialog>,
+    new_map: Option<NewMapForm>,
+    random: RandomForm,
+    /// A recovery file from an earlier session, offered at start.
+    recovery_offer: Option<Found>,
+    last_autosave: Instant,
+    /// Hide timings in the status bar (snapshot tests need identical frames).
+    pub deterministic: bool,
+    /// The last frame's work as measured by the shell (ui + tessellation + GPU submit).
+    pub frame_work: Option<Duration>,
+    /// How long the app's own ui code took last frame.
+    app_work: Option<Duration>,
+    /// Seconds between the last two frames.
+    frame_interval_s: f32,
+    fuzzy_views: crate::ui::FuzzyViews,
+}
+
+impl App {
+    /// An app on `state`. When `state.recovery` holds a copy from an earlier session, the app
+    /// offers to restore it.
+    pub fn new(state: AppState) -> Self {
+        let recovery_offer = state.recovery.as_ref().and_then(Recovery::find);
+        Self {
+            state,
+            canvas: Canvas::default(),
+            file_dialog: None,
+            new_map: None,
+            random: RandomForm {
+                density: 0.1,
+                seed: 1,
+            },
+            recovery_offer,
+            last_autosave: Instant::now(),
+            deterministic: false,
+            frame_work: None,
+            app_work: None,
+            frame_interval_s: 0.0,
+            fuzzy_views: crate::ui::FuzzyViews::new(),
+        }
+    }
+
+    /// The window title: "DWA Studio — <map name>", with a mark for unsaved edits.
+    pub fn title(&self) -> String {
+        let dirty = if self.state.dirty { " •" } else { "" };
+        format!("DWA Studio — {}{dirty}", self.state.display_name())
+    }
+
+    /// Builds the whole frame.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let started = Instant::now();
+        let ctx = ui.ctx().clone();
+        self.frame_interval_s = ctx.input(|i| i.unstable_dt);
+
+        self.take_dropped_files(&ctx);
+        self.shortcuts(&ctx);
+        let frame_s = ctx.input(|i| f64::from(i.stable_dt));
+        self.state.advance(frame_s);
+        if self.state.playback.playing {
+            ctx.request_repaint();
+        }
+
+        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar_ui(ui));
+        if !self.state.notices.items().is_empty() {
+            egui::Panel::top("notices").show(ui, |ui| self.notices_ui(ui));
+        }
+        egui::Panel::bottom("status")
+            .resizable(false)
+            .show(ui, |ui| self.status_ui(ui));
+        // The plots get a fixed share of the window's height, so the canvas keeps the rest
+        // at any window size (1280 × 800 as well as 1920 × 1080).
+        let screen_h = ctx.content_rect().height();
+        let plots_h = (screen_h * 0.26).clamp(150.0, 320.0);
+        egui::Panel::bottom("plots")
+            .exact_size(plots_h)
+            .show(ui, |ui| self.plots_ui(ui));
+        egui::Panel::left("tools")
+            .resizable(true)
+            .default_size(200.0)
+            .min_size(170.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.tools_ui(ui));
+            });
+        egui::Panel::right("planner")
+            .resizable(true)
+            .default_size(340.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.planner_ui(ui));
+            });
+        egui::CentralPanel::no_frame().show(ui, |ui| self.canvas.ui(ui, &mut self.state));
+
+        self.dialogs_ui(&ctx);
+
+        if self.last_autosave.elapsed() >= AUTOSAVE_INTERVAL {
+            self.last_autosave = Instant::now();
+            self.state.autosave();
+        }
+        // Keep waking up for the autosave while there are unsaved edits.
+        if self.state.dirty && self.state.recovery.is_some() {
+            ctx.request_repaint_after(AUTOSAVE_INTERVAL);
+        }
+        self.app_work = Some(started.elapsed());
+    }
+
+    /// Files dropped onto the window open through the same path as the file dialog.
+    fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        // One map at a time: the last one dropped wins.
+        if let Some(path) = dropped.into_iter().last() {
+            self.state.request_open(path);
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let redo_shift = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+        let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+        let (do_redo, do_undo, do_save, do_open) = ctx.input_mut(|i| {
+            // The more specific shortcut first: Ctrl+Shift+Z must not also undo.
+            let redo = i.consume_shortcut(&redo_shift) || i.consume_shortcut(&redo_y);
+            let undo = i.consume_shortcut(&undo);
+            (
+                redo,
+                undo,
+                i.consume_shortcut(&save),
+                i.consume_shortcut(&open),
+            )
+        });
+        if do_redo {
+            self.state.redo();
+        }
+        if do_undo {
+            self.state.undo();
+        }
+        if do_save {
+            self.save_or_ask();
+        }
+        if do_open {
+            self.open_dialog(Mode::Open);
+        }
+        // Single keys only when no text field has the keyboard.
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (space, right, reset) = ctx.input_mut(|i| {
+            (
+                i.consume_key(Modifiers::NONE, Key::Space),
+                i.consume_key(Modifiers::NONE, Key::ArrowRight),
+                i.consume_key(Modifiers::NONE, Key::R),
+            )
+        });
+        if space {
+            self.toggle_play();
+        }
+        if right {
+            self.state.playback.stop();
+            self.state.step_once();
+        }
+        if reset {
+            self.state.reset_run();
+        }
+    }
+
+    fn toggle_play(&mut self) {
+        if self.state.run.outcome().is_some() && !self.state.playback.playing {
+            // Play on a finished run starts it over.
+            self.state.reset_run();
+        }
+        self.state.playback.toggle();
+    }
+
+    fn save_or_ask(&mut self) {
+        if self.state.file.is_some() {
+            self.state.save();
+        } else {
+            self.open_dialog(Mode::Save);
+        }
+    }
+
+    fn open_dialog(&mut self, mode: Mode) {
+        let dir = self
+            .state
+            .file
+            .as_ref()
+            .and_then(|p| p.parent().map(|d| d.to_path_buf()))
+            .filter(|d| d.is_dir())
+            .or_else(|| std::env::current_dir().ok())
+            .unwrap_or_else(|| PathBuf::from("."));
+        let name = match mode {
+            Mode::Open => String::new(),
+            Mode::Save => self
+                .state
+                .file
+                .as_ref()
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "map.ron".to_string()),
+        };
+        self.file_dialog = Some(FileDialog::new(mode, dir, name));
+    }
+
+    fn toolbar_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.strong("DWA Studio");
+            ui.separator();
+            if ui.button("New…").on_hover_text("a new empty map").clicked() {
+                self.new_map = Some(NewMapForm::default());
+            }
+            if ui
+                .button("Open…")
+                .on_hover_text("open a map (Ctrl+O)")
+                .clicked()
+            {
+                self.open_dialog(Mode::Open);
+            }
+            if ui
+                .add_enabled(self.state.file.is_some(), egui::Button::new("Save"))
+                .on_hover_text("save to the current file (Ctrl+S)")
+                .clicked()
+            {
+                self.state.save();
+            }
+            if ui.button("Save as…").clicked() {
+                self.open_dialog(Mode::Save);
+            }
+            ui.separator();
+            let play_label = if self.state.playback.playing {
+                "Pause"
+            } else {
+                "Play"
+            };
+            if ui.button(play_label).on_hover_text("Space").clicked() {
+                self.toggle_play();
+            }
+            if ui
+                .add_enabled(
+                    self.state.run.outcome().is_none(),
+                    egui::Button::new("Step"),
+                )
+                .on_hover_text("one cycle (Right arrow)")
+                .clicked()
+            {
+                self.state.playback.stop();
+                self.state.step_once();
+            }
+            if ui.button("Reset").on_hover_text("R").clicked() {
+                self.state.reset_run();
+            }
+            let speed = self.state.playback.speed();
+            egui::ComboBox::from_label("speed")
+                .selected_text(speed.label())
+                .show_ui(ui, |ui| {
+                    for (i, s) in SPEEDS.iter().enumerate() {
+                        ui.selectable_value(&mut self.state.playback.speed_index, i, s.label());
+                    }
+                });
+            ui.separator();
+            if ui
+                .add_enabled(self.state.history.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z")
+                .clicked()
+            {
+                self.state.undo();
+            }
+            if ui
+                .add_enabled(self.state.history.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z / Ctrl+Y")
+                .clicked()
+            {
+                self.state.redo();
+            }
+            ui.separator();
+            let view = &mut self.canvas.view;
+            ui.checkbox(&mut view.candidates, "candidates");
+            ui.checkbox(&mut view.distance_field, "distance field");
+            ui.checkbox(&mut view.grid_lines, "grid lines");
+            if ui
+                .button("Fit")
+                .on_hover_text("fit the map to the canvas")
+                .clicked()
+            {
+                self.canvas.request_fit();
+            }
+        });
+    }
+
+    fn notices_ui(&mut self, ui: &mut egui::Ui) {
+        let mut dismiss = None;
+        for (i, notice) in self.state.notices.items().iter().enumerate() {
+            let (fill, text_color) = match notice.level {
+                Level::Error => (egui::Color32::from_rgb(90, 24, 24), egui::Color32::WHITE),
+                Level::Info => (egui::Color32::from_rgb(24, 52, 90), egui::Color32::WHITE),
+            };
+            egui::Frame::new()
+                .fill(fill)
+                .inner_margin(egui::Margin::symmetric(8, 4))
+                .corner_radius(4.0)
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        let icon = if notice.level == Level::Error {
+                            "Error:"
+                        } else {
+                            "Note:"
+                        };
+                        ui.label(
+                            RichText::new(format!("{icon} {}", notice.text)).color(text_color),
+                        );
+                        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                            if ui.small_button("Dismiss").clicked() {
+                                dismiss = Some(i);
+                            }
+                        });
+                    });
+                });
+        }
+        if let Some(i) = dismiss {
+            self.state.notices.dismiss(i);
+        }
+    }
+
+    fn tools_ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Tools");
+        let editor = &mut self.state.editor;
+        for tool in Tool::ALL {
+            ui.selectable_value(&mut editor.tool, tool, tool.label())
+                .on_hover_text(tool.hint());
+        }
+        ui.add_space(4.0);
+        ui.horizontal(|ui| {
+            ui.label("Brush");
+            ui.add(
+                egui::DragValue::new(&mut editor.brush_size_cells)
+                    .range(1..=64)
+                    .suffix(" cells"),
+            );
+        });
+        ui.checkbox(&mut editor.rectangle_clears, "rectangle clears");
+        ui.weak(editor.tool.hint());
+
+        ui.separator();
+        ui.heading("Map");
+        let grid = &self.state.map.grid;
+        let [w, h] = [
+            grid.width() as f64 * grid.resolution_m(),
+            grid.height() as f64 * grid.resolution_m(),
+        ];
+        ui.label(format!(
+            "{} × {} cells, {:.2} m/cell\n{w:.1} × {h:.1} m, {} obstacles",
+            grid.width(),
+            grid.height(),
+            grid.resolution_m(),
+            grid.obstacle_count()
+        ));
+        if ui.button("New map…").clicked() {
+            self.new_map = Some(NewMapForm::default());
+        }
+        if ui.button("Clear obstacles").clicked() {
+            let cleared = generate::cleared(&self.state.map);
+            self.state.replace_map(cleared);
+        }
+        ui.add_space(4.0);
+        ui.label("Random obstacles");
+        ui.horizontal(|ui| {
+            let label = ui.label("density");
+            ui.add(
+                egui::DragValue::new(&mut self.random.density)
+                    .range(0.0..=0.9)
+                    .speed(0.01)
+                    .fixed_decimals(2),
+            )
+            .labelled_by(label.id);
+        });
+        ui.horizontal(|ui| {
+            let label = ui.label("seed");
+            ui.add(egui::DragValue::new(&mut self.random.seed))
+                .labelled_by(label.id);
+        });
+        if ui.button("Add random obstacles").clicked() {
+            let map = generate::with_random_obstacles(
+                &self.state.map,
+                self.random.density,
+                self.random.seed,
+            );
+            self.state.replace_map(map);
+        }
+        ui.separator();
+        ui.heading("File");
+        match &self.state.file {
+            Some(path) => ui.label(path.display().to_string()),
+            None => ui.weak("not saved yet"),
+        };
+        if self.state.dirty {
+            ui.colored_label(ui.visuals().warn_fg_color, "unsaved edits");
+        }
+        ui.weak("Drop a map file onto the window to open it.");
+    }
+
+    fn planner_ui(&mut self, ui: &mut egui::Ui) {
+        let record = self.shown_record().cloned();
+        ui.heading("Run");
+        crate::ui::metrics_ui(ui, &self.state.run.metrics());
+        ui.separator();
+        ui.heading("Fuzzy weights");
+        crate::ui::fuzzy_gauges_ui(
+            ui,
+            record.as_ref(),
+            &self.state.fuzzy,
+            self.state.run.params().improvements.fuzzy_weights,
+        );
+        ui.add_space(4.0);
+        let strengths = record
+            .as_ref()
+            .map(|r| r.rule_strengths.clone())
+            .unwrap_or_default();
+        crate::ui::rules_ui(ui, &self.state.fuzzy, &strengths);
+        ui.separator();
+        egui::CollapsingHeader::new("Membership functions")
+            .default_open(false)
+            .show(ui, |ui| {
+                self.fuzzy_views.ui(
+                    ui,
+                    &self.state.fuzzy,
+                    self.state.run.trace(),
+                    self.state.selected_cycle,
+                );
+            });
+        ui.separator();
+        ui.heading("Planner");
+        let mut params = self.state.params.clone();
+        if crate::ui::params_ui(ui, &mut params) {
+            self.state.set_params(params);
+        }
+    }
+
+    fn shown_record(&self) -> Option<&dwa_planner::CycleRecord> {
+        let trace = self.state.run.trace();
+        crate::ui::shown_cycle(self.state.selected_cycle, trace.len()).and_then(|i| trace.get(i))
+    }
+
+    fn plots_ui(&mut self, ui: &mut egui::Ui) {
+        let count = self.state.run.trace().len();
+        let dt_s = self.state.run.params().dt_s;
+        crate::ui::timeline_ui(ui, &mut self.state.selected_cycle, count, dt_s);
+        if let Some(clicked) =
+            crate::ui::plots_ui(ui, self.state.run.trace(), self.state.selected_cycle)
+        {
+            self.state.selected_cycle = Some(clicked);
+        }
+    }
+
+    fn status_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            match self.state.cursor_world {
+                Some([x, y]) => {
+                    let cell = self
+                        .state
+                        .map
+                        .grid
+                        .cell_at(x, y)
+                        .map(|(ix, iy)| format!("cell ({ix}, {iy})"))
+                        .unwrap_or_else(|| "outside the map".to_string());
+                    ui.monospace(format!("x {x:7.2} m  y {y:7.2} m  {cell}"));
+                }
+                None => {
+                    ui.monospace("cursor off the canvas");
+                }
+            }
+            ui.separator();
+            let outcome = match self.state.run.outcome() {
+                Some(o) => o.to_string(),
+                None if self.state.playback.playing => "running".to_string(),
+                None => "paused".to_string(),
+            };
+            ui.label(format!("outcome: {outcome}"));
+            ui.separator();
+            ui.label(format!("cycle {}", self.state.run.steps()));
+            ui.separator();
+            ui.label(format!("tool: {}", self.state.editor.tool.label()));
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if self.deterministic {
+                    ui.monospace("frame — ms");
+                } else {
+                    let ms = |d: Option<Duration>| {
+                        d.map_or("—".to_string(), |d| {
+                            format!("{:.1}", d.as_secs_f64() * 1e3)
+                        })
+                    };
+                    ui.monospace(format!(
+                        "frame {:.1} ms · work {} ms · app {} ms",
+                        self.frame_interval_s * 1e3,
+                        ms(self.frame_work),
+                        ms(self.app_work)
+                    ));
+                }
+            });
+        });
+    }
+
+    fn dialogs_ui(&mut self, ctx: &egui::Context) {
+        if let Some(dialog) = &mut self.file_dialog {
+            if let Some(answer) = dialog.ui(ctx) {
+                let mode = dialog.mode;
+                self.file_dialog = None;
+                if let Some(path) = answer {
+                    match mode {
+                        Mode::Open => self.state.request_open(path),
+                        Mode::Save => {
+                            self.state.save_as(&path);
+                        }
+                    }
+                }
+            }
+        }
+
+        if let Some(form) = &mut self.new_map {
+            let mut close = false;
+            let mut create = None;
+            egui::Window::new("New map")
+                .collapsible(false)
+                .resizable(false)
+                .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+                .show(ctx, |ui| {
+                    egui::Grid::new("new_map_grid")
+                        .num_columns(2)
+                        .show(ui, |ui| {
+                            ui.label("width");
+                            ui.add(
+                                egui::DragValue::new(&mut form.width_m)
+                                    .range(0.5..=2000.0)
+                                    .suffix(" m"),
+                            );
+                            ui.end_row();
+                            ui.label("height");
+                            ui.add(
+                                egui::DragValue::new(&mut form.height_m)
+                                    .range(0.5..=2000.0)
+                                    .suffix(" m"),
+                            );
+                            ui.end_row();
+                            ui.label("resolution");
+                            ui.add(
+                                egui::DragValue::new(&mut form.resolution_m)
+                                    .range(0.01..=5.0)
+                                    .speed(0.01)
+                                    .suffix(" m/cell"),
+                            );
+                            ui.end_row();
+                        });
+                    let cells = [
+                        (form.width_m / form.resolution_m).round(),
+                        (form.height_m / form.resolution_m).round(),
+                    ];
+                    ui.weak(format!("{} × {} cells", cells[0], cells[1]));
+                    ui.horizontal(|ui| {
+                        if ui.button("Create").clicked() {
+                            create = Some(generate::new_map(
+                                form.width_m,
+                                form.height_m,
+                                form.resolution_m,
+                            ));
+                        }
+                        if ui.button("Cancel").clicked() {
+                            close = true;
+                        }
+                    });
+                });
+            match create {
+                Some(Ok(map)) => {
+                    self.new_map = None;
+                    self.state.request_new_map(map);
+                }
+                Some(Err(message)) => self.state.notices.error(message),
+                None if close => self.new_map = None,
+                None => {}
+            }
+        }
+
+        if let Some(pending) = &self.state.pending {
+            let what = match pending {
+                Pending::Open(path) => format!("open {}", path.display()),
+                Pending::Replace(_) => "start a new map".to_string(),
+                Pending::Quit => "quit".to_string(),
+            };
+            let can_save = self.state.file.is_some();
+            let mut answer: Option<Option<bool>> = None;
+            egui::Modal::new(egui::Id::unique("unsaved_prompt")).show(ctx, |ui| {
+                ui.heading("Unsaved edits");
+                ui.label(format!(
+                    "{} has edits that are not saved. Save them before you {what}?",
+                    self.state.display_name()
+                ));
+                ui.horizontal(|ui| {
+                    if ui
+                        .add_enabled(can_save, egui::Button::new("Save"))
+                        .on_disabled_hover_text("no file yet: cancel and use Save as…")
+                        .clicked()
+                    {
+                        answer = Some(Some(true));
+                    }
+                    if ui.button("Discard edits").clicked() {
+                        answer = Some(Some(false));
+                    }
+                    if ui.button("Cancel").clicked() {
+                        answer = Some(None);
+                    }
+                });
+            });
+            if let Some(answer) = answer {
+                self.state.resolve_pending(answer);
+            }
+        }
+
+        if let Some(found) = &self.recovery_offer {
+            let mut answer = None;
+            let origin = found
+                .origin
+                .as_ref()
+                .map(|p| format!(" (edits of {})", p.display()))
+                .unwrap_or_default();
+            egui::Modal::new(egui::Id::unique("recovery_prompt")).show(ctx, |ui| {
+                ui.heading("Restore unsaved edits?");
+                ui.label(format!(
+                    "The last session ended with unsaved edits{origin}. They were kept in the \
+                     recovery file."
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Restore").clicked() {
+                        answer = Some(true);
+                    }
+                    if ui.button("Discard").clicked() {
+                        answer = Some(false);
+                    }
+                });
+            });
+            if let Some(restore) = answer {
+                let origin = found.origin.clone();
+                self.recovery_offer = None;
+                self.restore_recovery(restore, origin);
+            }
+        }
+    }
+
+    fn restore_recovery(&mut self, restore: bool, origin: Option<PathBuf>) {
+        let Some(recovery) = self.state.recovery.clone() else {
+            return;
+        };
+        if !restore {
+            recovery.remove();
+            return;
+        }
+        match recovery.load() {
+            Ok(map) => {
+                self.state.install_map(map, origin);
+                // Still unsaved: the recovered edits are not in the file yet.
+                self.state.dirty = true;
+            }
+            Err(message) => self
+                .state
+                .notices
+                .error(format!("the recovery file could not be read: {message}")),
+        }
+    }
+}

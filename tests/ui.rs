@@ -1,0 +1,202 @@
+//! Headless UI tests of the whole app window with egui_kittest: playback, stepping, painting
+//! on the canvas into the live run, undo, a bad file, and a snapshot of the window
+//! (regenerate with `UPDATE_SNAPSHOTS=1 cargo test --test ui`).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use dwa_studio::app::{build_app, App, AppOptions};
+use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+
+/// The app on its default map, without autosave, with timings hidden.
+fn new_app() -> App {
+    let mut app = build_app(&AppOptions::default(), None);
+    app.deterministic = true;
+    app
+}
+
+fn harness(app: App) -> Harness<'static, App> {
+    Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
+}
+
+/// A file dropped onto the window, as egui-winit hands it over.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn press(h: &Harness<'_, App>, pos: Pos2, pressed: bool) {
+    h.event(Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    });
+}
+
+#[test]
+fn play_advances_the_run_and_pause_stops_it() {
+    let mut h = harness(new_app());
+    h.run();
+    assert_eq!(h.state().state.run.steps(), 0);
+    h.get_by_label("Play").click();
+    // Playing repaints continuously; 60 frames of 1/60 s at ×1 are about ten 0.1 s cycles.
+    h.run_steps(60);
+    let played = h.state().state.run.steps();
+    assert!(played >= 5, "the run advanced only {played} cycles");
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let paused_at = h.state().state.run.steps();
+    h.run_steps(30);
+    assert_eq!(
+        h.state().state.run.steps(),
+        paused_at,
+        "paused runs stay put"
+    );
+}
+
+#[test]
+fn step_button_and_right_arrow_advance_exactly_one_cycle_each() {
+    let mut h = harness(new_app());
+    h.run();
+    h.get_by_label("Step").click();
+    h.run();
+    assert_eq!(h.state().state.run.steps(), 1);
+    assert_eq!(h.state().state.run.trace().len(), 1);
+    h.key_press(Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().state.run.steps(), 2);
+    h.key_press(Key::R);
+    h.run();
+    assert_eq!(h.state().state.run.steps(), 0, "R resets the run");
+}
+
+#[test]
+fn painting_on_the_canvas_reaches_the_planner_and_undo_removes_it() {
+    let mut h = harness(new_app());
+    h.run();
+    // Start a run first: painting must change what the *live* run sees.
+    h.get_by_label("Step").click();
+    h.run();
+    let grid = h.state().state.map.grid.clone();
+    let res = grid.resolution_m();
+    // Cells (10, 12) to (13, 12): a short wall in the middle of the map.
+    let world = |ix: usize| grid.cell_center_m(ix, 12);
+    let (a, b) = (world(10), world(13));
+    assert!(!h.state().state.run.known_grid().is_obstacle(10, 12));
+    let pa = h
+        .state()
+        .canvas
+        .screen_from_world(a)
+        .expect("canvas laid out");
+    let pb = h
+        .state()
+        .canvas
+        .screen_from_world(b)
+        .expect("canvas laid out");
+    assert!(
+        (pb.x - pa.x) > 3.0 * res as f32,
+        "the canvas shows cells bigger than a pixel"
+    );
+    h.event(Event::PointerMoved(pa));
+    press(&h, pa, true);
+    h.step();
+    for t in [0.25f32, 0.5, 0.75, 1.0] {
+        h.event(Event::PointerMoved(pa + (pb - pa) * t));
+        h.step();
+    }
+    press(&h, pb, false);
+    h.run();
+    {
+        let run = &h.state().state.run;
+        for ix in 10..=13 {
+            assert!(
+                run.known_grid().is_obstacle(ix, 12),
+                "cell ({ix}, 12) painted"
+            );
+            assert!(run.world_grid().is_obstacle(ix, 12));
+        }
+        assert!(
+            !run.known_grid().is_obstacle(10, 13),
+            "only the stroke's cells"
+        );
+        assert!(h.state().state.dirty);
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    let run = &h.state().state.run;
+    for ix in 10..=13 {
+        assert!(
+            !run.known_grid().is_obstacle(ix, 12),
+            "undo removed ({ix}, 12)"
+        );
+    }
+    assert_eq!(run.steps(), 1, "editing cells keeps the live run going");
+}
+
+#[test]
+fn a_bad_dropped_file_shows_an_error_and_keeps_the_map() {
+    let dir = std::env::temp_dir().join(format!("dwa-ui-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let bad = dir.join("broken.ron");
+    std::fs::write(&bad, "( name: \"half a map\", cells: [ \"..#").expect("write temp file");
+
+    let mut h = harness(new_app());
+    h.run();
+    let before = h.state().state.map.clone();
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(bad.clone())));
+    h.run();
+    let state = &h.state().state;
+    assert!(state.notices.has_error(), "an error notice is shown");
+    let text = &state.notices.items()[0].text;
+    assert!(
+        text.contains("broken.ron"),
+        "the notice names the file: {text}"
+    );
+    assert_eq!(state.map.grid, before.grid, "the map is kept");
+    assert_eq!(state.map.name, before.name);
+    assert!(state.file.is_none());
+    // The notice is on screen and can be dismissed.
+    let _ = h.get_by_label_contains("broken.ron");
+    h.get_by_label("Dismiss").click();
+    h.run();
+    assert!(!h.state().state.notices.has_error());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn whole_window_snapshot() {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    dwa_studio::render::egui_bridge::install(&render_state);
+    let mut app = new_app();
+    for _ in 0..25 {
+        app.state.step_once();
+    }
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            render_state,
+        ))
+        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
+    h.run();
+    h.snapshot("app_window");
+}
