@@ -642,3 +642,21 @@ fn pixel_at_size(img: &RgbaImage, world_m: [f64; 2], cam: &Camera, w: u32, h: u3
     let s = cam.screen_from_world(world_m, [w as f32, h as f32]);
     img.get_pixel(s[0].floor() as u32, s[1].floor() as u32).0
 }
+
+#[test]
+fn render_run_png_writes_a_png_of_the_requested_size() {
+    use dwa_studio::render::{render_run_png, SceneOptions};
+    let mut run = run_on_test_map();
+    for _ in 0..5 {
+        run.step();
+    }
+    let path = std::env::temp_dir().join(format!("dwa-render-run-{}.png", std::process::id()));
+    render_run_png(&run, &SceneOptions::default(), 321, 203, &path).expect("render");
+    let img = image::open(&path).expect("a PNG").to_rgba8();
+    std::fs::remove_file(&path).expect("remove temp");
+    assert_eq!((img.width(), img.height()), (321, 203));
+    assert!(
+        img.pixels().any(|p| p.0 == palette::OBSTACLE),
+        "the map's blocks are drawn"
+    );
+}

@@ -35,7 +35,9 @@ pub use camera::Camera;
 pub use gpu::{headless_device, GpuError, HeadlessGpu};
 pub use gpu_util::{shader_source, TargetConfig, Viewport, COMMON_WGSL, LAYER_SHADERS};
 pub use grid::CellBox;
-pub use offscreen::{fit_camera, render_scene_png, save_png, Offscreen, RenderError};
+pub use offscreen::{
+    fit_camera, render_run_png, render_scene_png, save_png, Offscreen, RenderError,
+};
 pub use palette::score_color;
 pub use renderer::{PrepareStats, Renderer};
 pub use scene::{

@@ -13,6 +13,7 @@ use super::gpu_util::Viewport;
 use super::palette;
 use super::renderer::Renderer;
 use super::scene::Scene;
+use super::scene_from_run::{scene_from_run, SceneOptions};
 
 /// The colour format of offscreen images. Not sRGB: the shaders write sRGB values directly,
 /// so pixels read back are exactly the palette bytes.
@@ -309,4 +310,19 @@ pub fn render_scene_png(
     let camera = camera.unwrap_or_else(|| fit_camera(scene, width, height));
     let image = offscreen.render(scene, &camera, width, height)?;
     save_png(&image, path)
+}
+
+/// Renders the current state of `run` (see [`scene_from_run`]) into a `width` × `height` PNG
+/// at `path`, the camera fitted to the map. This is `dwa-studio render` without the `--ui`.
+///
+/// # Errors
+/// Every [`RenderError`].
+pub fn render_run_png(
+    run: &dwa_planner::Run,
+    options: &SceneOptions,
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    render_scene_png(&scene_from_run(run, options), None, width, height, path)
 }
