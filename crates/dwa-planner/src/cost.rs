@@ -71,7 +71,7 @@ pub fn velocity_term(v_mps: f64, v_prev_mps: f64, params: &Params) -> f64 {
 /// Va (Eq. 4) `v ≤ sqrt(2 c a_v)`, and `|ω| ≤ sqrt(2 c a_ω)` when that switch is on.
 #[inline]
 pub fn admissible(clearance_m: f64, v_mps: f64, omega_radps: f64, params: &Params) -> bool {
-    if !(clearance_m > 0.0) {
+    if clearance_m.is_nan() || clearance_m <= 0.0 {
         return false;
     }
     if v_mps > (2.0 * clearance_m * params.accel_v_mps2).sqrt() {

@@ -119,9 +119,24 @@ pub struct PlanRequest<'a> {
 struct Workspace {
     v: Vec<f64>,
     omega: Vec<f64>,
-    /// Per ω sample: cos and sin of ω·dt (the rotation of one step).
-    step_cos: Vec<f64>,
-    step_sin: Vec<f64>,
+    /// Per step k and ω sample (`k * nw + iw`): the path shape S_k.
+    shape_x: Vec<f64>,
+    shape_y: Vec<f64>,
+    /// Per ω sample: cos and sin of ω·dt, and the heading vector of the recurrence.
+    rot_cos: Vec<f64>,
+    rot_sin: Vec<f64>,
+    head_cos: Vec<f64>,
+    head_sin: Vec<f64>,
+    /// Per step: the spread factors of neighbouring candidates (see `plan`).
+    spread_v: Vec<f64>,
+    spread_omega: Vec<f64>,
+    /// Clearance brackets of every pose of the current and the previous v row.
+    row_lo: Vec<f64>,
+    row_hi: Vec<f64>,
+    prev_lo: Vec<f64>,
+    prev_hi: Vec<f64>,
+    /// Indices of the poses a candidate still has to query.
+    selected: Vec<usize>,
     /// Per ω sample: the endpoint heading and its cos and sin.
     end_heading: Vec<f64>,
     end_cos: Vec<f64>,
@@ -138,6 +153,8 @@ struct Workspace {
     goal: Vec<f64>,
     score: Vec<f64>,
     rule_strengths: Vec<f64>,
+    /// Distance queries of the last cycle.
+    queries: usize,
 }
 
 /// The fast planner: parameters, the compiled fuzzy controller and a reused workspace.
@@ -159,8 +176,10 @@ impl Planner {
             message: e.to_string(),
         })?;
         let steps = params.predict_steps();
-        let mut ws = Workspace::default();
-        ws.rule_strengths = vec![0.0; fuzzy.rule_count()];
+        let ws = Workspace {
+            rule_strengths: vec![0.0; fuzzy.rule_count()],
+            ..Workspace::default()
+        };
         Ok(Self {
             params,
             steps,
@@ -193,6 +212,12 @@ impl Planner {
         } else {
             &[]
         }
+    }
+
+    /// Number of distance-field queries the last cycle's rollouts made (a diagnostic: the
+    /// naive cycle makes one per predicted pose).
+    pub fn last_query_count(&self) -> usize {
+        self.ws.queries
     }
 
     /// Number of candidates of the last cycle.
@@ -284,24 +309,69 @@ impl Planner {
         let n = nv * nw;
         let dt = p.dt_s;
 
-        // Per ω: one step's rotation and the endpoint heading, summed like step_pose does.
-        ws.step_cos.clear();
-        ws.step_sin.clear();
-        ws.end_heading.clear();
-        ws.end_cos.clear();
-        ws.end_sin.clear();
-        for &omega in &ws.omega {
-            let (s, c) = (omega * dt).sin_cos();
-            ws.step_cos.push(c);
-            ws.step_sin.push(s);
-            let mut heading = pose.heading_rad;
-            for _ in 0..self.steps {
-                heading += omega * dt;
+        // Per ω: the path shape S_k = Σ_{j<k} (cos θ_j, sin θ_j), shared by every v (pose k
+        // of (v, ω) is p0 + v·dt·S_k), with the heading vector turned by a rotation
+        // recurrence, and the endpoint heading, summed exactly as step_pose does. The loops
+        // run over ω innermost (independent lanes, k-major storage `k * nw + iw`).
+        let steps = self.steps;
+        let (c0, s0) = (pose.heading_rad.cos(), pose.heading_rad.sin());
+        let m = nw * steps;
+        resize(&mut ws.shape_x, m);
+        resize(&mut ws.shape_y, m);
+        resize(&mut ws.rot_cos, nw);
+        resize(&mut ws.rot_sin, nw);
+        resize(&mut ws.head_cos, nw);
+        resize(&mut ws.head_sin, nw);
+        resize(&mut ws.end_heading, nw);
+        resize(&mut ws.end_cos, nw);
+        resize(&mut ws.end_sin, nw);
+        for iw in 0..nw {
+            let (sw, cw) = (ws.omega[iw] * dt).sin_cos();
+            ws.rot_cos[iw] = cw;
+            ws.rot_sin[iw] = sw;
+            ws.end_heading[iw] = pose.heading_rad;
+        }
+        ws.head_cos.fill(c0);
+        ws.head_sin.fill(s0);
+        {
+            let (rc, rs) = (&ws.rot_cos[..nw], &ws.rot_sin[..nw]);
+            let (hc, hs) = (&mut ws.head_cos[..nw], &mut ws.head_sin[..nw]);
+            let omega = &ws.omega[..nw];
+            let heading = &mut ws.end_heading[..nw];
+            for k in 0..steps {
+                let row = k * nw;
+                let (sx_prev, sx) = ws.shape_x.split_at_mut(row);
+                let (sy_prev, sy) = ws.shape_y.split_at_mut(row);
+                let (sx, sy) = (&mut sx[..nw], &mut sy[..nw]);
+                for iw in 0..nw {
+                    let (c, s) = (hc[iw], hs[iw]);
+                    let (px, py) = if k > 0 {
+                        (sx_prev[row - nw + iw], sy_prev[row - nw + iw])
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    sx[iw] = px + c;
+                    sy[iw] = py + s;
+                    hc[iw] = c * rc[iw] - s * rs[iw];
+                    hs[iw] = s * rc[iw] + c * rs[iw];
+                    heading[iw] += omega[iw] * dt;
+                }
             }
-            let (hs, hc) = heading.sin_cos();
-            ws.end_heading.push(heading);
-            ws.end_cos.push(hc);
-            ws.end_sin.push(hs);
+        }
+        for iw in 0..nw {
+            let (hs, hc) = ws.end_heading[iw].sin_cos();
+            ws.end_cos[iw] = hc;
+            ws.end_sin[iw] = hs;
+        }
+        // How far apart pose k of two neighbouring candidates can be, per unit of scale:
+        // k for a change of v (the path is at most k steps long), k(k−1)/2 for a change of ω
+        // (heading j differs by j·Δω·dt, and a chord is shorter than its arc).
+        resize(&mut ws.spread_v, steps);
+        resize(&mut ws.spread_omega, steps);
+        for k in 0..steps {
+            let kf = (k + 1) as f64;
+            ws.spread_v[k] = kf;
+            ws.spread_omega[k] = kf * (kf - 1.0) * 0.5;
         }
 
         resize(&mut ws.clearance, n);
@@ -316,80 +386,172 @@ impl Planner {
         ws.colliding.resize(n, false);
         ws.admissible.clear();
         ws.admissible.resize(n, false);
+        resize(&mut ws.row_lo, m);
+        resize(&mut ws.row_hi, m);
+        resize(&mut ws.prev_lo, m);
+        resize(&mut ws.prev_hi, m);
+        ws.selected.resize(steps, 0);
 
-        // Rollouts.
-        let (c0, s0) = (pose.heading_rad.cos(), pose.heading_rad.sin());
+        // Rollouts. Each pose's clearance is bracketed [lo, hi] before it is queried: from the
+        // same pose of the previous v (same ω) or, in the first v row, of the previous ω,
+        // widened by how far apart the two poses can be (the distance is 1-Lipschitz), and
+        // from the candidate's own last query widened by the path length since. A pose is
+        // queried only if its bracket reaches below the bound: the smallest upper bracket so
+        // far, or the clearance beyond which nothing changes. So the minimum below that
+        // clearance is exact, the same as querying every pose.
         let capture = self.exact_clearance;
+        let mut clearance_cap = f64::INFINITY;
+        if !capture {
+            for v in [window.v_lo, window.v_hi] {
+                for omega in [window.omega_lo, window.omega_hi] {
+                    let need = cost::clearance_that_matters_m(v, omega, p);
+                    clearance_cap = clearance_cap.max(need);
+                }
+            }
+            // Headroom above every candidate's bound, so that a capped pose's bracket
+            // (widened a little for its neighbours) still clears the bound.
+            clearance_cap += CAP_HEADROOM_M;
+        }
+        let distance_cap = clearance_cap + radius;
         let mut admissible_count = 0usize;
+        let mut queries = 0usize;
+        let mut vdt_prev = 0.0f64;
+        let query = |x: f64, y: f64| {
+            if capture {
+                req.field.distance_m(x, y)
+            } else {
+                req.field.distance_capped_m(x, y, distance_cap)
+            }
+        };
         for iv in 0..nv {
             let v = ws.v[iv];
             let vdt = v * dt;
-            // Upper bound of one step's length (the heading vector's norm is 1 to ~1e-15).
-            let step_len = vdt.abs() * (1.0 + 1e-12);
+            let own_step = vdt.abs() * WIDEN;
+            let dv_scale = (vdt - vdt_prev).abs() * WIDEN;
             for iw in 0..nw {
                 let i = iv * nw + iw;
                 let omega = ws.omega[iw];
-                let (cw, sw) = (ws.step_cos[iw], ws.step_sin[iw]);
+                let base = iw * steps;
                 let need = if capture {
                     f64::INFINITY
                 } else {
                     cost::clearance_that_matters_m(v, omega, p)
                 };
-                let (mut x, mut y, mut c, mut s) = (pose.x, pose.y, c0, s0);
+                let shape_x = &ws.shape_x[iw..];
+                let shape_y = &ws.shape_y[iw..];
+                let (row_before, row_rest) = ws.row_lo.split_at_mut(base);
+                let (hi_before, hi_rest) = ws.row_hi.split_at_mut(base);
+                let lo = &mut row_rest[..steps];
+                let hi = &mut hi_rest[..steps];
                 let mut min_c = f64::INFINITY;
-                let mut skip = 0usize;
                 let mut collided = false;
-                let mut k = 0usize;
-                while k < self.steps {
-                    k += 1;
-                    x += vdt * c;
-                    y += vdt * s;
-                    let c_next = c * cw - s * sw;
-                    s = s * cw + c * sw;
-                    c = c_next;
-                    if skip > 0 {
-                        skip -= 1;
-                        continue;
+                let mut bound = need;
+                if iv == 0 && iw == 0 {
+                    // The seed: no neighbour yet, only its own queries bound the poses
+                    // that follow them (each step moves at most `own_step`).
+                    let mut own_lo = f64::NEG_INFINITY;
+                    for k in 0..steps {
+                        if own_lo - BRACKET_MARGIN_M > bound {
+                            lo[k] = own_lo;
+                            hi[k] = f64::INFINITY;
+                        } else {
+                            queries += 1;
+                            let d = query(
+                                pose.x + vdt * shape_x[k * nw],
+                                pose.y + vdt * shape_y[k * nw],
+                            );
+                            if d >= distance_cap {
+                                own_lo = clearance_cap;
+                                lo[k] = clearance_cap;
+                                hi[k] = f64::INFINITY;
+                            } else {
+                                let c = d - radius;
+                                own_lo = c;
+                                lo[k] = c;
+                                hi[k] = c;
+                                min_c = min_c.min(c);
+                                bound = bound.min(c);
+                                collided |= c <= 0.0;
+                            }
+                        }
+                        own_lo -= own_step;
                     }
-                    let clr = req.field.distance_m(x, y) - radius;
-                    if clr < min_c {
-                        min_c = clr;
-                        if clr <= 0.0 {
-                            collided = true;
-                            break;
+                } else {
+                    let (src_lo, src_hi, spread, scale) = if iv > 0 {
+                        (
+                            &ws.prev_lo[base..base + steps],
+                            &ws.prev_hi[base..base + steps],
+                            &ws.spread_v[..],
+                            dv_scale,
+                        )
+                    } else {
+                        (
+                            &row_before[base - steps..],
+                            &hi_before[base - steps..],
+                            &ws.spread_omega[..],
+                            own_step * (omega - ws.omega[iw - 1]).abs() * dt * WIDEN,
+                        )
+                    };
+                    let (best_hi, best_k) = widen_brackets(lo, hi, src_lo, src_hi, spread, scale);
+                    bound = bound.min(best_hi);
+                    // The pose with the lowest upper bracket first: it is most likely the
+                    // minimum, and its value lets most others be skipped. The rest that can
+                    // still reach below the bound are then queried as one batch, without
+                    // branches between the queries (they do not depend on each other).
+                    let mut resolve = |k: usize, lo: &mut [f64], hi: &mut [f64]| -> Option<f64> {
+                        if lo[k] == hi[k] {
+                            // Already exact (a neighbour at the same position).
+                            return Some(lo[k]);
+                        }
+                        queries += 1;
+                        let d = query(
+                            pose.x + vdt * shape_x[k * nw],
+                            pose.y + vdt * shape_y[k * nw],
+                        );
+                        if d >= distance_cap {
+                            // Capped: only a lower bound, and one that no longer matters.
+                            lo[k] = clearance_cap;
+                            None
+                        } else {
+                            let c = d - radius;
+                            lo[k] = c;
+                            hi[k] = c;
+                            Some(c)
+                        }
+                    };
+                    if lo[best_k] - BRACKET_MARGIN_M <= bound {
+                        if let Some(c) = resolve(best_k, lo, hi) {
+                            min_c = c;
+                            bound = bound.min(c);
                         }
                     }
-                    // Poses j steps on are at least clr − j·step_len from obstacles: skip
-                    // those that cannot lower the minimum or reach below `need`.
-                    let slack = clr - min_c.min(need) - 1e-9;
-                    if slack > 0.0 {
-                        skip = if step_len > 0.0 {
-                            (slack / step_len) as usize
-                        } else {
-                            usize::MAX
-                        };
+                    let selected = &mut ws.selected[..steps];
+                    let mut count = 0;
+                    for k in 0..steps {
+                        selected[count] = k;
+                        count += (k != best_k && lo[k] - BRACKET_MARGIN_M <= bound) as usize;
                     }
-                }
-                if collided && capture {
-                    // Finish the path for drawing; its clearance no longer matters.
-                    while k < self.steps {
-                        k += 1;
-                        x += vdt * c;
-                        y += vdt * s;
-                        let c_next = c * cw - s * sw;
-                        s = s * cw + c * sw;
-                        c = c_next;
+                    for &k in &selected[..count] {
+                        if let Some(c) = resolve(k, lo, hi) {
+                            min_c = min_c.min(c);
+                        }
                     }
+                    collided = min_c <= 0.0;
                 }
-                ws.clearance[i] = min_c;
-                ws.end_x[i] = x;
-                ws.end_y[i] = y;
+                let clearance = min_c.min(need);
+                ws.clearance[i] = clearance;
+                ws.end_x[i] = pose.x + vdt * shape_x[(steps - 1) * nw];
+                ws.end_y[i] = pose.y + vdt * shape_y[(steps - 1) * nw];
                 ws.colliding[i] = collided;
-                let ok = !collided && cost::admissible(min_c, v, omega, p);
+                let ok = !collided && cost::admissible(clearance, v, omega, p);
                 ws.admissible[i] = ok;
                 admissible_count += ok as usize;
             }
+            std::mem::swap(&mut ws.prev_lo, &mut ws.row_lo);
+            std::mem::swap(&mut ws.prev_hi, &mut ws.row_hi);
+            vdt_prev = vdt;
         }
+        ws.queries = queries;
 
         // Raw terms and their sums over the admissible candidates.
         let mut sums = [0.0f64; 4];
@@ -434,7 +596,7 @@ impl Planner {
             ws.score[i] = g;
             match best {
                 _ if g.is_nan() => {}
-                Some((_, b)) if !(g > b) => {}
+                Some((_, b)) if g <= b => {}
                 _ => best = Some((i, g)),
             }
         }
@@ -458,6 +620,43 @@ impl Planner {
     }
 }
 
+/// Relative widening of step lengths and pose distances, so that rounding can only make the
+/// brackets looser.
+const WIDEN: f64 = 1.0 + 1e-12;
+/// A pose is skipped only if its lower bracket is above the bound by this much (metres), far
+/// more than the rounding of any bracket.
+const BRACKET_MARGIN_M: f64 = 1e-9;
+/// How far above the largest clearance that matters the capped distance queries reach.
+const CAP_HEADROOM_M: f64 = 0.25;
+
+/// Writes the brackets `[src_lo − scale·spread, src_hi + scale·spread]` into `lo`, `hi`
+/// (all of one length) and returns the smallest upper bracket and its index.
+#[inline]
+fn widen_brackets(
+    lo: &mut [f64],
+    hi: &mut [f64],
+    src_lo: &[f64],
+    src_hi: &[f64],
+    spread: &[f64],
+    scale: f64,
+) -> (f64, usize) {
+    let n = lo.len();
+    let (hi, src_lo, src_hi, spread) = (&mut hi[..n], &src_lo[..n], &src_hi[..n], &spread[..n]);
+    let mut best = f64::INFINITY;
+    let mut best_k = 0;
+    for k in 0..n {
+        let widen = scale * spread[k];
+        let h = src_hi[k] + widen;
+        lo[k] = src_lo[k] - widen;
+        hi[k] = h;
+        if h < best {
+            best = h;
+            best_k = k;
+        }
+    }
+    (best, best_k)
+}
+
 /// Clamps into `range`, NaN to the low end.
 fn clamp_nan_low(x: f64, range: (f64, f64)) -> f64 {
     if x.is_nan() {
@@ -467,9 +666,8 @@ fn clamp_nan_low(x: f64, range: (f64, f64)) -> f64 {
     }
 }
 
-/// Sets the length to `n` without caring about the old values (they are all overwritten or
-/// ignored). Only grows the allocation.
+/// Sets the length to `n`, keeping old values (every value read in a cycle is written in it
+/// first). Only grows the allocation.
 fn resize(buffer: &mut Vec<f64>, n: usize) {
-    buffer.clear();
     buffer.resize(n, 0.0);
 }

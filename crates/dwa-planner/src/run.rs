@@ -259,7 +259,7 @@ impl Run {
             // The start pose counts as executed: a start inside an obstacle is a collision,
             // a start within tolerance of the goal is already there.
             let c = self.world_field.distance_m(self.pose.x, self.pose.y) - r;
-            if self.end_if(!(c > 0.0), Outcome::Collided)
+            if self.end_if(c.is_nan() || c <= 0.0, Outcome::Collided)
                 || self.end_if(
                     self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
                     Outcome::Reached,
@@ -323,7 +323,7 @@ impl Run {
         self.min_clearance_m = self.min_clearance_m.min(clearance);
         let stuck = self.steps >= STUCK_CYCLES
             && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
-        let _ = self.end_if(!(clearance > 0.0), Outcome::Collided)
+        let _ = self.end_if(clearance.is_nan() || clearance <= 0.0, Outcome::Collided)
             || self.end_if(
                 next.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
                 Outcome::Reached,

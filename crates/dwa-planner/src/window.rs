@@ -100,7 +100,7 @@ pub fn push_samples(lo: f64, hi: f64, res: f64, out: &mut Vec<f64>) {
     let mut i = 0usize;
     loop {
         let value = lo + i as f64 * res;
-        if !(value < limit) {
+        if value >= limit || value.is_nan() {
             break;
         }
         out.push(value);

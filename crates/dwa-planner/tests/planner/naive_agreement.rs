@@ -35,6 +35,37 @@ fn check_state(
         d.admissible_count,
         n.admissible.iter().filter(|&&a| a).count()
     );
+    // Without capture, clearances are exact below the clearance that matters, and at least
+    // that above it; collisions and admissibility agree candidate by candidate.
+    for (i, c) in fast.candidates().iter().enumerate() {
+        let exact = n.clearances_m[i];
+        assert_eq!(
+            c.colliding,
+            exact <= 0.0,
+            "candidate {i} {c:?} naive {exact}"
+        );
+        assert_eq!(c.admissible, n.admissible[i], "candidate {i}");
+        if !c.colliding {
+            let need = dwa_planner::cost::clearance_that_matters_m(
+                c.twist.v_mps,
+                c.twist.omega_radps,
+                params,
+            );
+            if exact < need {
+                assert!(
+                    (c.clearance_m - exact).abs() < 1e-9,
+                    "candidate {i}: {} vs {exact}",
+                    c.clearance_m
+                );
+            } else {
+                assert!(
+                    c.clearance_m >= need - 1e-9,
+                    "candidate {i}: {} below {need}",
+                    c.clearance_m
+                );
+            }
+        }
+    }
     // With capture on (exact clearances) the decision is the same.
     fast.set_exact_clearance(true);
     let e = fast.plan(&request(pose, now, goal, start_goal, field));
