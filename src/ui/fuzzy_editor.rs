@@ -256,7 +256,7 @@ fn rules_editor_ui(ui: &mut Ui, system: &mut FuzzySystem) {
                         .on_hover_text(format!("rule {} {}", r + 1, var.key()));
                 }
                 if ui
-                    .small_button("✖")
+                    .small_button("×")
                     .on_hover_text(format!("remove rule {}", r + 1))
                     .clicked()
                 {

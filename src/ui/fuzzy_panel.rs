@@ -171,7 +171,7 @@ pub fn rules_ui(ui: &mut Ui, fuzzy: &FuzzySystem, strengths: &[f64]) {
     Grid::new("fuzzy_rules")
         .num_columns(7)
         .striped(true)
-        .spacing([10.0, 3.0])
+        .spacing([8.0, 3.0])
         .show(ui, |ui| {
             ui.weak("#");
             ui.weak("d_o");
@@ -204,13 +204,13 @@ pub fn rules_ui(ui: &mut Ui, fuzzy: &FuzzySystem, strengths: &[f64]) {
                         value: strength,
                         max: 1.0,
                         color: if is_strongest {
-                            palette::CHOSEN.gamma_multiply(0.7)
+                            palette::STRONGEST
                         } else {
                             palette::ALPHA
                         },
                         text: &fmt_num(strength, 3),
                         accessible_name: &rule_strength_name(index, strength),
-                        size: Vec2::new(90.0, 15.0),
+                        size: Vec2::new(84.0, 15.0),
                         highlight: is_strongest,
                         ticks: &[],
                     },

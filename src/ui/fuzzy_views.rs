@@ -17,12 +17,14 @@ use egui_plot::{
 use super::fuzzy_panel::rules_ui;
 use super::help;
 use super::palette;
-use super::widgets::fmt_num;
+use super::widgets::{color_bar, fmt_num, nice_grid_spacer, tick_label};
 
 /// Samples per axis of a control surface.
 const SURFACE_SAMPLES: usize = 64;
 /// Samples of an output curve across its range (vertices are added exactly).
 const CURVE_SAMPLES: usize = 240;
+/// Width the rule table takes in the first row of [`FuzzyViews::ui`].
+const RULES_WIDTH: f32 = 372.0;
 
 /// The symbol and colour of an output.
 pub fn output_style(output: OutputId) -> (&'static str, Color32) {
@@ -116,22 +118,32 @@ impl FuzzyViews {
             }
         };
         let plot_height = ((ui.available_height() - 120.0) / 3.0).clamp(110.0, 220.0);
-        ui.columns(3, |cols| {
-            membership_ui(
-                &mut cols[0],
-                &fuzzy.d_o,
-                VarId::DO,
-                record.map(|r| r.d_o_m),
-                plot_height,
-            );
-            membership_ui(
-                &mut cols[1],
-                &fuzzy.d_g,
-                VarId::DG,
-                record.map(|r| r.d_g_m),
-                plot_height,
-            );
-            rules_ui(&mut cols[2], fuzzy, strengths);
+        // Row 1: the two inputs share what the rule table (fixed width) leaves.
+        ui.horizontal_top(|ui| {
+            let spacing = ui.spacing().item_spacing.x;
+            let input_width =
+                ((ui.available_width() - RULES_WIDTH - 2.0 * spacing) / 2.0).max(160.0);
+            ui.vertical(|ui| {
+                ui.set_width(input_width);
+                membership_ui(
+                    ui,
+                    &fuzzy.d_o,
+                    VarId::DO,
+                    record.map(|r| r.d_o_m),
+                    plot_height,
+                );
+            });
+            ui.vertical(|ui| {
+                ui.set_width(input_width);
+                membership_ui(
+                    ui,
+                    &fuzzy.d_g,
+                    VarId::DG,
+                    record.map(|r| r.d_g_m),
+                    plot_height,
+                );
+            });
+            ui.vertical(|ui| rules_ui(ui, fuzzy, strengths));
         });
         ui.separator();
         ui.columns(3, |cols| {
@@ -218,6 +230,10 @@ pub fn membership_ui(ui: &mut Ui, var: &FuzzyVariable, which: VarId, x: Option<f
     });
     let xs = curve_xs(var);
     Plot::new(("membership", var.name.as_str()))
+        .x_grid_spacer(nice_grid_spacer(72.0))
+        .y_grid_spacer(nice_grid_spacer(30.0))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
         .height(height)
         .allow_zoom(false)
         .allow_drag(false)
@@ -232,7 +248,7 @@ pub fn membership_ui(ui: &mut Ui, var: &FuzzyVariable, which: VarId, x: Option<f
         })
         .y_axis_min_width(22.0)
         .show(ui, |plot_ui| {
-            plot_ui.set_plot_bounds(PlotBounds::from_min_max([var.min, 0.0], [var.max, 1.12]));
+            plot_ui.set_plot_bounds(padded_bounds(var));
             for (k, set) in var.sets.iter().enumerate() {
                 let points: Vec<[f64; 2]> = xs.iter().map(|&x| [x, set.membership(x)]).collect();
                 let shade = set_shade(color, k, var.sets.len());
@@ -292,6 +308,10 @@ pub fn output_sets_ui(
     let xs = curve_xs(var);
     let clip = controller.clip_levels(output, strengths);
     Plot::new(("output_sets", var.name.as_str()))
+        .x_grid_spacer(nice_grid_spacer(72.0))
+        .y_grid_spacer(nice_grid_spacer(30.0))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
         .height(height)
         .allow_zoom(false)
         .allow_drag(false)
@@ -302,7 +322,7 @@ pub fn output_sets_ui(
         .x_axis_label(symbol)
         .y_axis_min_width(22.0)
         .show(ui, |plot_ui| {
-            plot_ui.set_plot_bounds(PlotBounds::from_min_max([var.min, 0.0], [var.max, 1.12]));
+            plot_ui.set_plot_bounds(padded_bounds(var));
             let faint = Color32::from_gray(140);
             for (k, set) in var.sets.iter().enumerate() {
                 let full: Vec<[f64; 2]> = xs.iter().map(|&x| [x, set.membership(x)]).collect();
@@ -376,9 +396,13 @@ fn surface_ui(
                 .color(color),
         )
         .on_hover_text(help::SURFACES);
-        ui.weak(format!("{} … {}", fmt_num(var.min, 1), fmt_num(var.max, 1)));
+        color_bar(ui, &fmt_num(var.min, 1), &fmt_num(var.max, 1));
     });
     Plot::new(("surface", var.name.as_str()))
+        .x_grid_spacer(nice_grid_spacer(72.0))
+        .y_grid_spacer(nice_grid_spacer(30.0))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
         .height(height)
         .allow_zoom(false)
         .allow_drag(false)
@@ -420,6 +444,14 @@ fn surface_ui(
                 );
             }
         });
+}
+
+/// The bounds of a membership plot: the variable's range with a small margin on x (so the
+/// labels of the shoulder sets at the ends stay readable) and [0, 1] on y with room above for
+/// the labels.
+fn padded_bounds(var: &FuzzyVariable) -> PlotBounds {
+    let margin = 0.04 * (var.max - var.min);
+    PlotBounds::from_min_max([var.min - margin, -0.03], [var.max + margin, 1.14])
 }
 
 /// The x values an output or membership curve is drawn at: an even grid plus every triangle

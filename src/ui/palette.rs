@@ -24,6 +24,8 @@ pub const DIST_GOAL: Color32 = Color32::from_rgb(120, 170, 240);
 pub const SELECTED: Color32 = Color32::from_rgb(245, 80, 80);
 /// The chosen candidate / operating point.
 pub const CHOSEN: Color32 = Color32::from_rgb(255, 255, 255);
+/// The strongest rule's bar: a warm accent that reads on both themes.
+pub const STRONGEST: Color32 = Color32::from_rgb(250, 200, 80);
 /// Colliding candidates (clearance ≤ 0).
 pub const COLLIDING: Color32 = Color32::from_rgb(220, 50, 50);
 /// Candidates refused by Va (too fast to stop in time), not colliding.

@@ -439,11 +439,10 @@ fn run_ui(ui: &mut Ui, params: &mut Params) {
             ui.end_row();
 
             let mut sensor_on = params.sensor_range_m.is_some();
-            if ui
+            let sensor_switch = ui
                 .checkbox(&mut sensor_on, "sensor range")
-                .on_hover_text(help::SENSOR_RANGE)
-                .changed()
-            {
+                .on_hover_text(help::SENSOR_RANGE);
+            if sensor_switch.changed() {
                 params.sensor_range_m = sensor_on.then_some(DEFAULT_SENSOR_RANGE_M);
             }
             match params.sensor_range_m.as_mut() {
@@ -454,6 +453,7 @@ fn run_ui(ui: &mut Ui, params: &mut Params) {
                             .speed(0.05)
                             .suffix(" m"),
                     )
+                    .labelled_by(sensor_switch.id)
                     .on_hover_text(help::SENSOR_RANGE);
                 }
                 None => {

@@ -8,6 +8,7 @@ use egui_plot::{Corner, Legend, Line, Plot, PlotPoints, VLine};
 
 use super::help;
 use super::palette;
+use super::widgets::{nice_grid_spacer, tick_label};
 
 /// The id group that links the plots' time axes and cursors.
 const TIME_LINK: &str = "dwa_time_axis";
@@ -167,6 +168,10 @@ fn one_plot(
     });
     let link = Id::unique(TIME_LINK);
     let mut plot = Plot::new(spec.id)
+        .x_grid_spacer(nice_grid_spacer(72.0))
+        .y_grid_spacer(nice_grid_spacer(30.0))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
         .height(height)
         .link_axis(link, Vec2b::new(true, false))
         .link_cursor(link, Vec2b::new(true, false))

@@ -49,25 +49,27 @@ pub fn timeline_ui(
         let mut index = selected.unwrap_or(last);
         let step_button =
             |ui: &mut Ui, text: &str, hint: &str| ui.button(text).on_hover_text(hint).clicked();
-        if step_button(ui, "⏮", "First cycle") {
+        if step_button(ui, "«", "First cycle") {
             index = 0;
         }
-        if step_button(ui, "⏴", "Previous cycle") {
+        if step_button(ui, "‹", "Previous cycle") {
             index = index.saturating_sub(1);
         }
-        let width = (ui.available_width() - 220.0).max(80.0);
+        // Leave room for the slider's name, the two buttons after it and the reading.
+        let width = (ui.available_width() - 270.0).max(80.0);
         ui.spacing_mut().slider_width = width;
         let slider = ui
             .add(
                 Slider::new(&mut index, 0..=last)
                     .text("cycle")
+                    .show_value(false)
                     .clamping(egui::SliderClamping::Always),
             )
             .on_hover_text(help::TIMELINE);
-        if step_button(ui, "⏵", "Next cycle") {
+        if step_button(ui, "›", "Next cycle") {
             index = (index + 1).min(last);
         }
-        if step_button(ui, "⏭", "Newest cycle") {
+        if step_button(ui, "»", "Newest cycle") {
             index = last;
         }
         let changed_index = index != selected.unwrap_or(last) || slider.changed();

@@ -15,7 +15,7 @@ use egui_plot::{Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, Poin
 
 use super::help;
 use super::palette;
-use super::widgets::fmt_num;
+use super::widgets::{fmt_num, nice_grid_spacer, tick_label};
 
 /// Number of colour bins the scores are drawn with (one plot item per bin).
 const SCORE_BINS: usize = 16;
@@ -101,12 +101,12 @@ pub fn velocity_space_ui(
         deg(window.omega_hi - window.omega_lo).max(deg(params.omega_resolution_radps) * 2.0);
     let bounds = PlotBounds::from_min_max(
         [
-            deg(window.omega_lo) - 0.35 * w_span,
-            window.v_lo - 0.35 * v_span,
+            deg(window.omega_lo) - 0.45 * w_span,
+            window.v_lo - 0.45 * v_span,
         ],
         [
-            deg(window.omega_hi) + 0.35 * w_span,
-            window.v_hi + 0.35 * v_span,
+            deg(window.omega_hi) + 0.45 * w_span,
+            window.v_hi + 0.45 * v_span,
         ],
     );
     let range = score_range(candidates);
@@ -114,6 +114,10 @@ pub fn velocity_space_ui(
         (ui.available_height() - 2.0 * ui.text_style_height(&egui::TextStyle::Body) - 16.0)
             .clamp(140.0, 420.0);
     let plot = Plot::new("velocity_space")
+        .x_grid_spacer(nice_grid_spacer(72.0))
+        .y_grid_spacer(nice_grid_spacer(30.0))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
         .height(height)
         .x_axis_label("ω [°/s]")
         .y_axis_label("v [m/s]")
@@ -317,7 +321,7 @@ fn legend_ui(ui: &mut Ui) {
 /// The inset: Vs at true scale with Vd as a filled rectangle, in the top-left corner of the
 /// plot, so that the zoom is not mistaken for the whole velocity space.
 fn inset_ui(ui: &Ui, plot_rect: Rect, record: &CycleRecord, current: Twist, params: &Params) {
-    let size = Vec2::new(96.0, 64.0);
+    let size = Vec2::new(78.0, 52.0);
     let rect = Rect::from_min_size(plot_rect.min + Vec2::new(44.0, 6.0), size);
     if plot_rect.width() < 260.0 || plot_rect.height() < 120.0 {
         return;

@@ -1,0 +1,614 @@
+//! UI tests of the panels in `dwa_studio::ui` (egui_kittest): each panel is rendered from a
+//! real cycle of a short planner run and must show that cycle's values; controls must keep
+//! the parameters valid. Snapshot images go to `tests/snapshots/` (regenerate with
+//! `UPDATE_SNAPSHOTS=1 cargo test --test panels`).
+
+use dwa_planner::{
+    CycleRecord, FuzzySystem, Grid, Improvements, OutputId, Params, Pose, Run, Twist,
+};
+use dwa_studio::ui::{
+    candidate_inspector, fuzzy_editor, fuzzy_panel, fuzzy_views, metrics_panel, params_panel,
+    plots, timeline, velocity_space,
+};
+use egui::accesskit::Role;
+use egui::Vec2;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
+use egui_kittest::Harness;
+
+/// A 12 × 12 m world at 0.5 m per cell with a block straight ahead of the start heading, so a
+/// short run has colliding and Va-refused candidates to show.
+fn test_world() -> (Grid, Pose, [f64; 2]) {
+    let mut rows = vec![vec![false; 24]; 24];
+    // Rows are top first: row 0 is y in [11.5, 12]. The block covers x in [3, 4.5], y in [1.5, 3].
+    for row in rows.iter_mut().take(24 - 3).skip(24 - 6) {
+        for cell in row.iter_mut().take(9).skip(6) {
+            *cell = true;
+        }
+    }
+    // A second block further on, nearer the goal.
+    for row in rows.iter_mut().take(24 - 10).skip(24 - 13) {
+        for cell in row.iter_mut().take(17).skip(14) {
+            *cell = true;
+        }
+    }
+    let grid = Grid::from_rows_top_first(&rows, 0.5, [0.0, 0.0]).expect("equal rows");
+    (grid, Pose::new(1.0, 1.0, 18f64.to_radians()), [11.0, 10.0])
+}
+
+/// A run of the improved planner for `cycles` cycles with candidates captured.
+fn short_run(params: Params, cycles: usize) -> Run {
+    let (grid, start, goal) = test_world();
+    let mut run =
+        Run::from_parts(grid, start, goal, params, FuzzySystem::paper()).expect("valid run");
+    run.set_capture_candidates(true);
+    for _ in 0..cycles {
+        if run.step().is_some() {
+            break;
+        }
+    }
+    run
+}
+
+fn improved_run(cycles: usize) -> Run {
+    short_run(Params::paper_improved(), cycles)
+}
+
+fn last_record(run: &Run) -> CycleRecord {
+    run.trace().last().cloned().expect("at least one cycle")
+}
+
+// ---------------------------------------------------------------------------------------------
+// Planner panel
+
+/// The panel's state in a test: the parameters and how many frames reported a change.
+struct ParamsState {
+    params: Params,
+    changes: usize,
+}
+
+fn params_harness(params: Params) -> Harness<'static, ParamsState> {
+    Harness::builder()
+        .with_size(Vec2::new(420.0, 980.0))
+        .build_ui_state(
+            |ui, state: &mut ParamsState| {
+                if params_panel::params_ui(ui, &mut state.params) {
+                    state.changes += 1;
+                }
+            },
+            ParamsState { params, changes: 0 },
+        )
+}
+
+#[test]
+fn paper_defaults_button_restores_paper_improved() {
+    let mut params = Params::paper_original(1.7, 0.4);
+    params.v_max_mps = 2.5;
+    params.robot_radius_m = 0.5;
+    params.sensor_range_m = Some(3.0);
+    let mut harness = params_harness(params);
+    harness.run();
+    assert_eq!(
+        harness.state().changes,
+        0,
+        "showing the panel changes nothing"
+    );
+    assert_ne!(harness.state().params, Params::paper_improved());
+    harness.get_by_label("Paper defaults").click();
+    harness.run();
+    assert_eq!(harness.state().params, Params::paper_improved());
+    assert_eq!(harness.state().changes, 1, "the reset is reported once");
+}
+
+#[test]
+fn showing_paper_parameters_reports_no_change() {
+    // Degree/radian conversion must never report a change the user did not make.
+    for params in [Params::paper_improved(), Params::paper_original(0.8, 0.3)] {
+        let mut harness = params_harness(params.clone());
+        harness.run_steps(5);
+        assert_eq!(harness.state().changes, 0);
+        assert_eq!(harness.state().params, params);
+    }
+}
+
+#[test]
+fn angles_are_shown_in_degrees_and_stored_in_radians() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    let omega_max = harness.get_by_label("ω max");
+    let shown = omega_max
+        .accesskit_node()
+        .numeric_value()
+        .expect("a number");
+    assert!((shown - 45.0).abs() < 1e-9, "shown {shown}");
+    omega_max.set_value_accesskit(30.0);
+    harness.run();
+    let stored = harness.state().params.omega_max_radps;
+    assert!(
+        (stored - 30f64.to_radians()).abs() < 1e-12,
+        "stored {stored}"
+    );
+    assert!(harness.state().changes >= 1);
+}
+
+#[test]
+fn presets_set_the_three_switches() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    harness.get_by_label("Original DWA").click();
+    harness.run();
+    assert_eq!(harness.state().params.improvements, Improvements::NONE);
+    harness.get_by_label("goal term θ·goal (Eq. 8)").click();
+    harness.run();
+    let imp = harness.state().params.improvements;
+    assert!(imp.goal_term && !imp.smooth_velocity && !imp.fuzzy_weights);
+    assert_eq!(params_panel::Preset::of(&imp), params_panel::Preset::Custom);
+    harness.get_by_label("Improved DWA").click();
+    harness.run();
+    assert_eq!(harness.state().params.improvements, Improvements::ALL);
+}
+
+/// Every drag value of the panel pushed to absurd values (both ends) leaves valid parameters.
+#[test]
+fn drag_values_cannot_leave_their_ranges() {
+    let mut start = Params::paper_original(1.0, 1.0);
+    // Enable every control: the fixed weights need fuzzy off, θ needs the goal term, l needs
+    // vel', the sensor range needs the sensor on.
+    start.improvements = Improvements {
+        smooth_velocity: true,
+        goal_term: true,
+        fuzzy_weights: false,
+    };
+    start.sensor_range_m = Some(5.0);
+    let mut harness = params_harness(start);
+    harness.run();
+    let labels: Vec<String> = harness
+        .query_all_by_role(Role::SpinButton)
+        .filter_map(|node| node.accesskit_node().label())
+        .collect();
+    assert!(
+        labels.len() >= 21 && labels.iter().any(|l| l == "sensor range"),
+        "expected every parameter, found {labels:?}"
+    );
+    for extreme in [1e12, -1e12, 0.0, 1e-12] {
+        for label in &labels {
+            let node = harness.get_by_label(label);
+            node.set_value_accesskit(extreme);
+            harness.run();
+            let params = &harness.state().params;
+            assert_eq!(
+                params.validate(),
+                Ok(()),
+                "after setting {label:?} to {extreme}"
+            );
+        }
+    }
+    let params = &harness.state().params;
+    assert!(params.l_penalty < 1.0);
+    assert!(params.v_min_mps <= params.v_max_mps);
+    assert!(params.predict_time_s >= params.dt_s);
+}
+
+#[test]
+fn l_penalty_is_capped_below_one() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    harness
+        .get_by_label("l velocity-change penalty")
+        .set_value_accesskit(5.0);
+    harness.run();
+    let l = harness.state().params.l_penalty;
+    assert!(l < 1.0 && l > 0.9, "l = {l}");
+}
+
+#[test]
+fn params_panel_snapshot() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    harness.fit_contents();
+    harness.snapshot("params_panel");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fuzzy gauges and rules
+
+#[test]
+fn gauges_show_this_cycles_weights_and_inputs() {
+    let run = improved_run(40);
+    let record = last_record(&run);
+    let fuzzy = FuzzySystem::paper();
+    let shown = record.clone();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(300.0, 220.0))
+        .build_ui(move |ui| fuzzy_panel::fuzzy_gauges_ui(ui, Some(&shown), &fuzzy, true));
+    harness.run();
+    let w = record.weights;
+    for (symbol, value) in [
+        ("β", w.beta),
+        ("γ", w.gamma),
+        ("θ", w.theta),
+        ("α", w.alpha),
+    ] {
+        let name = fuzzy_panel::gauge_name(symbol, value);
+        let node = harness.get_by_label(&name);
+        let bar_value = node.accesskit_node().numeric_value().expect("gauge value");
+        assert!((bar_value - value).abs() < 1e-12 || symbol != "α", "{name}");
+    }
+    // The fuzzy weights moved away from the fixed defaults: the gauges show the trace.
+    assert!(w.beta != 1.0 || w.gamma != 1.0 || w.theta != 1.0);
+    harness.get_by_label(&format!("d_o = {:.2} m", record.d_o_m));
+    harness.get_by_label(&format!("d_g = {:.2} m", record.d_g_m));
+    harness.fit_contents();
+    harness.snapshot("fuzzy_gauges");
+}
+
+#[test]
+fn rules_table_shows_this_cycles_firing_strengths() {
+    let run = improved_run(40);
+    let record = last_record(&run);
+    let fuzzy = FuzzySystem::paper();
+    assert_eq!(record.rule_strengths.len(), 9);
+    assert!(record.rule_strengths.iter().any(|&s| s > 0.0));
+    let strengths = record.rule_strengths.clone();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(380.0, 300.0))
+        .build_ui(move |ui| fuzzy_panel::rules_ui(ui, &fuzzy, &strengths));
+    harness.run();
+    for (i, &s) in record.rule_strengths.iter().enumerate() {
+        let name = fuzzy_panel::rule_strength_name(i, s);
+        let node = harness.get_by_label(&name);
+        assert_eq!(
+            node.accesskit_node().numeric_value(),
+            Some(s),
+            "rule {}",
+            i + 1
+        );
+    }
+    let strongest = fuzzy_panel::strongest_rule(&record.rule_strengths).expect("a rule fired");
+    let max = record
+        .rule_strengths
+        .iter()
+        .cloned()
+        .fold(f64::MIN, f64::max);
+    assert_eq!(record.rule_strengths[strongest], max);
+    harness.fit_contents();
+    harness.snapshot("fuzzy_rules");
+}
+
+#[test]
+fn gauges_without_a_cycle_show_dashes() {
+    let fuzzy = FuzzySystem::paper();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(300.0, 220.0))
+        .build_ui(move |ui| fuzzy_panel::fuzzy_gauges_ui(ui, None, &fuzzy, true));
+    harness.run();
+    harness.get_by_label("β = —");
+    harness.get_by_label("d_o = — m");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plots and metrics
+
+#[test]
+fn plots_render_a_trace_and_a_click_selects_a_cycle() {
+    let run = improved_run(60);
+    let trace: Vec<CycleRecord> = run.trace().to_vec();
+    let count = trace.len();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(1000.0, 220.0))
+        .build_ui_state(
+            move |ui, clicked: &mut Option<usize>| {
+                if let Some(cycle) = plots::plots_ui(ui, &trace, Some(30)) {
+                    *clicked = Some(cycle);
+                }
+            },
+            None,
+        );
+    harness.run();
+    harness.snapshot("plots");
+    // Click in the middle of the first plot (v(t)): its time axis spans the run.
+    let pos = egui::pos2(125.0, 120.0);
+    harness.hover_at(pos);
+    harness.run();
+    harness.event(egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.step();
+    harness.event(egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run();
+    let clicked = harness.state().expect("a click on a plot selects a cycle");
+    assert!(
+        clicked > 0 && clicked < count - 1,
+        "clicked {clicked} of {count}"
+    );
+}
+
+#[test]
+fn nearest_cycle_picks_the_closest_time() {
+    let run = improved_run(10);
+    let trace = run.trace();
+    assert_eq!(plots::nearest_cycle(&[], 1.0), None);
+    assert_eq!(plots::nearest_cycle(trace, -5.0), Some(0));
+    assert_eq!(plots::nearest_cycle(trace, 1e9), Some(trace.len() - 1));
+    let t = trace[4].time_s + 0.4 * (trace[5].time_s - trace[4].time_s);
+    assert_eq!(plots::nearest_cycle(trace, t), Some(4));
+    assert_eq!(plots::nearest_cycle(trace, f64::NAN), None);
+}
+
+#[test]
+fn metrics_box_shows_the_runs_metrics() {
+    let run = improved_run(80);
+    let metrics = run.metrics();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(300.0, 260.0))
+        .build_ui(move |ui| metrics_panel::metrics_ui(ui, &metrics));
+    harness.run();
+    harness.get_by_label(&metrics.steps.to_string());
+    harness.get_by_label(&format!("{:.2}", metrics.path_length_m));
+    harness.get_by_label(&format!("{:.3}", metrics.min_clearance_m));
+    let (outcome, _) = metrics_panel::outcome_text(metrics.outcome);
+    harness.get_by_label(outcome);
+    harness.fit_contents();
+    harness.snapshot("metrics");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Teaching views
+
+/// The cycle of a run with the most colliding candidates (so the views have all kinds).
+fn rich_record(run: &Run) -> (usize, CycleRecord) {
+    let (index, record) = run
+        .trace()
+        .iter()
+        .enumerate()
+        .max_by_key(|(_, r)| {
+            r.candidates.as_ref().map_or(0, |c| {
+                c.iter().filter(|c| c.colliding || !c.admissible).count()
+            })
+        })
+        .expect("cycles");
+    (index, record.clone())
+}
+
+#[test]
+fn velocity_space_shows_this_cycles_window_and_command() {
+    let run = improved_run(120);
+    let (index, record) = rich_record(&run);
+    let current = if index == 0 {
+        Twist::default()
+    } else {
+        run.trace()[index - 1].twist
+    };
+    let params = run.params().clone();
+    let shown = record.clone();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(520.0, 420.0))
+        .build_ui_state(
+            move |ui, hovered: &mut Option<usize>| {
+                let response =
+                    velocity_space::velocity_space_ui(ui, Some(&shown), current, &params);
+                *hovered = response.hovered;
+            },
+            None,
+        );
+    harness.run();
+    let v = format!("v = {:.3} m/s", record.twist.v_mps);
+    let text = harness
+        .get_by_label_contains(&v)
+        .accesskit_node()
+        .value()
+        .unwrap_or_default()
+        .to_string();
+    assert!(
+        text.contains(&format!("{} candidates", record.candidate_count)),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("{} admissible", record.admissible_count)),
+        "{text}"
+    );
+    let candidates = record.candidates.as_ref().expect("captured");
+    assert!(
+        candidates.iter().any(|c| !c.admissible),
+        "the block ahead refuses some"
+    );
+    harness.snapshot("velocity_space");
+}
+
+#[test]
+fn candidate_breakdown_sums_to_the_planners_score() {
+    let run = improved_run(120);
+    let params = run.params().clone();
+    let mut checked = 0;
+    for record in run.trace() {
+        let candidates = record.candidates.as_ref().expect("captured");
+        for (i, c) in candidates.iter().enumerate().filter(|(_, c)| c.admissible) {
+            let b = candidate_inspector::breakdown(record, i, &params).expect("breakdown");
+            assert!(
+                (b.total - c.score).abs() <= 1e-9 * c.score.abs().max(1.0),
+                "cycle at {} s candidate {i}: {} vs {}",
+                record.time_s,
+                b.total,
+                c.score
+            );
+            checked += 1;
+        }
+        if let Some(chosen) = record.chosen_index {
+            let b = candidate_inspector::breakdown(record, chosen, &params).expect("breakdown");
+            assert_eq!(b.rank, Some(1), "the chosen candidate is the best");
+        }
+    }
+    assert!(checked > 1000, "checked {checked}");
+}
+
+#[test]
+fn candidate_inspector_explains_admissibility() {
+    let run = improved_run(120);
+    let (_, record) = rich_record(&run);
+    let params = run.params().clone();
+    let candidates = record.candidates.clone().expect("captured");
+    let chosen = record.chosen_index.expect("not braking");
+    let refused = candidates
+        .iter()
+        .position(|c| !c.admissible)
+        .expect("a refused candidate");
+    for (index, expect) in [(chosen, "Admissible"), (refused, "Not admissible")] {
+        let shown = record.clone();
+        let p = params.clone();
+        let mut harness = Harness::builder()
+            .with_size(Vec2::new(460.0, 260.0))
+            .build_ui(move |ui| candidate_inspector::candidate_inspector_ui(ui, &shown, index, &p));
+        harness.run();
+        harness.get_by_label_contains(expect);
+        let c = &candidates[index];
+        let v = format!(
+            "v = {:.3} m/s, ω = {:.2} °/s",
+            c.twist.v_mps,
+            c.twist.omega_radps.to_degrees()
+        );
+        harness.get_by_label(&v);
+        if c.admissible {
+            harness.get_by_label_contains(&format!("G = {:.5}", c.score));
+            harness.fit_contents();
+            harness.snapshot("candidate_inspector");
+        }
+    }
+}
+
+#[test]
+fn fuzzy_views_show_this_cycles_inference() {
+    let run = improved_run(60);
+    let trace: Vec<CycleRecord> = run.trace().to_vec();
+    let cycle = 40;
+    let record = trace[cycle].clone();
+    let fuzzy = FuzzySystem::paper();
+    let mut views = fuzzy_views::FuzzyViews::new();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(1100.0, 820.0))
+        .build_ui(move |ui| views.ui(ui, &fuzzy, &trace, Some(cycle)));
+    harness.run();
+    // The centroid the view draws is the weight the planner used.
+    let w = record.weights;
+    for (output, value) in [
+        (OutputId::Beta, w.beta),
+        (OutputId::Gamma, w.gamma),
+        (OutputId::Theta, w.theta),
+    ] {
+        harness.get_by_label(&fuzzy_views::centroid_caption(output, value));
+    }
+    harness.get_by_label_contains(&format!("d_o = {:.2} m", record.d_o_m));
+    harness.get_by_label_contains(&format!("d_g = {:.2} m", record.d_g_m));
+    for (i, &s) in record.rule_strengths.iter().enumerate() {
+        harness.get_by_label(&fuzzy_panel::rule_strength_name(i, s));
+    }
+    harness.snapshot("fuzzy_views");
+}
+
+#[test]
+fn timeline_steps_scrubs_and_goes_live() {
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(700.0, 40.0))
+        .build_ui_state(
+            |ui, selected: &mut Option<usize>| {
+                timeline::timeline_ui(ui, selected, 10, 0.1);
+            },
+            None,
+        );
+    harness.run();
+    harness.get_by_label("‹").click();
+    harness.run();
+    assert_eq!(*harness.state(), Some(8));
+    harness.get_by_label("«").click();
+    harness.run();
+    assert_eq!(*harness.state(), Some(0));
+    harness
+        .get_by_role_and_label(Role::Slider, "cycle")
+        .set_value_accesskit(6.0);
+    harness.run();
+    assert_eq!(*harness.state(), Some(6));
+    harness
+        .get_by_role_and_label(Role::Slider, "cycle")
+        .set_value_accesskit(99.0);
+    harness.run();
+    assert_eq!(*harness.state(), Some(9), "clamped to the last cycle");
+    harness.get_by_label("Live").click();
+    harness.run();
+    assert_eq!(*harness.state(), None);
+    harness.remove_cursor();
+    harness.run();
+    harness.snapshot("timeline");
+}
+
+/// The editor's test state: the applied system and the last action.
+struct EditorState {
+    editor: fuzzy_editor::FuzzyEditor,
+    applied: FuzzySystem,
+    last: fuzzy_editor::FuzzyEditorAction,
+}
+
+#[test]
+fn fuzzy_editor_applies_valid_edits_only_and_restores_the_paper() {
+    let paper = FuzzySystem::paper();
+    let state = EditorState {
+        editor: fuzzy_editor::FuzzyEditor::new(&paper),
+        applied: paper.clone(),
+        last: fuzzy_editor::FuzzyEditorAction::None,
+    };
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(480.0, 900.0))
+        .build_ui_state(
+            |ui, s: &mut EditorState| {
+                let action = s.editor.ui(ui, &mut s.applied);
+                if action != fuzzy_editor::FuzzyEditorAction::None {
+                    s.last = action;
+                }
+            },
+            state,
+        );
+    harness.run();
+    assert_eq!(
+        harness.state().applied,
+        paper,
+        "opening the editor changes nothing"
+    );
+    harness.get_by_label("beta [0, 2]").click();
+    harness.run();
+    // Move the peak of β's M set: valid, applied.
+    harness.get_by_label("beta M b").set_value_accesskit(1.25);
+    harness.run();
+    assert_eq!(harness.state().applied.beta.sets[1].b, 1.25);
+    assert_eq!(
+        harness.state().last,
+        fuzzy_editor::FuzzyEditorAction::Applied
+    );
+    // Collapse β's S set to a point (a = b = c = 0): invalid, not applied.
+    harness.get_by_label("beta S c").set_value_accesskit(0.0);
+    harness.run();
+    assert_eq!(
+        harness.state().applied.beta.sets[0].c,
+        1.0,
+        "invalid edit not applied"
+    );
+    assert_eq!(harness.state().editor.draft().beta.sets[0].c, 0.0);
+    harness.get_by_label_contains("not applied");
+    harness.get_by_label("Restore paper").click();
+    harness.run();
+    assert_eq!(harness.state().applied, paper);
+    harness.get_by_label("Save").click();
+    harness.run();
+    assert_eq!(
+        harness.state().last,
+        fuzzy_editor::FuzzyEditorAction::Save(std::path::PathBuf::from("fuzzy.ron"))
+    );
+    harness.remove_cursor();
+    harness.run();
+    harness.fit_contents();
+    harness.snapshot("fuzzy_editor");
+}
