@@ -5,12 +5,14 @@
 //! capability). Nothing a user types or feeds in may panic.
 
 pub mod args;
+pub mod bench;
 pub mod convert;
 pub mod error;
 pub mod experiment;
 pub mod info;
 pub mod maps;
 pub mod open;
+pub mod render;
 pub mod run;
 pub mod soak;
 pub mod trace_csv;
@@ -60,6 +62,10 @@ pub enum Command {
     Info(info::InfoArgs),
     /// Convert a map between formats, by file extension.
     Convert(convert::ConvertArgs),
+    /// Headless GPU render of a run to a PNG: the map, the robot, its trail and the last cycle's candidates.
+    Render(render::RenderArgs),
+    /// The planner timings of SPEC section 9.
+    Bench(bench::BenchArgs),
     /// Soak test: N random maps, both planners; fails on any panic, NaN or broken invariant.
     Soak(soak::SoakArgs),
 }
@@ -96,6 +102,8 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Experiment(arguments)) => experiment::run(&arguments),
         Some(Command::Info(arguments)) => info::run(&arguments),
         Some(Command::Convert(arguments)) => convert::run(&arguments),
+        Some(Command::Render(arguments)) => render::run(&arguments),
+        Some(Command::Bench(arguments)) => bench::run(&arguments),
         Some(Command::Soak(arguments)) => soak::run(&arguments),
     }
 }

@@ -31,13 +31,9 @@ impl PlannerKind {
     }
 }
 
-/// Flags of `dwa-studio run`.
+/// The planner flags shared by `run` and `render`.
 #[derive(Clone, Debug, Args)]
-pub struct RunArgs {
-    /// The map and optional start/goal overrides.
-    #[command(flatten)]
-    pub map: MapArgs,
-
+pub struct PlannerArgs {
     /// The planner.
     #[arg(long, value_enum, default_value_t = PlannerKind::Improved)]
     pub planner: PlannerKind,
@@ -66,6 +62,18 @@ pub struct RunArgs {
     /// Sensor range in metres: the planner knows only obstacles seen within it so far.
     #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
     pub sensor_range: Option<f64>,
+}
+
+/// Flags of `dwa-studio run`.
+#[derive(Clone, Debug, Args)]
+pub struct RunArgs {
+    /// The map and optional start/goal overrides.
+    #[command(flatten)]
+    pub map: MapArgs,
+
+    /// The planner and its weights.
+    #[command(flatten)]
+    pub planner: PlannerArgs,
 
     /// Write the per-cycle trace as CSV (one row per cycle, a header row).
     #[arg(long, value_name = "FILE")]
@@ -88,7 +96,7 @@ pub struct PlannerSetup {
 }
 
 /// Builds the parameters of a run from the flags.
-pub fn planner_setup(arguments: &RunArgs) -> Result<PlannerSetup, CliError> {
+pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> {
     let (mut params, fixed_beta_gamma) = match arguments.planner {
         PlannerKind::Original => {
             if arguments.theta.is_some() {
@@ -251,7 +259,7 @@ pub fn run_once(map: &Map, setup: &PlannerSetup) -> Result<(Run, RunReport), Cli
 /// `dwa-studio run`.
 pub fn run(arguments: &RunArgs) -> Result<(), CliError> {
     let map = arguments.map.load()?;
-    let setup = planner_setup(arguments)?;
+    let setup = planner_setup(&arguments.planner)?;
     let (run, report) = run_once(&map, &setup)?;
     if let Some(path) = &arguments.log {
         let file = File::create(path).map_err(|error| CliError::file(path, "create", &error))?;

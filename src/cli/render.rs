@@ -1,0 +1,98 @@
+//! `dwa-studio render`: a headless GPU render of a run to a PNG (SPEC section 8).
+//!
+//! Loads the map, runs N cycles with candidate capture on, and draws the map, the robot, its
+//! trail and every candidate of the last cycle with the app's own renderer, offscreen.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use dwa_planner::FuzzySystem;
+
+use super::args::MapArgs;
+use super::run::{planner_setup, start_run, PlannerArgs};
+use super::CliError;
+use crate::render::{render_run_png, RenderError, SceneOptions};
+
+/// Largest image side accepted on the command line; the GPU's own limit may be lower and is
+/// checked by the renderer.
+pub const MAX_SIDE_PX: u32 = 16_384;
+
+/// Flags of `dwa-studio render`.
+#[derive(Clone, Debug, Args)]
+pub struct RenderArgs {
+    /// The map and optional start/goal overrides.
+    #[command(flatten)]
+    pub map: MapArgs,
+
+    /// The PNG file to write.
+    #[arg(long, value_name = "PNG")]
+    pub out: PathBuf,
+
+    /// Control cycles to run before drawing (0: the map, start and goal only).
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
+    pub steps: u64,
+
+    /// Image width, pixels.
+    #[arg(long, value_name = "W", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)))]
+    pub width: u32,
+
+    /// Image height, pixels.
+    #[arg(long, value_name = "H", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)))]
+    pub height: u32,
+
+    /// Render the whole app window (panels, gauges, plots) instead of the canvas alone.
+    #[arg(long)]
+    pub ui: bool,
+
+    /// The planner and its weights.
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+/// `dwa-studio render`.
+pub fn run(arguments: &RenderArgs) -> Result<(), CliError> {
+    let map = arguments.map.load()?;
+    let setup = planner_setup(&arguments.planner)?;
+    if arguments.ui {
+        return Err(CliError::failure(
+            "render --ui: the offscreen whole-window render is not built yet in this version",
+        ));
+    }
+    let mut run = start_run(&map, setup.params, FuzzySystem::paper())
+        .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
+    run.set_capture_candidates(true);
+    for _ in 0..arguments.steps {
+        if run.step().is_some() {
+            break;
+        }
+    }
+    render_run_png(
+        &run,
+        &SceneOptions::default(),
+        arguments.width,
+        arguments.height,
+        &arguments.out,
+    )
+    .map_err(render_error)?;
+    println!(
+        "{}: {} × {} px after {} cycles{}",
+        arguments.out.display(),
+        arguments.width,
+        arguments.height,
+        run.trace().len(),
+        run.outcome()
+            .map_or_else(String::new, |outcome| format!(" (run ended: {outcome})"))
+    );
+    Ok(())
+}
+
+/// A file the user named that cannot be written, or a size the GPU refuses, is bad input;
+/// no adapter or a failed read-back is a missing capability.
+fn render_error(error: RenderError) -> CliError {
+    match error {
+        RenderError::BadSize { .. } | RenderError::Io { .. } => {
+            CliError::bad_input(error.to_string())
+        }
+        RenderError::Gpu(_) | RenderError::Readback(_) => CliError::failure(error.to_string()),
+    }
+}
