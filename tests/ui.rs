@@ -200,3 +200,41 @@ fn whole_window_snapshot() {
     h.run();
     h.snapshot("app_window");
 }
+
+#[test]
+fn offscreen_window_render_shows_panels_and_a_painted_cell() {
+    let mut app = new_app();
+    // An obstacle block in the middle of the map, painted through the state.
+    for ix in 10..14 {
+        for iy in 10..14 {
+            app.state.map.grid.set(ix, iy, true);
+        }
+    }
+    let grid = app.state.map.grid.clone();
+    app.state.install_map(app.state.map.clone(), None);
+    let image = dwa_studio::app::render_app_ui(&mut app, 1280, 800, 1.0, 3).expect("offscreen ui");
+    assert_eq!(image.dimensions(), (1280, 800));
+    let [x, y] = grid.cell_center_m(12, 12);
+    let p = app
+        .canvas
+        .screen_from_world([x, y])
+        .expect("canvas laid out");
+    let px = image.get_pixel(p.x as u32, p.y as u32).0;
+    let obstacle = dwa_studio::render::palette::OBSTACLE;
+    let close = px
+        .iter()
+        .zip(obstacle)
+        .all(|(a, b)| (i32::from(*a) - i32::from(b)).abs() <= 8);
+    assert!(
+        close,
+        "obstacle cell drawn at {p:?}: {px:?} vs {obstacle:?}"
+    );
+    // A free cell is drawn in the free colour, so the check above can fail.
+    let [fx, fy] = grid.cell_center_m(3, 18);
+    let q = app
+        .canvas
+        .screen_from_world([fx, fy])
+        .expect("canvas laid out");
+    let free = image.get_pixel(q.x as u32, q.y as u32).0;
+    assert_ne!(free, px, "free and obstacle cells differ");
+}

@@ -5,16 +5,14 @@
 
 use std::sync::Arc;
 
-use dwa_planner::robot::rollout;
-use dwa_planner::CycleRecord;
 use egui::{PointerButton, Pos2, Rect, Sense, Stroke};
 
 use super::state::AppState;
 use crate::editor::{Preview, Tool};
-use crate::render::scene::{cell, next_revision, robot_color};
+use crate::render::scene::robot_color;
 use crate::render::{
-    egui_bridge, Camera, CandidateKind, CandidatePath, DistanceImage, GoalMarker, GridImage,
-    RobotMarker, Scene, StartMarker, Trail,
+    egui_bridge, scene_from_run, Camera, DistanceImage, GoalMarker, GridImage, RobotMarker, Scene,
+    StartMarker, Trail,
 };
 
 /// Free space around the map when it is fitted to the canvas, in points.
@@ -250,24 +248,19 @@ impl Canvas {
                 return image.clone();
             }
         }
-        let world = state.run.world_grid();
-        let known = state.run.known_grid();
-        let [ox, oy] = world.origin_m();
-        let mut image = GridImage::new(
-            world.width() as u32,
-            world.height() as u32,
-            world.resolution_m() as f32,
-            [ox as f32, oy as f32],
+        // Updated in place: unchanged cells keep the renderer from uploading them again.
+        let mut image = match self.grid_cache.take() {
+            Some((_, image)) => image,
+            None => Arc::new(scene_from_run::grid_image(
+                state.run.world_grid(),
+                state.run.known_grid(),
+            )),
+        };
+        scene_from_run::update_grid_image(
+            Arc::make_mut(&mut image),
+            state.run.world_grid(),
+            state.run.known_grid(),
         );
-        for (i, (&occupied, &seen)) in world.cells().iter().zip(known.cells()).enumerate() {
-            image.cells[i] = match (occupied, seen) {
-                (false, _) => cell::FREE,
-                (true, true) => cell::OBSTACLE,
-                (true, false) => cell::UNSEEN_OBSTACLE,
-            };
-        }
-        image.revision = next_revision();
-        let image = Arc::new(image);
         self.grid_cache = Some((state.grid_revision, image.clone()));
         image
     }
@@ -278,26 +271,10 @@ impl Canvas {
                 return image.clone();
             }
         }
-        let grid = state.run.known_grid();
-        let field = state.run.field();
-        let mut values_m = Vec::with_capacity(grid.width() * grid.height());
-        for iy in 0..grid.height() {
-            for ix in 0..grid.width() {
-                let [x, y] = grid.cell_center_m(ix, iy);
-                values_m.push(field.distance_m(x, y) as f32);
-            }
-        }
-        let [ox, oy] = grid.origin_m();
-        let image = Arc::new(DistanceImage {
-            width: grid.width() as u32,
-            height: grid.height() as u32,
-            resolution_m: grid.resolution_m() as f32,
-            origin_m: [ox as f32, oy as f32],
-            values_m,
-            max_m: state.run.params().dist_cap_m as f32,
-            contour_step_m: 0.5,
-            revision: next_revision(),
-        });
+        let image = Arc::new(scene_from_run::distance_image(
+            state.run.field(),
+            state.run.known_grid(),
+        ));
         self.distance_cache = Some((state.grid_revision, image.clone()));
         image
     }
@@ -318,7 +295,7 @@ impl Canvas {
         }
         if self.view.candidates {
             if let Some(record) = record {
-                scene.candidates = candidate_paths(record, run.params());
+                scene.candidates = scene_from_run::candidate_paths(record, run.params());
             }
         }
         let trail_end = match (state.selected_cycle, shown) {
@@ -353,51 +330,4 @@ impl Canvas {
         });
         scene
     }
-}
-
-/// The candidate trajectories of one cycle, the chosen one last (drawn on top).
-pub fn candidate_paths(record: &CycleRecord, params: &dwa_planner::Params) -> Vec<CandidatePath> {
-    let Some(candidates) = &record.candidates else {
-        return Vec::new();
-    };
-    let (lo, hi) = candidates
-        .iter()
-        .filter(|c| c.admissible && c.score.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-            (lo.min(c.score), hi.max(c.score))
-        });
-    let mut paths: Vec<CandidatePath> = candidates
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let kind = if Some(i) == record.chosen_index {
-                CandidateKind::Chosen
-            } else if c.colliding {
-                CandidateKind::Colliding
-            } else if !c.admissible {
-                CandidateKind::NonAdmissible
-            } else {
-                CandidateKind::Admissible
-            };
-            let score = if hi > lo {
-                ((c.score - lo) / (hi - lo)) as f32
-            } else {
-                1.0
-            };
-            let mut points_m = Vec::with_capacity(32);
-            points_m.push([record.pose.x as f32, record.pose.y as f32]);
-            points_m.extend(
-                rollout(record.pose, c.twist, params)
-                    .iter()
-                    .map(|p| [p.x as f32, p.y as f32]),
-            );
-            CandidatePath {
-                points_m,
-                kind,
-                score: score.clamp(0.0, 1.0),
-            }
-        })
-        .collect();
-    paths.sort_by_key(|p| p.kind == CandidateKind::Chosen);
-    paths
 }

@@ -9,6 +9,7 @@ pub mod canvas;
 pub mod file_dialog;
 pub mod layout;
 pub mod notices;
+pub mod offscreen_ui;
 pub mod playback;
 pub mod recovery;
 pub mod shell;
@@ -20,6 +21,7 @@ use std::time::Duration;
 use dwa_planner::Pose;
 
 pub use layout::App;
+pub use offscreen_ui::render_app_ui;
 pub use state::AppState;
 
 use recovery::Recovery;
