@@ -534,8 +534,16 @@ fn sample_scene_saves_as_png() {
     save_png(&img, &path).expect("save");
     let back = image::open(&path).expect("read back").to_rgba8();
     assert_eq!(back, img, "PNG round trip is lossless");
-    if keep.is_none() {
-        std::fs::remove_file(&path).expect("remove temp");
+    match keep {
+        None => std::fs::remove_file(&path).expect("remove temp"),
+        Some(_) => {
+            // A close-up around the robot, to look at line and marker quality.
+            let mut close_up = cam;
+            close_up.center_m = [3.4, 4.0];
+            close_up.pixels_per_m *= 4.0;
+            let zoomed = off.render(&scene, &close_up, w, h).expect("render");
+            save_png(&zoomed, &path.with_extension("zoom.png")).expect("save");
+        }
     }
 }
 
@@ -659,4 +667,80 @@ fn render_run_png_writes_a_png_of_the_requested_size() {
         img.pixels().any(|p| p.0 == palette::OBSTACLE),
         "the map's blocks are drawn"
     );
+}
+
+/// A scene with one robot at the world origin, for the egui tests.
+fn origin_robot_scene() -> Scene {
+    let mut scene = Scene::with_grid(GridImage::new(4, 4, 1.0, [-2.0, -2.0]));
+    scene.grid_lines = false;
+    scene.robots.push(RobotMarker {
+        position_m: [0.0, 0.0],
+        heading_rad: 0.0,
+        radius_m: 0.5,
+        color: palette::ROBOT_A,
+        sensor_range_m: None,
+    });
+    scene
+}
+
+/// Renders a 200 × 160 point egui window (at `pixels_per_point`) whose central area at
+/// (40, 30)–(160, 130) is the canvas, with or without the renderer installed.
+fn egui_canvas_image(install: bool, pixels_per_point: f32) -> RgbaImage {
+    use dwa_studio::render::egui_bridge;
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    if install {
+        egui_bridge::install(&render_state);
+        assert!(egui_bridge::is_installed(&render_state));
+    } else {
+        assert!(!egui_bridge::is_installed(&render_state));
+    }
+    let scene = Arc::new(origin_robot_scene());
+    let mut harness = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(200.0, 160.0))
+        .with_pixels_per_point(pixels_per_point)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            render_state,
+        ))
+        .build_ui(move |ui| {
+            let rect = egui::Rect::from_min_max(egui::pos2(40.0, 30.0), egui::pos2(160.0, 130.0));
+            // Camera in points: the origin at the canvas centre, 20 points per metre.
+            let camera = Camera::new([0.0, 0.0], 20.0);
+            ui.painter()
+                .add(egui_bridge::canvas_callback(rect, scene.clone(), camera));
+        });
+    harness.run();
+    harness.render().expect("egui frame renders")
+}
+
+#[test]
+fn egui_bridge_draws_the_scene_inside_the_canvas_rect() {
+    for ppp in [1.0f32, 2.0] {
+        let img = egui_canvas_image(true, ppp);
+        let px = |x: f32, y: f32| img.get_pixel((x * ppp) as u32, (y * ppp) as u32).0;
+        // The canvas centre (100, 80) shows the robot at the world origin.
+        assert!(
+            close(px(100.5, 80.5), palette::ROBOT_A, 2),
+            "ppp {ppp}: {:?}",
+            px(100.5, 80.5)
+        );
+        // Inside the canvas, away from the robot: a free cell (the map spans ±2 m = ±40 pt).
+        assert!(
+            close(px(75.5, 60.5), palette::FREE, 2),
+            "ppp {ppp}: {:?}",
+            px(75.5, 60.5)
+        );
+        // Outside the canvas rect egui's own background remains.
+        let outside = px(10.5, 10.5);
+        assert!(!close(outside, palette::FREE, 2) && !close(outside, palette::BACKGROUND, 2));
+    }
+}
+
+#[test]
+fn egui_bridge_without_install_draws_nothing_and_does_not_panic() {
+    let img = egui_canvas_image(false, 1.0);
+    let centre = img.get_pixel(100, 80).0;
+    assert!(!close(centre, palette::ROBOT_A, 10), "{centre:?}");
 }
