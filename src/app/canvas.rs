@@ -37,7 +37,7 @@ impl Default for CanvasView {
 }
 
 /// The canvas's own state: camera, caches and where it was last laid out.
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub struct Canvas {
     pub camera: Camera,
     pub view: CanvasView,
@@ -50,20 +50,6 @@ pub struct Canvas {
     fitted_size: Option<[f32; 2]>,
     grid_cache: Option<(u64, Arc<GridImage>)>,
     distance_cache: Option<(u64, Arc<DistanceImage>)>,
-}
-
-impl Default for Canvas {
-    fn default() -> Self {
-        Self {
-            camera: Camera::default(),
-            view: CanvasView::default(),
-            rect: None,
-            fitted_revision: None,
-            fitted_size: None,
-            grid_cache: None,
-            distance_cache: None,
-        }
-    }
 }
 
 impl Canvas {
