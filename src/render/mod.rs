@@ -2,7 +2,7 @@
 //! layer per file, drawing a plain-data [`Scene`] through a [`Camera`].
 //!
 //! Data flows map → planner → trace → [`Scene`] → [`Renderer`]. The renderer knows the
-//! planner's data types (for [`scene_from_run`]) but nothing of egui panels; its one bridge
+//! planner's data types (for [`mod@scene_from_run`]) but nothing of egui panels; its one bridge
 //! into egui is [`egui_bridge`]. It renders headless too ([`offscreen`]), for the `render`
 //! command and the tests.
 //!
