@@ -331,6 +331,25 @@ fn plots_render_a_trace_and_a_click_selects_a_cycle() {
 }
 
 #[test]
+fn compare_plots_overlay_two_runs() {
+    let improved = improved_run(60);
+    let original = short_run(Params::paper_original(0.8, 0.3), 60);
+    let a: Vec<CycleRecord> = improved.trace().to_vec();
+    let b: Vec<CycleRecord> = original.trace().to_vec();
+    let selected = a[30].time_s;
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(1000.0, 220.0))
+        .build_ui(move |ui| {
+            plots::compare_plots_ui(ui, &[("improved", &a), ("original", &b)], Some(selected));
+        });
+    harness.run();
+    // The run legend names both runs.
+    harness.get_by_label("improved");
+    harness.get_by_label("original");
+    harness.snapshot("compare_plots");
+}
+
+#[test]
 fn nearest_cycle_picks_the_closest_time() {
     let run = improved_run(10);
     let trace = run.trace();
@@ -393,7 +412,7 @@ fn velocity_space_shows_this_cycles_window_and_command() {
         .build_ui_state(
             move |ui, hovered: &mut Option<usize>| {
                 let response =
-                    velocity_space::velocity_space_ui(ui, Some(&shown), current, &params);
+                    velocity_space::velocity_space_ui(ui, Some(&shown), current, &params, None);
                 *hovered = response.hovered;
             },
             None,
@@ -420,6 +439,18 @@ fn velocity_space_shows_this_cycles_window_and_command() {
         "the block ahead refuses some"
     );
     harness.snapshot("velocity_space");
+    // Moving the pointer down the middle of the plot passes over samples: each one hovered
+    // is reported by its index in the record's candidates.
+    let mut hovered = Vec::new();
+    for step in 0..80 {
+        harness.hover_at(egui::pos2(270.0, 40.0 + 4.0 * step as f32));
+        harness.run();
+        if let Some(i) = *harness.state() {
+            hovered.push(i);
+        }
+    }
+    assert!(!hovered.is_empty(), "no sample was hovered");
+    assert!(hovered.iter().all(|&i| i < candidates.len()));
 }
 
 #[test]

@@ -23,6 +23,6 @@ pub use fuzzy_panel::{fuzzy_gauges_ui, rules_ui};
 pub use fuzzy_views::FuzzyViews;
 pub use metrics_panel::{metrics_table_ui, metrics_ui};
 pub use params_panel::params_ui;
-pub use plots::plots_ui;
+pub use plots::{compare_plots_ui, plots_ui};
 pub use timeline::{shown_cycle, timeline_ui};
 pub use velocity_space::{velocity_space_ui, VelocitySpaceResponse};

@@ -115,8 +115,7 @@ fn preset_ui(ui: &mut Ui, params: &mut Params) {
 /// named by the label, clamped to `range`.
 fn number_row(
     ui: &mut Ui,
-    label: &str,
-    hint: &str,
+    (label, hint): (&str, &str),
     value: &mut f64,
     range: RangeInclusive<f64>,
     speed: f64,
@@ -170,8 +169,7 @@ fn weights_ui(ui: &mut Ui, params: &mut Params) {
         .show(ui, |ui| {
             number_row(
                 ui,
-                "α heading",
-                help::ALPHA,
+                ("α heading", help::ALPHA),
                 &mut params.alpha,
                 0.0..=5.0,
                 0.01,
@@ -180,8 +178,7 @@ fn weights_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "β clearance (fixed)",
-                help::BETA_FIXED,
+                ("β clearance (fixed)", help::BETA_FIXED),
                 &mut params.beta,
                 0.0..=5.0,
                 0.01,
@@ -190,8 +187,7 @@ fn weights_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "γ velocity (fixed)",
-                help::GAMMA_FIXED,
+                ("γ velocity (fixed)", help::GAMMA_FIXED),
                 &mut params.gamma,
                 0.0..=5.0,
                 0.01,
@@ -200,8 +196,7 @@ fn weights_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "θ goal (fixed)",
-                help::THETA_FIXED,
+                ("θ goal (fixed)", help::THETA_FIXED),
                 &mut params.theta,
                 0.0..=5.0,
                 0.01,
@@ -222,8 +217,7 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
             let v_max = params.v_max_mps;
             number_row(
                 ui,
-                "v max",
-                help::V_MAX,
+                ("v max", help::V_MAX),
                 &mut params.v_max_mps,
                 params.v_min_mps.max(0.05)..=5.0,
                 0.01,
@@ -232,8 +226,7 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "v min",
-                help::V_MIN,
+                ("v min", help::V_MIN),
                 &mut params.v_min_mps,
                 -2.0..=v_max.min(params.v_max_mps),
                 0.01,
@@ -262,8 +255,7 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "a_v linear accel.",
-                help::ACCEL_V,
+                ("a_v linear accel.", help::ACCEL_V),
                 &mut params.accel_v_mps2,
                 0.01..=2.0,
                 0.01,
@@ -281,8 +273,7 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "robot radius",
-                help::ROBOT_RADIUS,
+                ("robot radius", help::ROBOT_RADIUS),
                 &mut params.robot_radius_m,
                 0.05..=1.0,
                 0.005,
@@ -299,8 +290,7 @@ fn sampling_ui(ui: &mut Ui, params: &mut Params) {
         .show(ui, |ui| {
             number_row(
                 ui,
-                "dt control cycle",
-                help::DT,
+                ("dt control cycle", help::DT),
                 &mut params.dt_s,
                 0.01..=0.5,
                 0.005,
@@ -310,8 +300,7 @@ fn sampling_ui(ui: &mut Ui, params: &mut Params) {
             let dt = params.dt_s;
             number_row(
                 ui,
-                "prediction time",
-                help::PREDICT_TIME,
+                ("prediction time", help::PREDICT_TIME),
                 &mut params.predict_time_s,
                 dt..=10.0,
                 0.05,
@@ -324,8 +313,7 @@ fn sampling_ui(ui: &mut Ui, params: &mut Params) {
             let v_res_min = (v_span / MAX_AXIS_SAMPLES).max(0.001);
             number_row(
                 ui,
-                "v resolution",
-                help::V_RESOLUTION,
+                ("v resolution", help::V_RESOLUTION),
                 &mut params.v_resolution_mps,
                 v_res_min..=0.5,
                 0.001,
@@ -365,8 +353,7 @@ fn cost_ui(ui: &mut Ui, params: &mut Params) {
             let smooth = params.improvements.smooth_velocity;
             number_row(
                 ui,
-                "l velocity-change penalty",
-                help::L_PENALTY,
+                ("l velocity-change penalty", help::L_PENALTY),
                 &mut params.l_penalty,
                 0.0..=0.99,
                 0.01,
@@ -375,8 +362,7 @@ fn cost_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "k goal coefficient",
-                help::K_GOAL,
+                ("k goal coefficient", help::K_GOAL),
                 &mut params.k_goal,
                 0.0..=10.0,
                 0.01,
@@ -385,8 +371,7 @@ fn cost_ui(ui: &mut Ui, params: &mut Params) {
             );
             number_row(
                 ui,
-                "dist cap",
-                help::DIST_CAP,
+                ("dist cap", help::DIST_CAP),
                 &mut params.dist_cap_m,
                 0.1..=10.0,
                 0.05,
@@ -419,8 +404,7 @@ fn run_ui(ui: &mut Ui, params: &mut Params) {
         .show(ui, |ui| {
             number_row(
                 ui,
-                "goal tolerance",
-                help::GOAL_TOLERANCE,
+                ("goal tolerance", help::GOAL_TOLERANCE),
                 &mut params.goal_tolerance_m,
                 0.05..=2.0,
                 0.01,

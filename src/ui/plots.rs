@@ -1,10 +1,13 @@
 //! The time plots of a run (egui_plot): v(t), ω(t) in °/s, the safe distance (clearance)(t)
 //! and the weights β, γ, θ (t), all on one linked time axis with a marker at the selected
 //! cycle. Clicking a plot selects the cycle nearest to the clicked time.
+//!
+//! [`compare_plots_ui`] overlays several runs (compare mode): each quantity keeps its colour,
+//! each run has its own line style (solid, dashed, dotted).
 
 use dwa_planner::CycleRecord;
 use egui::{Color32, Id, RichText, Ui, Vec2b};
-use egui_plot::{Corner, Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{Line, LineStyle, Plot, PlotPoints, VLine};
 
 use super::help;
 use super::palette;
@@ -13,11 +16,11 @@ use super::widgets::{nice_grid_spacer, tick_label};
 /// The id group that links the plots' time axes and cursors.
 const TIME_LINK: &str = "dwa_time_axis";
 
-/// One data series of a plot.
-struct Series {
+/// One quantity drawn over time.
+struct Quantity {
     name: &'static str,
     color: Color32,
-    points: Vec<[f64; 2]>,
+    value: fn(&CycleRecord) -> f64,
 }
 
 /// One of the four plots.
@@ -25,27 +28,22 @@ struct PlotSpec {
     id: &'static str,
     title: &'static str,
     unit: &'static str,
-    series: Vec<Series>,
+    quantities: Vec<Quantity>,
     /// Values the y axis always includes (so that an idle run still shows a sensible scale).
     include_y: [f64; 2],
 }
 
-/// Collects `(time_s, value)` for every record.
-fn series_of(trace: &[CycleRecord], value: impl Fn(&CycleRecord) -> f64) -> Vec<[f64; 2]> {
-    trace.iter().map(|r| [r.time_s, value(r)]).collect()
-}
-
-/// The four plots' data from a trace (shared by the plot view and its tests).
-fn plot_specs(trace: &[CycleRecord]) -> [PlotSpec; 4] {
+/// The four plots.
+fn plot_specs() -> [PlotSpec; 4] {
     [
         PlotSpec {
             id: "plot_v",
             title: "v(t)",
             unit: "m/s",
-            series: vec![Series {
+            quantities: vec![Quantity {
                 name: "v",
                 color: palette::VELOCITY,
-                points: series_of(trace, |r| r.twist.v_mps),
+                value: |r| r.twist.v_mps,
             }],
             include_y: [0.0, 0.1],
         },
@@ -53,10 +51,10 @@ fn plot_specs(trace: &[CycleRecord]) -> [PlotSpec; 4] {
             id: "plot_omega",
             title: "ω(t)",
             unit: "°/s",
-            series: vec![Series {
+            quantities: vec![Quantity {
                 name: "ω",
                 color: palette::OMEGA,
-                points: series_of(trace, |r| r.twist.omega_radps.to_degrees()),
+                value: |r| r.twist.omega_radps.to_degrees(),
             }],
             include_y: [-5.0, 5.0],
         },
@@ -64,10 +62,10 @@ fn plot_specs(trace: &[CycleRecord]) -> [PlotSpec; 4] {
             id: "plot_clearance",
             title: "safe distance (clearance)(t)",
             unit: "m",
-            series: vec![Series {
+            quantities: vec![Quantity {
                 name: "clearance",
                 color: palette::CLEARANCE,
-                points: series_of(trace, |r| r.clearance_m),
+                value: |r| r.clearance_m,
             }],
             include_y: [0.0, 0.5],
         },
@@ -75,26 +73,35 @@ fn plot_specs(trace: &[CycleRecord]) -> [PlotSpec; 4] {
             id: "plot_weights",
             title: "β, γ, θ (t)",
             unit: "",
-            series: vec![
-                Series {
+            quantities: vec![
+                Quantity {
                     name: "β",
                     color: palette::BETA,
-                    points: series_of(trace, |r| r.weights.beta),
+                    value: |r| r.weights.beta,
                 },
-                Series {
+                Quantity {
                     name: "γ",
                     color: palette::GAMMA,
-                    points: series_of(trace, |r| r.weights.gamma),
+                    value: |r| r.weights.gamma,
                 },
-                Series {
+                Quantity {
                     name: "θ",
                     color: palette::THETA,
-                    points: series_of(trace, |r| r.weights.theta),
+                    value: |r| r.weights.theta,
                 },
             ],
             include_y: [0.0, 2.0],
         },
     ]
+}
+
+/// The line style of run `index` in compare mode.
+fn run_style(index: usize) -> LineStyle {
+    match index % 3 {
+        0 => LineStyle::Solid,
+        1 => LineStyle::dashed_dense(),
+        _ => LineStyle::dotted_dense(),
+    }
 }
 
 /// The index of the record whose time is nearest to `time_s` (`None` for an empty trace).
@@ -120,7 +127,32 @@ pub fn plots_ui(
     selected_cycle: Option<usize>,
 ) -> Option<usize> {
     let selected_time = selected_cycle.and_then(|i| trace.get(i)).map(|r| r.time_s);
-    let specs = plot_specs(trace);
+    let clicked_time = plots_grid_ui(ui, &[("", trace)], selected_time);
+    clicked_time.and_then(|t| nearest_cycle(trace, t))
+}
+
+/// The four time plots with several runs overlaid (compare mode), e.g.
+/// `[("improved", trace_a), ("original β 0.8 γ 0.3", trace_b)]`: same colours per quantity,
+/// one line style per run, a legend naming both. `selected_time_s` draws the marker.
+/// Returns the time the user clicked, if any (each run maps it to its own cycle with
+/// [`nearest_cycle`]).
+pub fn compare_plots_ui(
+    ui: &mut Ui,
+    runs: &[(&str, &[CycleRecord])],
+    selected_time_s: Option<f64>,
+) -> Option<f64> {
+    plots_grid_ui(ui, runs, selected_time_s)
+}
+
+fn plots_grid_ui(
+    ui: &mut Ui,
+    runs: &[(&str, &[CycleRecord])],
+    selected_time: Option<f64>,
+) -> Option<f64> {
+    if runs.len() > 1 {
+        run_legend_ui(ui, runs);
+    }
+    let specs = plot_specs();
     let columns = if ui.available_width() >= 900.0 { 4 } else { 2 };
     let rows = specs.len().div_ceil(columns);
     // Leave room for each plot's title line.
@@ -137,9 +169,8 @@ pub fn plots_ui(
             ui.columns(columns, |cols| {
                 for col in cols.iter_mut() {
                     if let Some(spec) = specs.next() {
-                        if let Some(cycle) = one_plot(col, spec, trace, selected_time, plot_height)
-                        {
-                            clicked = Some(cycle);
+                        if let Some(t) = one_plot(col, &spec, runs, selected_time, plot_height) {
+                            clicked = Some(t);
                         }
                     }
                 }
@@ -149,25 +180,57 @@ pub fn plots_ui(
     clicked
 }
 
+/// The line style of each run next to its name (compare mode).
+fn run_legend_ui(ui: &mut Ui, runs: &[(&str, &[CycleRecord])]) {
+    ui.horizontal(|ui| {
+        for (index, (name, _)) in runs.iter().enumerate() {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(28.0, 12.0), egui::Sense::hover());
+            let y = rect.center().y;
+            let stroke = egui::Stroke::new(1.5, ui.visuals().strong_text_color());
+            let (dash, gap): (f32, f32) = match index % 3 {
+                0 => (28.0, 0.0),
+                1 => (5.0, 3.0),
+                _ => (1.5, 3.0),
+            };
+            let mut x = rect.left();
+            while x < rect.right() {
+                let end = (x + dash).min(rect.right());
+                ui.painter()
+                    .line_segment([egui::pos2(x, y), egui::pos2(end, y)], stroke);
+                x = end + gap.max(0.001);
+            }
+            ui.label(*name);
+            ui.add_space(12.0);
+        }
+    });
+}
+
 fn one_plot(
     ui: &mut Ui,
-    spec: PlotSpec,
-    trace: &[CycleRecord],
+    spec: &PlotSpec,
+    runs: &[(&str, &[CycleRecord])],
     selected_time: Option<f64>,
     height: f32,
-) -> Option<usize> {
+) -> Option<f64> {
     ui.horizontal(|ui| {
-        let mut title = RichText::new(spec.title).strong();
-        if let [only] = spec.series.as_slice() {
-            title = title.color(only.color);
+        // The title names each quantity in its colour, so no legend covers the data.
+        ui.spacing_mut().item_spacing.x = 4.0;
+        if let [only] = spec.quantities.as_slice() {
+            ui.label(RichText::new(spec.title).strong().color(only.color))
+                .on_hover_text(help::PLOTS);
+        } else {
+            for quantity in &spec.quantities {
+                ui.label(RichText::new(quantity.name).strong().color(quantity.color))
+                    .on_hover_text(help::PLOTS);
+            }
+            ui.label(RichText::new("(t)").strong());
         }
-        ui.label(title).on_hover_text(help::PLOTS);
         if !spec.unit.is_empty() {
             ui.weak(format!("[{}]", spec.unit));
         }
     });
     let link = Id::unique(TIME_LINK);
-    let mut plot = Plot::new(spec.id)
+    let plot = Plot::new(spec.id)
         .x_grid_spacer(nice_grid_spacer(72.0))
         .y_grid_spacer(nice_grid_spacer(30.0))
         .x_axis_formatter(tick_label)
@@ -181,16 +244,26 @@ fn one_plot(
         .include_y(spec.include_y[1])
         .x_axis_label("t [s]")
         .y_axis_min_width(28.0);
-    if spec.series.len() > 1 {
-        plot = plot.legend(Legend::default().position(Corner::RightTop));
-    }
+    let several_runs = runs.len() > 1;
     let response = plot.show(ui, |plot_ui| {
-        for series in spec.series {
-            plot_ui.line(
-                Line::new(series.name, PlotPoints::new(series.points))
-                    .color(series.color)
-                    .width(1.5),
-            );
+        for (run_index, (run_name, trace)) in runs.iter().enumerate() {
+            for quantity in &spec.quantities {
+                let points: Vec<[f64; 2]> = trace
+                    .iter()
+                    .map(|r| [r.time_s, (quantity.value)(r)])
+                    .collect();
+                let name = if several_runs {
+                    format!("{} {run_name}", quantity.name)
+                } else {
+                    quantity.name.to_owned()
+                };
+                plot_ui.line(
+                    Line::new(name, PlotPoints::new(points))
+                        .color(quantity.color)
+                        .style(run_style(run_index))
+                        .width(1.5),
+                );
+            }
         }
         if let Some(t) = selected_time {
             plot_ui.vline(VLine::new("", t).color(palette::SELECTED).width(1.5));
@@ -199,8 +272,7 @@ fn one_plot(
     let plot_response = &response.response;
     if plot_response.clicked() {
         let pos = plot_response.interact_pointer_pos()?;
-        let time_s = response.transform.value_from_position(pos).x;
-        return nearest_cycle(trace, time_s);
+        return Some(response.transform.value_from_position(pos).x);
     }
     None
 }

@@ -74,6 +74,9 @@ pub fn summary_text(record: &CycleRecord) -> String {
 /// The velocity space of `record` (the cycle shown). `current` is the robot's velocity at the
 /// start of that cycle (the previous command; zero at the first), the centre of Vd.
 ///
+/// `inspected` (an index into the record's candidates, e.g. the one shown in the candidate
+/// inspector) is drawn with a square marker.
+///
 /// Without captured candidates (`record.candidates == None`) only the windows and the command
 /// are drawn, with a note.
 pub fn velocity_space_ui(
@@ -81,6 +84,7 @@ pub fn velocity_space_ui(
     record: Option<&CycleRecord>,
     current: Twist,
     params: &Params,
+    inspected: Option<usize>,
 ) -> VelocitySpaceResponse {
     let mut out = VelocitySpaceResponse::default();
     ui.horizontal(|ui| {
@@ -204,6 +208,16 @@ pub fn velocity_space_ui(
                 .radius(4.0)
                 .allow_hover(false),
         );
+        if let Some(c) = inspected.and_then(|i| candidates.get(i)) {
+            plot_ui.points(
+                Points::new("", PlotPoints::new(vec![point(c)]))
+                    .color(palette::SELECTED)
+                    .shape(MarkerShape::Square)
+                    .radius(6.0)
+                    .filled(false)
+                    .allow_hover(false),
+            );
+        }
         // The current velocity (centre of Vd) and the chosen command.
         plot_ui.points(
             Points::new(
