@@ -135,8 +135,6 @@ struct Workspace {
     row_hi: Vec<f64>,
     prev_lo: Vec<f64>,
     prev_hi: Vec<f64>,
-    /// Indices of the poses a candidate still has to query.
-    selected: Vec<usize>,
     /// Per ω sample: the endpoint heading and its cos and sin.
     end_heading: Vec<f64>,
     end_cos: Vec<f64>,
@@ -390,7 +388,6 @@ impl Planner {
         resize(&mut ws.row_hi, m);
         resize(&mut ws.prev_lo, m);
         resize(&mut ws.prev_hi, m);
-        ws.selected.resize(steps, 0);
 
         // Rollouts. Each pose's clearance is bracketed [lo, hi] before it is queried: from the
         // same pose of the previous v (same ω) or, in the first v row, of the previous ω,
@@ -477,63 +474,86 @@ impl Planner {
                         own_lo -= own_step;
                     }
                 } else {
-                    let (src_lo, src_hi, spread, scale) = if iv > 0 {
-                        (
+                    let omega_scale = if iw > 0 {
+                        own_step * (omega - ws.omega[iw - 1]).abs() * dt * WIDEN
+                    } else {
+                        0.0
+                    };
+                    let best_hi = if iv == 0 {
+                        widen_brackets(
+                            lo,
+                            hi,
+                            &row_before[base - steps..],
+                            &hi_before[base - steps..],
+                            &ws.spread_omega[..],
+                            omega_scale,
+                        )
+                    } else if iw == 0 {
+                        widen_brackets(
+                            lo,
+                            hi,
                             &ws.prev_lo[base..base + steps],
                             &ws.prev_hi[base..base + steps],
                             &ws.spread_v[..],
                             dv_scale,
                         )
                     } else {
-                        (
-                            &row_before[base - steps..],
-                            &hi_before[base - steps..],
-                            &ws.spread_omega[..],
-                            own_step * (omega - ws.omega[iw - 1]).abs() * dt * WIDEN,
+                        // Both neighbours, previous v and previous ω: the intersection of
+                        // their brackets is tighter than either.
+                        widen_two(
+                            lo,
+                            hi,
+                            [&ws.prev_lo[base..base + steps], &row_before[base - steps..]],
+                            [&ws.prev_hi[base..base + steps], &hi_before[base - steps..]],
+                            [&ws.spread_v[..], &ws.spread_omega[..]],
+                            [dv_scale, omega_scale],
                         )
                     };
-                    let (best_hi, best_k) = widen_brackets(lo, hi, src_lo, src_hi, spread, scale);
                     bound = bound.min(best_hi);
-                    // The pose with the lowest upper bracket first: it is most likely the
-                    // minimum, and its value lets most others be skipped. The rest that can
-                    // still reach below the bound are then queried as one batch, without
-                    // branches between the queries (they do not depend on each other).
-                    let mut resolve = |k: usize, lo: &mut [f64], hi: &mut [f64]| -> Option<f64> {
-                        if lo[k] == hi[k] {
-                            // Already exact (a neighbour at the same position).
-                            return Some(lo[k]);
-                        }
-                        queries += 1;
-                        let d = query(
-                            pose.x + vdt * shape_x[k * nw],
-                            pose.y + vdt * shape_y[k * nw],
-                        );
-                        if d >= distance_cap {
-                            // Capped: only a lower bound, and one that no longer matters.
-                            lo[k] = clearance_cap;
-                            None
-                        } else {
-                            let c = d - radius;
-                            lo[k] = c;
-                            hi[k] = c;
-                            Some(c)
-                        }
+                    let probe = Probe {
+                        field: req.field,
+                        capture,
+                        x0: pose.x,
+                        y0: pose.y,
+                        vdt,
+                        shape_x,
+                        shape_y,
+                        nw,
+                        radius,
+                        distance_cap,
+                        clearance_cap,
                     };
-                    if lo[best_k] - BRACKET_MARGIN_M <= bound {
-                        if let Some(c) = resolve(best_k, lo, hi) {
-                            min_c = c;
-                            bound = bound.min(c);
+                    // The pose with the lowest upper bracket first: it is most likely the
+                    // minimum, and its value lets most others be skipped.
+                    let mut first = None;
+                    if best_hi < bound + BRACKET_MARGIN_M {
+                        if let Some(k) = hi.iter().position(|&h| h == best_hi) {
+                            if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
+                                min_c = c;
+                                bound = bound.min(c);
+                            }
+                            first = Some(k);
                         }
                     }
-                    let selected = &mut ws.selected[..steps];
-                    let mut count = 0;
-                    for k in 0..steps {
-                        selected[count] = k;
-                        count += (k != best_k && lo[k] - BRACKET_MARGIN_M <= bound) as usize;
-                    }
-                    for &k in &selected[..count] {
-                        if let Some(c) = resolve(k, lo, hi) {
-                            min_c = min_c.min(c);
+                    // Then every other pose that can still reach below the bound, found
+                    // 64 at a time as a bit mask (no branch per pose).
+                    for chunk_start in (0..steps).step_by(64) {
+                        let chunk_end = (chunk_start + 64).min(steps);
+                        let mut mask = 0u64;
+                        for (bit, &l) in lo[chunk_start..chunk_end].iter().enumerate() {
+                            mask |= u64::from(l - BRACKET_MARGIN_M <= bound) << bit;
+                        }
+                        if let Some(k) = first {
+                            if (chunk_start..chunk_end).contains(&k) {
+                                mask &= !(1u64 << (k - chunk_start));
+                            }
+                        }
+                        while mask != 0 {
+                            let k = chunk_start + mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
+                                min_c = min_c.min(c);
+                            }
                         }
                     }
                     collided = min_c <= 0.0;
@@ -630,7 +650,7 @@ const BRACKET_MARGIN_M: f64 = 1e-9;
 const CAP_HEADROOM_M: f64 = 0.25;
 
 /// Writes the brackets `[src_lo − scale·spread, src_hi + scale·spread]` into `lo`, `hi`
-/// (all of one length) and returns the smallest upper bracket and its index.
+/// (all of one length) and returns the smallest upper bracket.
 #[inline]
 fn widen_brackets(
     lo: &mut [f64],
@@ -639,22 +659,114 @@ fn widen_brackets(
     src_hi: &[f64],
     spread: &[f64],
     scale: f64,
-) -> (f64, usize) {
+) -> f64 {
     let n = lo.len();
     let (hi, src_lo, src_hi, spread) = (&mut hi[..n], &src_lo[..n], &src_hi[..n], &spread[..n]);
-    let mut best = f64::INFINITY;
-    let mut best_k = 0;
     for k in 0..n {
         let widen = scale * spread[k];
-        let h = src_hi[k] + widen;
         lo[k] = src_lo[k] - widen;
-        hi[k] = h;
-        if h < best {
-            best = h;
-            best_k = k;
+        hi[k] = src_hi[k] + widen;
+    }
+    min_of(hi)
+}
+
+/// Like [`widen_brackets`] for two neighbours at once: the intersection of both widened
+/// brackets.
+#[inline]
+fn widen_two(
+    lo: &mut [f64],
+    hi: &mut [f64],
+    src_lo: [&[f64]; 2],
+    src_hi: [&[f64]; 2],
+    spread: [&[f64]; 2],
+    scale: [f64; 2],
+) -> f64 {
+    let n = lo.len();
+    let hi = &mut hi[..n];
+    let (a_lo, a_hi, a_spread) = (&src_lo[0][..n], &src_hi[0][..n], &spread[0][..n]);
+    let (b_lo, b_hi, b_spread) = (&src_lo[1][..n], &src_hi[1][..n], &spread[1][..n]);
+    for k in 0..n {
+        let wa = scale[0] * a_spread[k];
+        let wb = scale[1] * b_spread[k];
+        let (la, lb) = (a_lo[k] - wa, b_lo[k] - wb);
+        let (ha, hb) = (a_hi[k] + wa, b_hi[k] + wb);
+        lo[k] = if la > lb { la } else { lb };
+        hi[k] = if ha < hb { ha } else { hb };
+    }
+    min_of(hi)
+}
+
+/// The minimum of a slice (infinity when empty), as four independent running minima so that
+/// the reduction is not one long dependency chain.
+#[inline]
+fn min_of(values: &[f64]) -> f64 {
+    let mut best = [f64::INFINITY; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for lane in 0..4 {
+            best[lane] = if c[lane] < best[lane] {
+                c[lane]
+            } else {
+                best[lane]
+            };
         }
     }
-    (best, best_k)
+    for &h in chunks.remainder() {
+        best[0] = if h < best[0] { h } else { best[0] };
+    }
+    best[0].min(best[1]).min(best[2].min(best[3]))
+}
+
+/// What a candidate needs to resolve the clearance of one of its poses.
+struct Probe<'a> {
+    field: &'a DistanceField,
+    capture: bool,
+    x0: f64,
+    y0: f64,
+    vdt: f64,
+    /// The path shape of the candidate's ω: `shape_x[k * nw]` is S_k.
+    shape_x: &'a [f64],
+    shape_y: &'a [f64],
+    nw: usize,
+    radius: f64,
+    distance_cap: f64,
+    clearance_cap: f64,
+}
+
+impl Probe<'_> {
+    /// Makes the bracket of pose `k` exact and returns the clearance, or records the cap as
+    /// its lower bracket and returns `None` when the distance is beyond the cap.
+    #[inline(always)]
+    fn resolve(
+        &self,
+        k: usize,
+        lo: &mut [f64],
+        hi: &mut [f64],
+        queries: &mut usize,
+    ) -> Option<f64> {
+        if lo[k] == hi[k] {
+            // Already exact (a neighbour at the same position).
+            return Some(lo[k]);
+        }
+        *queries += 1;
+        let x = self.x0 + self.vdt * self.shape_x[k * self.nw];
+        let y = self.y0 + self.vdt * self.shape_y[k * self.nw];
+        let d = if self.capture {
+            self.field.distance_m(x, y)
+        } else {
+            self.field.distance_capped_m(x, y, self.distance_cap)
+        };
+        if d >= self.distance_cap {
+            // Capped: only a lower bound, and one that no longer matters.
+            lo[k] = self.clearance_cap;
+            None
+        } else {
+            let c = d - self.radius;
+            lo[k] = c;
+            hi[k] = c;
+            Some(c)
+        }
+    }
 }
 
 /// Clamps into `range`, NaN to the low end.
