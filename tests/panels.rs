@@ -201,6 +201,14 @@ fn l_penalty_is_capped_below_one() {
 }
 
 #[test]
+fn sampling_section_counts_the_papers_95_candidates() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    // SPEC section 3: 5 × 19 = 95 candidates mid-range with the paper's Tables 2–3.
+    harness.get_by_label("5 × 19 = 95 candidates mid-window, 30 poses each");
+}
+
+#[test]
 fn params_panel_snapshot() {
     let mut harness = params_harness(Params::paper_improved());
     harness.run();

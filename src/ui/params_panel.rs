@@ -8,6 +8,7 @@
 
 use std::ops::RangeInclusive;
 
+use dwa_planner::window::sample_count;
 use dwa_planner::{Improvements, Normalization, Params};
 use egui::{CollapsingHeader, DragValue, Grid, RichText, Ui};
 
@@ -332,15 +333,20 @@ fn sampling_ui(ui: &mut Ui, params: &mut Params) {
                 " °/s",
             );
         });
-    let window_v =
-        (2.0 * params.accel_v_mps2 * params.dt_s / params.v_resolution_mps).floor() + 1.0;
-    let window_w = (2.0 * params.accel_omega_radps2 * params.dt_s / params.omega_resolution_radps)
-        .floor()
-        + 1.0;
+    // The planner's own lattice count, for a window not clipped by the limits.
+    let window_v = sample_count(
+        0.0,
+        2.0 * params.accel_v_mps2 * params.dt_s,
+        params.v_resolution_mps,
+    );
+    let window_w = sample_count(
+        0.0,
+        2.0 * params.accel_omega_radps2 * params.dt_s,
+        params.omega_resolution_radps,
+    );
     ui.weak(format!(
-        "≈ {:.0} × {:.0} candidates mid-window, {} poses each",
-        window_v + 1.0,
-        window_w + 1.0,
+        "{window_v} × {window_w} = {} candidates mid-window, {} poses each",
+        window_v * window_w,
         params.predict_steps()
     ));
 }
