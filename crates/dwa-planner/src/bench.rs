@@ -174,6 +174,10 @@ impl BenchOptions {
 
 /// Median-of-batches timing: each batch repeats the work enough times to last about
 /// `batch_s`, the figure is the median over the batches of the time per repetition.
+///
+/// Batches are short (0.5 ms, well below a scheduler time slice) so that on a loaded machine
+/// most of them run without being preempted and the median is the undisturbed time; work
+/// longer than that is timed one call per batch.
 #[derive(Clone, Copy, Debug)]
 struct Timer {
     batches: usize,
@@ -195,10 +199,10 @@ impl Timer {
             }
         } else {
             Self {
-                batches: 31,
-                slow_batches: 11,
+                batches: 101,
+                slow_batches: 51,
                 slow_budget_s: 3.0,
-                batch_s: 0.01,
+                batch_s: 5e-4,
             }
         }
     }
