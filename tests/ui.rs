@@ -238,3 +238,44 @@ fn offscreen_window_render_shows_panels_and_a_painted_cell() {
     let free = image.get_pixel(q.x as u32, q.y as u32).0;
     assert_ne!(free, px, "free and obstacle cells differ");
 }
+
+#[test]
+fn a_notice_appearing_mid_stroke_keeps_the_stroke_whole_and_undoable() {
+    let mut h = harness(new_app());
+    h.run();
+    h.state_mut().state.playback.toggle();
+    h.run_steps(3);
+    let grid = h.state().state.map.grid.clone();
+    let pa = h
+        .state()
+        .canvas
+        .screen_from_world(grid.cell_center_m(10, 12));
+    let pb = h
+        .state()
+        .canvas
+        .screen_from_world(grid.cell_center_m(15, 12));
+    let (pa, pb) = (pa.expect("laid out"), pb.expect("laid out"));
+    h.event(Event::PointerMoved(pa));
+    press(&h, pa, true);
+    h.run_steps(2);
+    for i in 0..10 {
+        h.event(Event::PointerMoved(pa + (pb - pa) * (i as f32 / 9.0)));
+        if i == 5 {
+            // What an autosave failure does in the middle of a stroke.
+            h.state_mut().state.notices.error("autosave failed: test");
+        }
+        h.run_steps(1);
+    }
+    press(&h, pb, false);
+    h.run_steps(3);
+    let state = &h.state().state;
+    assert!(!state.editor.is_active(), "the stroke ended");
+    assert!(state.history.can_undo(), "the stroke is one undoable edit");
+    for ix in 10..=15 {
+        assert!(
+            state.run.world_grid().is_obstacle(ix, 12),
+            "cell ({ix}, 12)"
+        );
+    }
+    assert_eq!(state.map.grid.obstacle_count(), 6, "only the stroke's row");
+}

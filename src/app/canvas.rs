@@ -79,13 +79,21 @@ impl Canvas {
     /// Shows the canvas in all of `ui`'s remaining space.
     pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
         let rect = ui.available_rect_before_wrap();
-        let response = ui.allocate_rect(rect, Sense::click_and_drag());
+        // A fixed id: panels that come and go (notices) must not change the canvas's id in
+        // the middle of a drag, or egui would forget the drag.
+        ui.allocate_rect(rect, Sense::hover());
+        let response = ui.interact(
+            rect,
+            egui::Id::unique("dwa-world-canvas"),
+            Sense::click_and_drag(),
+        );
         self.rect = Some(rect);
         if rect.width() < 1.0 || rect.height() < 1.0 {
             return;
         }
         let size = [rect.width(), rect.height()];
-        let resized = self.fitted_size.is_some_and(|s| s != size);
+        // Refit on a new size only between gestures, so the map does not jump under the pen.
+        let resized = self.fitted_size.is_some_and(|s| s != size) && !state.editor.is_active();
         if self.fitted_revision != Some(state.map_revision) || resized {
             let grid = &state.map.grid;
             let min = grid.origin_m();

@@ -112,9 +112,6 @@ impl App {
         }
 
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar_ui(ui));
-        if !self.state.notices.items().is_empty() {
-            egui::Panel::top("notices").show(ui, |ui| self.notices_ui(ui));
-        }
         egui::Panel::bottom("status")
             .resizable(false)
             .show(ui, |ui| self.status_ui(ui));
@@ -141,6 +138,22 @@ impl App {
             });
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas.ui(ui, &mut self.state));
 
+        // Notices float over the top of the canvas instead of taking a panel, so that one
+        // appearing (an autosave error in the middle of a stroke) does not move the map.
+        if !self.state.notices.items().is_empty() {
+            let top = self.canvas.rect.map_or(40.0, |r| r.top() + 6.0);
+            let width = self
+                .canvas
+                .rect
+                .map_or(600.0, |r| (r.width() - 24.0).max(200.0));
+            egui::Area::new(egui::Id::unique("dwa-notices"))
+                .order(egui::Order::Foreground)
+                .anchor(egui::Align2::CENTER_TOP, [0.0, top])
+                .show(&ctx, |ui| {
+                    ui.set_max_width(width);
+                    self.notices_ui(ui);
+                });
+        }
         self.dialogs_ui(&ctx);
 
         if self.last_autosave.elapsed() >= AUTOSAVE_INTERVAL {
