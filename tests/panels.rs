@@ -461,6 +461,40 @@ fn velocity_space_shows_this_cycles_window_and_command() {
     assert!(hovered.iter().all(|&i| i < candidates.len()));
 }
 
+/// The views read in egui's light theme as well (colours taken from the theme where they
+/// must contrast with the background).
+#[test]
+fn views_in_the_light_theme() {
+    let run = improved_run(120);
+    let (index, record) = rich_record(&run);
+    let current = run.trace()[index.saturating_sub(1)].twist;
+    let params = run.params().clone();
+    let fuzzy = FuzzySystem::paper();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(900.0, 470.0))
+        .with_theme(egui::Theme::Light)
+        .build_ui(move |ui| {
+            ui.horizontal_top(|ui| {
+                ui.vertical(|ui| {
+                    ui.set_width(500.0);
+                    velocity_space::velocity_space_ui(
+                        ui,
+                        Some(&record),
+                        current,
+                        &params,
+                        record.chosen_index,
+                    );
+                });
+                ui.vertical(|ui| {
+                    fuzzy_panel::fuzzy_gauges_ui(ui, Some(&record), &fuzzy, true);
+                    fuzzy_panel::rules_ui(ui, &fuzzy, &record.rule_strengths);
+                });
+            });
+        });
+    harness.run();
+    harness.snapshot("views_light");
+}
+
 #[test]
 fn candidate_breakdown_sums_to_the_planners_score() {
     let run = improved_run(120);

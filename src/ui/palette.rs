@@ -1,7 +1,16 @@
 //! The colours every panel shares, so that β, γ, θ (and α) read as the same thing everywhere:
 //! in the gauges, the rule table, the plots, the fuzzy views and the candidate inspector.
+//! Candidate colours (score, colliding, refused, chosen) are the canvas's
+//! (`crate::render::palette`), so the velocity space and the canvas agree.
 
 use egui::Color32;
+
+use crate::render::palette as canvas;
+
+/// An opaque egui colour from the canvas's sRGB bytes (alpha dropped).
+const fn rgb(c: canvas::Rgba8) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
 
 /// α, the heading weight (fixed): a neutral slate, since it is never adapted.
 pub const ALPHA: Color32 = Color32::from_rgb(140, 150, 170);
@@ -22,14 +31,15 @@ pub const CLEARANCE: Color32 = Color32::from_rgb(225, 170, 60);
 pub const DIST_GOAL: Color32 = Color32::from_rgb(120, 170, 240);
 /// The selected cycle: a marker line in every time plot.
 pub const SELECTED: Color32 = Color32::from_rgb(245, 80, 80);
-/// The chosen candidate / operating point.
-pub const CHOSEN: Color32 = Color32::from_rgb(255, 255, 255);
 /// The strongest rule's bar: a warm accent that reads on both themes.
 pub const STRONGEST: Color32 = Color32::from_rgb(250, 200, 80);
-/// Colliding candidates (clearance ≤ 0).
-pub const COLLIDING: Color32 = Color32::from_rgb(220, 50, 50);
-/// Candidates refused by Va (too fast to stop in time), not colliding.
-pub const NOT_ADMISSIBLE: Color32 = Color32::from_rgb(120, 120, 120);
+/// Colliding candidates (clearance ≤ 0): the canvas's colour.
+pub const COLLIDING: Color32 = rgb(canvas::COLLIDING);
+/// Candidates refused by Va (too fast to stop in time), not colliding: the canvas's colour.
+pub const NOT_ADMISSIBLE: Color32 = rgb(canvas::NON_ADMISSIBLE);
+/// The chosen candidate: the canvas's colour (drawn over an outline in the theme's strong
+/// colour, as the canvas does).
+pub const CHOSEN: Color32 = rgb(canvas::CHOSEN);
 
 /// Outcome colours for the metrics box.
 pub const GOOD: Color32 = Color32::from_rgb(80, 200, 110);
@@ -45,6 +55,14 @@ pub fn output_color(index: usize) -> Color32 {
         1 => GAMMA,
         _ => THETA,
     }
+}
+
+/// The colour of a candidate with normalised score `t` (0 worst, 1 best of its cycle): the
+/// canvas's own scale ([`crate::render::palette::score_color`]), so a sample in the velocity
+/// space has the colour of its trajectory on the canvas.
+pub fn candidate_color(t: f64) -> Color32 {
+    let [r, g, b, _] = canvas::score_color(t as f32);
+    Color32::from_rgb(r, g, b)
 }
 
 /// A perceptually ordered colour map (an approximation of viridis) for scores and surfaces:

@@ -87,6 +87,9 @@ pub fn velocity_space_ui(
     inspected: Option<usize>,
 ) -> VelocitySpaceResponse {
     let mut out = VelocitySpaceResponse::default();
+    // The theme's strongest colour marks Vd, the current velocity and the chosen command,
+    // so they read on dark and light backgrounds alike.
+    let strong = ui.visuals().strong_text_color();
     ui.horizontal(|ui| {
         ui.label(RichText::new("Velocity space (ω, v)").strong())
             .on_hover_text(help::VELOCITY_SPACE);
@@ -161,7 +164,7 @@ pub fn velocity_space_ui(
                 ),
             )
             .fill_color(Color32::TRANSPARENT)
-            .stroke(Stroke::new(1.5, ui_strong_color()))
+            .stroke(Stroke::new(1.5, strong))
             .allow_hover(false),
         );
         // Samples by kind: colliding, refused by Va, admissible by score bin.
@@ -188,7 +191,7 @@ pub fn velocity_space_ui(
             let t = (bin as f64 + 0.5) / SCORE_BINS as f64;
             plot_ui.points(
                 Points::new("", PlotPoints::new(points))
-                    .color(palette::score_color(t))
+                    .color(palette::candidate_color(t))
                     .radius(3.5)
                     .filled(true)
                     .allow_hover(false),
@@ -224,21 +227,22 @@ pub fn velocity_space_ui(
                 "",
                 PlotPoints::new(vec![[deg(current.omega_radps), current.v_mps]]),
             )
-            .color(ui_strong_color())
+            .color(strong)
             .shape(MarkerShape::Plus)
             .radius(6.0)
             .allow_hover(false),
         );
-        plot_ui.points(
-            Points::new(
-                "",
-                PlotPoints::new(vec![[deg(record.twist.omega_radps), record.twist.v_mps]]),
-            )
-            .color(palette::CHOSEN)
-            .radius(7.0)
-            .filled(false)
-            .allow_hover(false),
-        );
+        // The chosen command: the canvas's chosen colour inside an outline.
+        let chosen = [deg(record.twist.omega_radps), record.twist.v_mps];
+        for (color, radius) in [(strong, 8.0), (palette::CHOSEN, 6.5)] {
+            plot_ui.points(
+                Points::new("", PlotPoints::new(vec![chosen]))
+                    .color(color)
+                    .radius(radius)
+                    .filled(false)
+                    .allow_hover(false),
+            );
+        }
         plot_ui.line(
             Line::new(
                 "",
@@ -247,7 +251,7 @@ pub fn velocity_space_ui(
                     [deg(record.twist.omega_radps), record.twist.v_mps],
                 ]),
             )
-            .color(palette::CHOSEN.gamma_multiply(0.6))
+            .color(strong.gamma_multiply(0.6))
             .width(1.0)
             .allow_hover(false),
         );
@@ -277,16 +281,12 @@ pub fn velocity_space_ui(
         ui.weak("Candidates were not captured for this cycle.");
     } else if let Some((lo, hi)) = range {
         ui.weak(format!(
-            "score G from {} (dark) to {} (yellow)",
+            "score G from {} (dark) to {} (green)",
             fmt_num(lo, 4),
             fmt_num(hi, 4)
         ));
     }
     out
-}
-
-fn ui_strong_color() -> Color32 {
-    Color32::from_gray(230)
 }
 
 fn rect_points(x0: f64, y0: f64, x1: f64, y1: f64) -> PlotPoints<'static> {
@@ -295,6 +295,7 @@ fn rect_points(x0: f64, y0: f64, x1: f64, y1: f64) -> PlotPoints<'static> {
 
 /// A small legend of the marks, drawn inline.
 fn legend_ui(ui: &mut Ui) {
+    let strong = ui.visuals().strong_text_color();
     let item = |ui: &mut Ui, draw: &dyn Fn(&egui::Painter, Pos2), text: &str| {
         let (rect, _) = ui.allocate_exact_size(Vec2::splat(12.0), Sense::hover());
         draw(ui.painter(), rect.center());
@@ -303,7 +304,7 @@ fn legend_ui(ui: &mut Ui) {
     item(
         ui,
         &|p, c| {
-            p.circle_filled(c, 4.0, palette::score_color(0.9));
+            p.circle_filled(c, 4.0, palette::candidate_color(0.9));
         },
         "admissible",
     );
@@ -326,7 +327,8 @@ fn legend_ui(ui: &mut Ui) {
     item(
         ui,
         &|p, c| {
-            p.circle_stroke(c, 5.0, Stroke::new(1.5, palette::CHOSEN));
+            p.circle_stroke(c, 5.5, Stroke::new(1.5, strong));
+            p.circle_stroke(c, 4.0, Stroke::new(1.5, palette::CHOSEN));
         },
         "chosen",
     );
@@ -335,6 +337,7 @@ fn legend_ui(ui: &mut Ui) {
 /// The inset: Vs at true scale with Vd as a filled rectangle, in the top-left corner of the
 /// plot, so that the zoom is not mistaken for the whole velocity space.
 fn inset_ui(ui: &Ui, plot_rect: Rect, record: &CycleRecord, current: Twist, params: &Params) {
+    let strong = ui.visuals().strong_text_color();
     let size = Vec2::new(78.0, 52.0);
     let rect = Rect::from_min_size(plot_rect.min + Vec2::new(44.0, 6.0), size);
     if plot_rect.width() < 260.0 || plot_rect.height() < 120.0 {
@@ -377,12 +380,8 @@ fn inset_ui(ui: &Ui, plot_rect: Rect, record: &CycleRecord, current: Twist, para
     let vd = Rect::from_two_pos(to_screen(w.omega_lo, w.v_lo), to_screen(w.omega_hi, w.v_hi));
     // At least a couple of pixels, so the window is visible at true scale.
     let vd = Rect::from_center_size(vd.center(), vd.size().max(Vec2::splat(3.0)));
-    painter.rect_filled(vd, CornerRadius::ZERO, palette::score_color(0.9));
-    painter.circle_filled(
-        to_screen(current.omega_radps, current.v_mps),
-        1.5,
-        ui_strong_color(),
-    );
+    painter.rect_filled(vd, CornerRadius::ZERO, palette::candidate_color(0.9));
+    painter.circle_filled(to_screen(current.omega_radps, current.v_mps), 1.5, strong);
     painter.text(
         rect.left_bottom() + Vec2::new(3.0, -2.0),
         Align2::LEFT_BOTTOM,
