@@ -80,6 +80,9 @@ const DV_EPS_MPS: f64 = 1e-9;
 /// Stuck: moved less than this over `STUCK_CYCLES`.
 const STUCK_DISTANCE_M: f64 = 0.1;
 const STUCK_CYCLES: usize = 100;
+/// Captured candidates are kept for this many most recent cycles by default (a dense window
+/// captures about half a megabyte per cycle).
+pub const DEFAULT_CAPTURE_HISTORY: usize = 500;
 
 /// What the planner knows when a sensor range is set: its own grid and distance field.
 #[derive(Clone, Debug)]
@@ -107,6 +110,7 @@ pub struct Run {
     trace: Vec<CycleRecord>,
     outcome: Option<Outcome>,
     capture: bool,
+    capture_history: usize,
     path_length_m: f64,
     min_clearance_m: f64,
     sum_abs_dv: f64,
@@ -161,6 +165,7 @@ impl Run {
             trace: Vec::new(),
             outcome: None,
             capture: false,
+            capture_history: DEFAULT_CAPTURE_HISTORY,
             path_length_m: 0.0,
             min_clearance_m,
             sum_abs_dv: 0.0,
@@ -236,6 +241,20 @@ impl Run {
         self.planner.set_exact_clearance(on);
     }
 
+    /// Keeps captured candidates in the trace for only the `cycles` most recent cycles (older
+    /// records keep everything else and get `candidates: None`), so that memory stays bounded.
+    pub fn set_capture_history(&mut self, cycles: usize) {
+        self.capture_history = cycles;
+        self.drop_old_candidates();
+    }
+
+    fn drop_old_candidates(&mut self) {
+        let keep_from = self.trace.len().saturating_sub(self.capture_history);
+        for record in &mut self.trace[..keep_from] {
+            record.candidates = None;
+        }
+    }
+
     /// Whether candidates are captured into the trace.
     pub fn capture_candidates(&self) -> bool {
         self.capture
@@ -298,6 +317,9 @@ impl Run {
             chosen_index: decision.chosen_index,
             candidates,
         });
+        if self.capture {
+            self.drop_old_candidates();
+        }
 
         // Apply the command for one cycle (Eq. 1).
         let twist = decision.twist;

@@ -329,3 +329,24 @@ fn sensor_reveals_only_cells_within_range() {
 fn distance_to_cell(p: Pose, ix: usize, iy: usize) -> f64 {
     dwa_planner::naive::distance_point_square(p.x, p.y, ix as f64 * 0.5, iy as f64 * 0.5, 0.5)
 }
+
+#[test]
+fn captured_candidates_are_kept_for_the_recent_cycles_only() {
+    let mut run = run_on(
+        Grid::new(24, 24, 0.5, [0.0, 0.0]),
+        Pose::new(1.0, 1.0, 0.3),
+        [11.0, 10.0],
+        Params::paper_improved(),
+    );
+    run.set_capture_candidates(true);
+    run.set_capture_history(5);
+    for _ in 0..12 {
+        run.step();
+    }
+    let kept: Vec<bool> = run.trace().iter().map(|r| r.candidates.is_some()).collect();
+    assert_eq!(kept.iter().filter(|&&k| k).count(), 5);
+    assert!(
+        kept[7..].iter().all(|&k| k),
+        "the most recent ones: {kept:?}"
+    );
+}
