@@ -6,9 +6,9 @@ use super::gpu_util::{self, TargetConfig};
 use super::scene::DistanceImage;
 
 /// Colour near obstacles (sRGB, straight alpha).
-const NEAR: [u8; 4] = [230, 85, 40, 150];
+const NEAR: [u8; 4] = [230, 85, 40, 125];
 /// Colour at `max_m` (its alpha fades to zero there anyway).
-const FAR: [u8; 4] = [70, 130, 220, 90];
+const FAR: [u8; 4] = [70, 130, 220, 60];
 /// Contour lines.
 const CONTOUR: [u8; 4] = [90, 40, 20, 110];
 
