@@ -279,3 +279,68 @@ fn a_notice_appearing_mid_stroke_keeps_the_stroke_whole_and_undoable() {
     }
     assert_eq!(state.map.grid.obstacle_count(), 6, "only the stroke's row");
 }
+
+/// Paints one cell through the state, so the map has unsaved edits.
+fn make_dirty(h: &mut Harness<'_, App>) {
+    let state = &mut h.state_mut().state;
+    let at = state.map.grid.cell_center_m(5, 5);
+    let out = state.editor.press(&mut state.map, at);
+    state.take_editor_output(out);
+    let out = state.editor.release(&mut state.map, at);
+    state.take_editor_output(out);
+    assert!(state.dirty);
+}
+
+#[test]
+fn unsaved_edits_prompt_before_open_and_cancel_keeps_them() {
+    let dir = std::env::temp_dir().join(format!("dwa-ui-prompt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let other = dir.join("other.ron");
+    std::fs::write(&other, "not a map").expect("write temp file");
+
+    let mut h = harness(new_app());
+    h.run();
+    make_dirty(&mut h);
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(other.clone())));
+    h.run();
+    let _ = h.get_by_label("Unsaved edits");
+    assert!(
+        !h.state().state.notices.has_error(),
+        "nothing was opened yet: the prompt waits"
+    );
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!(h.state().state.pending.is_none());
+    assert!(h.state().state.dirty, "cancel keeps the edits");
+    assert!(h.state().state.map.grid.is_obstacle(5, 5));
+
+    // Asked again, "Discard edits" goes on with the open (here a bad file: an error, map kept).
+    h.state_mut().state.request_open(other.clone());
+    h.run();
+    h.get_by_label("Discard edits").click();
+    h.run();
+    assert!(h.state().state.notices.has_error());
+    assert!(h.state().state.pending.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn closing_with_unsaved_edits_asks_first() {
+    let mut h = harness(new_app());
+    h.run();
+    assert!(
+        h.state_mut().state.request_quit(),
+        "no edits: the window closes at once"
+    );
+    let mut h = harness(new_app());
+    h.run();
+    make_dirty(&mut h);
+    assert!(!h.state_mut().state.request_quit(), "edits: ask first");
+    h.run();
+    assert!(!h.state().state.quit);
+    h.get_by_label("Discard edits").click();
+    h.run();
+    assert!(h.state().state.quit, "discarding confirms the quit");
+}
