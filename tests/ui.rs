@@ -66,6 +66,9 @@ fn play_advances_the_run_and_pause_stops_it() {
         paused_at,
         "paused runs stay put"
     );
+    h.key_press(Key::Space);
+    h.run_steps(30);
+    assert!(h.state().state.run.steps() > paused_at, "Space plays again");
 }
 
 #[test]
