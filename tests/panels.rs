@@ -674,6 +674,24 @@ fn fuzzy_editor_applies_valid_edits_only_and_restores_the_paper() {
     harness.get_by_label("Restore paper").click();
     harness.run();
     assert_eq!(harness.state().applied, paper);
+    // Rename β's L set to H: once the edit is finished, the rules that used L use H.
+    let label_field = harness.get_by_label("beta set 3 label");
+    label_field.focus();
+    harness.run();
+    harness
+        .get_by_label("beta set 3 label")
+        .set_text_value_accesskit("H");
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    let applied = &harness.state().applied;
+    assert_eq!(applied.beta.sets[2].label, "H");
+    let renamed: Vec<usize> = (0..9).filter(|&r| applied.rules[r].beta == "H").collect();
+    let had_l: Vec<usize> = (0..9).filter(|&r| paper.rules[r].beta == "L").collect();
+    assert_eq!(renamed, had_l);
+    assert!(!had_l.is_empty());
+    harness.get_by_label("Restore paper").click();
+    harness.run();
     harness.get_by_label("Save").click();
     harness.run();
     assert_eq!(

@@ -168,12 +168,23 @@ fn sets_editor_ui(ui: &mut Ui, system: &mut FuzzySystem, which: VarId) {
                     ui.weak("b (peak)");
                     ui.weak("c");
                     ui.end_row();
-                    for set in var.sets.iter_mut() {
+                    for (index, set) in var.sets.iter_mut().enumerate() {
                         let old_label = set.label.clone();
-                        ui.add(TextEdit::singleline(&mut set.label).desired_width(36.0))
-                            .on_hover_text(format!("label of a set of {}", which.key()));
-                        if set.label != old_label {
-                            renames.push((old_label.clone(), set.label.clone()));
+                        let edit = ui
+                            .add(TextEdit::singleline(&mut set.label).desired_width(36.0))
+                            .on_hover_text(format!("{} set {} label", which.key(), index + 1));
+                        // The rules follow a rename once it is finished (focus lost), not at
+                        // every keystroke: half-typed labels could merge with another set's.
+                        if edit.gained_focus() {
+                            ui.data_mut(|d| d.insert_temp(edit.id, old_label.clone()));
+                        }
+                        if edit.lost_focus() {
+                            if let Some(before) = ui.data_mut(|d| d.remove_temp::<String>(edit.id))
+                            {
+                                if before != set.label {
+                                    renames.push((before, set.label.clone()));
+                                }
+                            }
                         }
                         let name = |corner: &str| format!("{} {old_label} {corner}", which.key());
                         let (a, b, c) = (set.a, set.b, set.c);
@@ -192,6 +203,17 @@ fn sets_editor_ui(ui: &mut Ui, system: &mut FuzzySystem, which: VarId) {
                 });
         });
     for (old, new) in renames {
+        // A label that now names two sets is an error the validation reports; the rules are
+        // left as they are until it is resolved.
+        let uses = system
+            .variable(which)
+            .sets
+            .iter()
+            .filter(|s| s.label == new)
+            .count();
+        if uses != 1 {
+            continue;
+        }
         for rule in &mut system.rules {
             let slot = match which {
                 VarId::DO => &mut rule.d_o,
