@@ -6,16 +6,20 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use dwa_planner::FuzzySystem;
+use dwa_planner::{FuzzySystem, Params};
 
 use super::args::MapArgs;
 use super::run::{planner_setup, start_run, PlannerArgs};
 use super::CliError;
-use crate::render::{render_run_png, RenderError, SceneOptions};
+use crate::app::{build_app, render_app_ui, AppOptions};
+use crate::render::{render_run_png, save_png, RenderError, SceneOptions};
 
 /// Largest image side accepted on the command line; the GPU's own limit may be lower and is
 /// checked by the renderer.
 pub const MAX_SIDE_PX: u32 = 16_384;
+
+/// Frames of the app's ui before the picture is taken: panels settle after the first two.
+const UI_FRAMES: usize = 3;
 
 /// Flags of `dwa-studio render`.
 #[derive(Clone, Debug, Args)]
@@ -54,9 +58,7 @@ pub fn run(arguments: &RenderArgs) -> Result<(), CliError> {
     let map = arguments.map.load()?;
     let setup = planner_setup(&arguments.planner)?;
     if arguments.ui {
-        return Err(CliError::failure(
-            "render --ui: the offscreen whole-window render is not built yet in this version",
-        ));
+        return render_window(arguments, setup.params);
     }
     let mut run = start_run(&map, setup.params, FuzzySystem::paper())
         .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
@@ -82,6 +84,38 @@ pub fn run(arguments: &RenderArgs) -> Result<(), CliError> {
         run.trace().len(),
         run.outcome()
             .map_or_else(String::new, |outcome| format!(" (run ended: {outcome})"))
+    );
+    Ok(())
+}
+
+/// `render --ui`: the whole app window, built headless on the same map and parameters, after
+/// the same number of cycles.
+fn render_window(arguments: &RenderArgs, params: Params) -> Result<(), CliError> {
+    let overrides = &arguments.map.overrides;
+    let options = AppOptions {
+        map: Some(arguments.map.map.clone()),
+        start: overrides
+            .start
+            .map(|start| [start.x_m, start.y_m, start.heading_deg]),
+        goal: overrides.goal.map(|goal| [goal.x_m, goal.y_m]),
+    };
+    // No recovery: a screenshot must neither offer nor write an autosave.
+    let mut app = build_app(&options, None);
+    // Hide wall-clock timings, so that the same command gives the same picture.
+    app.deterministic = true;
+    app.state.set_params(params);
+    let mut cycles = 0u64;
+    while cycles < arguments.steps && app.state.step_once() {
+        cycles += 1;
+    }
+    let image = render_app_ui(&mut app, arguments.width, arguments.height, 1.0, UI_FRAMES)
+        .map_err(CliError::failure)?;
+    save_png(&image, &arguments.out).map_err(render_error)?;
+    println!(
+        "{}: the app window, {} × {} px, after {cycles} cycles",
+        arguments.out.display(),
+        arguments.width,
+        arguments.height
     );
     Ok(())
 }
