@@ -356,11 +356,10 @@ impl Planner {
                 }
             }
         }
-        for iw in 0..nw {
-            let (hs, hc) = ws.end_heading[iw].sin_cos();
-            ws.end_cos[iw] = hc;
-            ws.end_sin[iw] = hs;
-        }
+        // The endpoint heading vector is the recurrence's (within ~1e-15 of the cosine and
+        // sine of the summed heading, without two more trigonometric calls per ω).
+        ws.end_cos.copy_from_slice(&ws.head_cos[..nw]);
+        ws.end_sin.copy_from_slice(&ws.head_sin[..nw]);
         // How far apart pose k of two neighbouring candidates can be, per unit of scale:
         // k for a change of v (the path is at most k steps long), k(k−1)/2 for a change of ω
         // (heading j differs by j·Δω·dt, and a chord is shorter than its arc).
@@ -535,22 +534,12 @@ impl Planner {
                             first = Some(k);
                         }
                     }
-                    // Then every other pose that can still reach below the bound, found
-                    // 64 at a time as a bit mask (no branch per pose).
-                    for chunk_start in (0..steps).step_by(64) {
-                        let chunk_end = (chunk_start + 64).min(steps);
-                        let mut mask = 0u64;
-                        for (bit, &l) in lo[chunk_start..chunk_end].iter().enumerate() {
-                            mask |= u64::from(l - BRACKET_MARGIN_M <= bound) << bit;
-                        }
-                        if let Some(k) = first {
-                            if (chunk_start..chunk_end).contains(&k) {
-                                mask &= !(1u64 << (k - chunk_start));
-                            }
-                        }
-                        while mask != 0 {
-                            let k = chunk_start + mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
+                    // Then every other pose that can still reach below the bound (a rarely
+                    // taken, well predicted branch per pose).
+                    let threshold = bound + BRACKET_MARGIN_M;
+                    let first = first.unwrap_or(usize::MAX);
+                    for k in 0..steps {
+                        if lo[k] <= threshold && k != first {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = min_c.min(c);
                             }
