@@ -521,38 +521,56 @@ fn candidate_breakdown_sums_to_the_planners_score() {
     assert!(checked > 1000, "checked {checked}");
 }
 
-#[test]
-fn candidate_inspector_explains_admissibility() {
+/// Shows the inspector for the chosen or a refused candidate of a rich cycle and checks that
+/// it explains it; one snapshot each.
+fn inspect_candidate(chosen: bool) {
     let run = improved_run(120);
     let (_, record) = rich_record(&run);
     let params = run.params().clone();
     let candidates = record.candidates.clone().expect("captured");
-    let chosen = record.chosen_index.expect("not braking");
-    let refused = candidates
-        .iter()
-        .position(|c| !c.admissible)
-        .expect("a refused candidate");
-    for (index, expect) in [(chosen, "Admissible"), (refused, "Not admissible")] {
-        let shown = record.clone();
-        let p = params.clone();
-        let mut harness = Harness::builder()
-            .with_size(Vec2::new(460.0, 260.0))
-            .build_ui(move |ui| candidate_inspector::candidate_inspector_ui(ui, &shown, index, &p));
-        harness.run();
-        harness.get_by_label_contains(expect);
-        let c = &candidates[index];
-        let v = format!(
-            "v = {:.3} m/s, ω = {:.2} °/s",
-            c.twist.v_mps,
-            c.twist.omega_radps.to_degrees()
-        );
-        harness.get_by_label(&v);
-        if c.admissible {
-            harness.get_by_label_contains(&format!("G = {:.5}", c.score));
-            harness.fit_contents();
-            harness.snapshot("candidate_inspector");
-        }
+    let index = if chosen {
+        record.chosen_index.expect("not braking")
+    } else {
+        candidates
+            .iter()
+            .position(|c| !c.admissible)
+            .expect("a refused candidate")
+    };
+    let shown = record.clone();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(460.0, 260.0))
+        .build_ui(move |ui| {
+            candidate_inspector::candidate_inspector_ui(ui, &shown, index, &params)
+        });
+    harness.run();
+    let c = &candidates[index];
+    let v = format!(
+        "v = {:.3} m/s, ω = {:.2} °/s",
+        c.twist.v_mps,
+        c.twist.omega_radps.to_degrees()
+    );
+    harness.get_by_label(&v);
+    harness.fit_contents();
+    if chosen {
+        assert!(c.admissible);
+        harness.get_by_label_contains("Admissible");
+        harness.get_by_label_contains(&format!("G = {:.5}", c.score));
+        harness.snapshot("candidate_inspector");
+    } else {
+        harness.get_by_label_contains("Not admissible");
+        harness.get_by_label_contains("G = −∞");
+        harness.snapshot("candidate_inspector_refused");
     }
+}
+
+#[test]
+fn candidate_inspector_explains_the_chosen_candidate() {
+    inspect_candidate(true);
+}
+
+#[test]
+fn candidate_inspector_explains_a_refused_candidate() {
+    inspect_candidate(false);
 }
 
 #[test]

@@ -8,11 +8,11 @@
 
 use dwa_planner::cost::Scale;
 use dwa_planner::{Candidate, CycleRecord, Params};
-use egui::{Color32, Grid, RichText, Ui};
+use egui::{Color32, Grid, RichText, Ui, Vec2};
 
 use super::help;
 use super::palette;
-use super::widgets::fmt_num;
+use super::widgets::{fmt_num, value_bar, BarSpec};
 
 /// One term of the score.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,11 +164,16 @@ pub fn candidate_inspector_ui(ui: &mut Ui, record: &CycleRecord, index: usize, p
         return;
     };
     Grid::new("candidate_terms")
-        .num_columns(5)
+        .num_columns(6)
         .striped(true)
         .spacing([10.0, 3.0])
         .show(ui, |ui| {
-            for header in ["term", "raw", "normalised", "weight", "contribution"] {
+            let largest = b
+                .terms
+                .iter()
+                .map(|t| t.contribution.abs())
+                .fold(0.0f64, f64::max);
+            for header in ["term", "raw", "normalised", "weight", "contribution", ""] {
                 ui.weak(header);
             }
             ui.end_row();
@@ -187,6 +192,20 @@ pub fn candidate_inspector_ui(ui: &mut Ui, record: &CycleRecord, index: usize, p
                         .color(color),
                 );
                 ui.label(RichText::new(fmt_num(t.contribution, 5)).monospace());
+                // Each term's share of the score at a glance.
+                value_bar(
+                    ui,
+                    &BarSpec {
+                        value: t.contribution,
+                        max: largest,
+                        color,
+                        text: "",
+                        accessible_name: &format!("{} contribution", t.name),
+                        size: Vec2::new(70.0, 12.0),
+                        highlight: false,
+                        ticks: &[],
+                    },
+                );
                 ui.end_row();
             }
         });
@@ -196,6 +215,17 @@ pub fn candidate_inspector_ui(ui: &mut Ui, record: &CycleRecord, index: usize, p
             ui.label(RichText::new(format!("G = {}", fmt_num(c.score, 5))).strong());
             if let Some(rank) = b.rank {
                 ui.weak(format!("rank {rank} of {}", record.admissible_count));
+            }
+            let best = record
+                .chosen_index
+                .filter(|&i| i != index)
+                .and_then(|i| candidates.get(i));
+            if let Some(best) = best {
+                ui.weak(format!(
+                    "chosen G = {} ({} less)",
+                    fmt_num(best.score, 5),
+                    fmt_num(best.score - c.score, 5)
+                ));
             }
             if !agrees {
                 ui.colored_label(
