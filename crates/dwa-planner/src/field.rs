@@ -4,21 +4,21 @@
 //! # How it works
 //!
 //! Work in cell units (`u = (x − x0) / res`). For a point `p` in the free cell `C = (i, j)`, an
-//! obstacle square `S = (a, b)` is one of
+//! obstacle square `S = (a, b)` is either
 //! - in the same row or column as `C`: then only the nearest obstacle to the left, right,
-//!   below and above in that row or column can be nearest (the "blockers"); or
-//! - strictly diagonal, in one of the four quadrants around `C`: then its distance to `p` is the
-//!   distance to its corner facing `C`, and within a quadrant a square that is at least as close
-//!   in both axes (closer in x *and* in y) dominates the other for every point of `C`. So only
-//!   the Pareto staircase of each quadrant can be nearest.
+//!   below and above (the "blockers") can be nearest; or
+//! - strictly diagonal, in one of the four quadrants around `C`: then within the quadrant a
+//!   square at least as close in x *and* in y dominates another for every point of `C`, so
+//!   only the Pareto staircase of the quadrant can be nearest (less what a blocker dominates).
 //!
 //! The staircase of a quadrant is the staircase of its two neighbours' quadrants merged (plus
 //! the square at the quadrant's apex, which dominates all), so four raster sweeps compute every
-//! staircase in O(cells · staircase length), integer arithmetic only. Each cell then keeps the
-//! blockers and staircase squares whose distance to the cell rectangle is at most
-//! `U = min over candidates of their farthest distance to the cell` (no point of the cell can be
-//! farther than `U` from its nearest obstacle). A query is one cell lookup and a min over that
-//! short list (typically one to four squares); obstacle cells hold themselves and answer 0.
+//! staircase in O(cells · staircase length), in integer arithmetic. Each cell then keeps the
+//! blockers and staircase squares that can be nearest somewhere in it: those whose gap to the
+//! cell is below a bound on how far any of its points can be from an obstacle, and that no
+//! other kept square dominates over the whole cell (an exact test, see
+//! [`EndGaps2::dominates`]). A query is one cell lookup and a branch-free min over four slots
+//! (longer lists, rare, continue in a side table); obstacle cells hold themselves and give 0.
 //!
 //! Lists only hold squares within `exact_radius_m` of their cell. That keeps the structure
 //! local: an edit changes only cells within that radius, so [`DistanceField::update`] rebuilds a
@@ -26,9 +26,11 @@
 //! slower column scan (per column, the nearest obstacle above and below each row), and
 //! [`DistanceField::distance_capped_m`] skips even that when the cap is within the radius.
 //!
-//! Architecture invariant: the lists of a cell depend only on the grid within
+//! Architecture invariant: the list of a cell depends only on the grid within
 //! `exact_radius + 2` cells of it, so `update` after an edit gives exactly the lists of a
 //! fresh build (tested).
+
+use std::collections::BTreeMap;
 
 use crate::grid::{CellRect, Grid};
 
@@ -36,24 +38,75 @@ use crate::grid::{CellRect, Grid};
 /// needs exact values up to about 2.5 m plus the robot radius.
 pub const DEFAULT_EXACT_RADIUS_M: f64 = 3.0;
 
-/// Largest supported grid side, in cells (list entries store cell indices as `i16`, with a
-/// one-cell border ring). Map files are limited to 4096 × 4096 by the loader.
+/// Largest supported grid side, in cells (lists store cell indices as `i16`, with a one-cell
+/// border ring). Map files are limited to 4096 × 4096 by the loader.
 pub const MAX_SIDE_CELLS: usize = 16_000;
 
 /// An obstacle square by cell index; `-1` and `width` / `height` are the border ring.
 type Square = [i16; 2];
 
-/// A range of `entries`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-struct Span {
-    start: u32,
-    len: u32,
+/// Slots per cell in the inline list.
+const SLOTS: usize = 4;
+/// Slot value of a cell with no obstacle within the radius: far enough to exceed any radius.
+const FAR: f32 = 1.0e6;
+/// Value of the last slot when the list continues in the side table (also far away).
+const OVERFLOW: f32 = -1.0e6;
+
+/// The candidate squares of one cell (cell indices, exact in `f32`, which the query widens in
+/// one instruction per two slots), as a structure of arrays; unused slots repeat slot 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+struct CellList {
+    a: [f32; SLOTS],
+    b: [f32; SLOTS],
 }
 
-impl Span {
-    #[inline]
-    fn range(self) -> std::ops::Range<usize> {
-        self.start as usize..self.start as usize + self.len as usize
+impl CellList {
+    const EMPTY: Self = Self {
+        a: [FAR; SLOTS],
+        b: [FAR; SLOTS],
+    };
+
+    /// The inline part of `list`, and the rest when it does not fit.
+    fn pack(list: &[Square]) -> (Self, Option<Box<[Square]>>) {
+        let Some(&first) = list.first() else {
+            return (Self::EMPTY, None);
+        };
+        let mut packed = Self {
+            a: [f32::from(first[0]); SLOTS],
+            b: [f32::from(first[1]); SLOTS],
+        };
+        let inline = if list.len() > SLOTS {
+            SLOTS - 1
+        } else {
+            list.len()
+        };
+        for (k, sq) in list[..inline].iter().enumerate() {
+            packed.a[k] = f32::from(sq[0]);
+            packed.b[k] = f32::from(sq[1]);
+        }
+        if list.len() > SLOTS {
+            packed.a[SLOTS - 1] = OVERFLOW;
+            packed.b[SLOTS - 1] = OVERFLOW;
+            (packed, Some(list[inline..].into()))
+        } else {
+            (packed, None)
+        }
+    }
+
+    fn overflows(&self) -> bool {
+        self.a[SLOTS - 1] == OVERFLOW
+    }
+
+    /// Number of distinct squares held inline.
+    fn inline_len(&self) -> usize {
+        if self.a[0] == FAR {
+            return 0;
+        }
+        let used = if self.overflows() { SLOTS - 1 } else { SLOTS };
+        1 + (1..used)
+            .filter(|&k| (self.a[k], self.b[k]) != (self.a[0], self.b[0]))
+            .count()
     }
 }
 
@@ -68,14 +121,18 @@ pub struct FieldStats {
     pub max_list_len: usize,
     /// Free cells with no obstacle within the exact radius (answered by the column scan).
     pub far_cells: usize,
+    /// Cells whose list does not fit the four inline slots.
+    pub overflow_cells: usize,
+    /// Cells by list length: `[0], [1], …, [7]`, the last counting 7 and more.
+    pub histogram: [usize; 8],
 }
 
 /// Exact distance to the nearest obstacle boundary (obstacle squares and the map border).
 ///
 /// # Performance
 /// `new` is linear in the cells (times the staircase length, small in practice);
-/// `update` rebuilds a window of about `(edit + 4 · exact_radius)²` cells; queries near
-/// obstacles cost a cell lookup plus a few multiply-adds.
+/// `update` rebuilds a window of about `(edit + 4 · exact_radius)²` cells; a query near
+/// obstacles costs a cell lookup and four branch-free distance evaluations.
 #[derive(Clone, Debug)]
 pub struct DistanceField {
     width: usize,
@@ -87,17 +144,19 @@ pub struct DistanceField {
     height_f: f64,
     /// Exact radius in cells; lists hold only squares within it.
     radius_cells: i32,
-    /// `radius_cells²` as f64, in cell units².
+    /// `radius_cells²` in cell units².
     radius2_cells: f64,
-    /// Per cell (`iy * width + ix`): its candidate list in `entries`.
-    spans: Vec<Span>,
-    entries: Vec<Square>,
-    /// Entries no span points to any more (replaced by `update`).
-    garbage: usize,
+    /// Per cell (`iy * width + ix`).
+    lists: Vec<CellList>,
+    /// The rest of the lists longer than the inline slots, by cell index.
+    overflow: BTreeMap<u32, Box<[Square]>>,
     /// Per cell: 1 + row of the nearest obstacle at or below it in its column, 0 = none.
     below: Vec<u16>,
     /// Per cell: row of the nearest obstacle at or above it in its column, `height` = none.
     above: Vec<u16>,
+    /// Occupancy with the border ring: `(width + 2) × (height + 2)`, cell (a, b) at
+    /// `(b + 1) · (width + 2) + a + 1`.
+    padded: Vec<bool>,
 }
 
 impl DistanceField {
@@ -149,14 +208,15 @@ impl DistanceField {
             height_f: height as f64,
             radius_cells,
             radius2_cells: f64::from(radius_cells) * f64::from(radius_cells),
-            spans: vec![Span::default(); cells],
-            entries: Vec::new(),
-            garbage: 0,
+            lists: vec![CellList::EMPTY; cells],
+            overflow: BTreeMap::new(),
             below: vec![0; cells],
             above: vec![0; cells],
+            padded: vec![true; (width + 2) * (height + 2)],
         };
+        field.copy_cells(grid, grid.full_rect());
         field.build_columns(grid, 0, width);
-        field.rebuild_region(grid, grid.full_rect());
+        field.rebuild_region(grid.full_rect());
         field
     }
 
@@ -178,6 +238,7 @@ impl DistanceField {
         if changed.is_empty() {
             return;
         }
+        self.copy_cells(grid, changed);
         self.build_columns(grid, changed.min_ix, changed.max_ix);
         // A cell's list depends on the grid within radius + 2 cells of it (module docs).
         let margin = self.radius_cells as usize + 2;
@@ -187,10 +248,7 @@ impl DistanceField {
             max_ix: (changed.max_ix + margin).min(self.width),
             max_iy: (changed.max_iy + margin).min(self.height),
         };
-        self.rebuild_region(grid, region);
-        if self.garbage > 1024 && self.garbage > self.entries.len() / 2 {
-            self.compact();
-        }
+        self.rebuild_region(region);
     }
 
     /// Distance in metres from (x, y) to the nearest obstacle square or the map border;
@@ -203,8 +261,9 @@ impl DistanceField {
         if !(u >= 0.0 && v >= 0.0 && u < self.width_f && v < self.height_f) {
             return 0.0;
         }
-        let (i, j) = (u as usize, v as usize);
-        let d2 = self.list_min2(i, j, u, v);
+        // In range, so the narrow conversion is exact (and cheaper than to usize).
+        let (i, j) = (u as i32 as usize, v as i32 as usize);
+        let d2 = self.list_min2(j * self.width + i, u, v);
         let d2 = if d2 <= self.radius2_cells {
             d2
         } else {
@@ -223,8 +282,9 @@ impl DistanceField {
         if !(u >= 0.0 && v >= 0.0 && u < self.width_f && v < self.height_f) {
             return cap_m.min(0.0);
         }
-        let (i, j) = (u as usize, v as usize);
-        let d2 = self.list_min2(i, j, u, v);
+        // In range, so the narrow conversion is exact (and cheaper than to usize).
+        let (i, j) = (u as i32 as usize, v as i32 as usize);
+        let d2 = self.list_min2(j * self.width + i, u, v);
         if d2 <= self.radius2_cells {
             return (d2.sqrt() * self.resolution_m).min(cap_m);
         }
@@ -251,38 +311,63 @@ impl DistanceField {
         self.height
     }
 
-    /// Size figures (entries, longest list, far cells).
+    /// Size figures (entries, longest list, far and overflowing cells).
     pub fn stats(&self) -> FieldStats {
-        let mut entries = 0;
-        let mut max_list_len = 0;
-        let mut far_cells = 0;
-        for span in &self.spans {
-            entries += span.len as usize;
-            max_list_len = max_list_len.max(span.len as usize);
-            far_cells += usize::from(span.len == 0);
+        let mut stats = FieldStats {
+            cells: self.lists.len(),
+            entries: 0,
+            max_list_len: 0,
+            far_cells: 0,
+            overflow_cells: self.overflow.len(),
+            histogram: [0; 8],
+        };
+        for (cell, list) in self.lists.iter().enumerate() {
+            let extra = self
+                .overflow
+                .get(&(cell as u32))
+                .map_or(0, |rest| rest.len());
+            let len = list.inline_len() + extra;
+            stats.entries += len;
+            stats.max_list_len = stats.max_list_len.max(len);
+            stats.far_cells += usize::from(len == 0);
+            stats.histogram[len.min(7)] += 1;
         }
-        FieldStats {
-            cells: self.spans.len(),
-            entries,
-            max_list_len,
-            far_cells,
-        }
+        stats
     }
 
-    /// Minimum squared distance (cell units²) from (u, v) in cell (i, j) to the squares in the
-    /// cell's list; infinity for an empty list.
-    #[inline]
-    fn list_min2(&self, i: usize, j: usize, u: f64, v: f64) -> f64 {
-        let span = self.spans[j * self.width + i];
-        let mut best = f64::INFINITY;
-        for &[a, b] in &self.entries[span.range()] {
-            let (a, b) = (f64::from(a), f64::from(b));
-            let gx = gap(u, a);
-            let gy = gap(v, b);
-            let d2 = gx * gx + gy * gy;
-            best = if d2 < best { d2 } else { best };
+    /// Minimum squared distance (cell units²) from (u, v) to the squares in the list of
+    /// `cell`; above any radius for a cell with no list.
+    #[inline(always)]
+    fn list_min2(&self, cell: usize, u: f64, v: f64) -> f64 {
+        let list = &self.lists[cell];
+        let (u1, v1) = (u - 1.0, v - 1.0);
+        let mut d2 = [0.0; SLOTS];
+        for (k, d) in d2.iter_mut().enumerate() {
+            let (a, b) = (f64::from(list.a[k]), f64::from(list.b[k]));
+            // Gap to the interval [a, a + 1]: max(a − u, u − a − 1, 0).
+            let gx = max(max(a - u, u1 - a), 0.0);
+            let gy = max(max(b - v, v1 - b), 0.0);
+            *d = gx * gx + gy * gy;
+        }
+        let best = min(min(d2[0], d2[1]), min(d2[2], d2[3]));
+        if list.overflows() {
+            return min(best, self.overflow_min2(cell, u, v));
         }
         best
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn overflow_min2(&self, cell: usize, u: f64, v: f64) -> f64 {
+        let rest = self
+            .overflow
+            .get(&(cell as u32))
+            .map_or(&[][..], |r| &r[..]);
+        rest.iter().fold(f64::INFINITY, |best, &[a, b]| {
+            let gx = gap(u, f64::from(a));
+            let gy = gap(v, f64::from(b));
+            min(best, gx * gx + gy * gy)
+        })
     }
 
     /// Exact squared distance (cell units²) by scanning columns outward from column `i`,
@@ -316,6 +401,17 @@ impl DistanceField {
         best
     }
 
+    /// Copies the cells of `rect` into the padded occupancy.
+    fn copy_cells(&mut self, grid: &Grid, rect: CellRect) {
+        let stride = self.width + 2;
+        let cells = grid.cells();
+        for j in rect.min_iy..rect.max_iy {
+            let src = &cells[j * self.width + rect.min_ix..j * self.width + rect.max_ix];
+            let dst = (j + 1) * stride + rect.min_ix + 1;
+            self.padded[dst..dst + src.len()].copy_from_slice(src);
+        }
+    }
+
     /// Recomputes `below` and `above` for the columns `[c0, c1)`.
     fn build_columns(&mut self, grid: &Grid, c0: usize, c1: usize) {
         let (w, h) = (self.width, self.height);
@@ -346,58 +442,59 @@ impl DistanceField {
         }
     }
 
-    /// Recomputes the lists of the cells in `region` (`below` / `above` must be current).
-    fn rebuild_region(&mut self, grid: &Grid, region: CellRect) {
-        if region.is_empty() {
-            return;
-        }
-        let builder = RegionBuilder::new(grid, region, self.radius_cells);
-        let below = &self.below;
-        let above = &self.above;
-        let width = self.width;
-        let column_blockers = |i: i32, j: i32| -> (i32, i32) {
-            let k = j as usize * width + i as usize;
-            (i32::from(below[k]) - 1, i32::from(above[k]))
+    /// Recomputes the lists of the cells in `region` (`padded`, `below` and `above` must be
+    /// current).
+    fn rebuild_region(&mut self, region: CellRect) {
+        let builder = ListBuilder {
+            padded: &self.padded,
+            below: &self.below,
+            above: &self.above,
+            width: self.width as i32,
+            height: self.height as i32,
+            radius: self.radius_cells,
         };
-        let bottom_up = builder.bottom_up(&column_blockers);
-        let spans = &mut self.spans;
-        let entries = &mut self.entries;
-        let garbage = &mut self.garbage;
-        builder.top_down(&column_blockers, &bottom_up, |i, j, list| {
-            let span = &mut spans[j * width + i];
-            *garbage += span.len as usize;
-            *span = Span {
-                start: entries.len() as u32,
-                len: list.len() as u32,
-            };
-            entries.extend_from_slice(list);
-        });
-    }
-
-    /// Drops entries that no span points to any more.
-    fn compact(&mut self) {
-        let mut entries = Vec::with_capacity(self.entries.len() - self.garbage);
-        for span in &mut self.spans {
-            let start = entries.len() as u32;
-            entries.extend_from_slice(&self.entries[span.range()]);
-            span.start = start;
+        let mut list = Vec::new();
+        for j in region.min_iy..region.max_iy {
+            for i in region.min_ix..region.max_ix {
+                builder.cell_list(i as i32, j as i32, &mut list);
+                let cell = j * self.width + i;
+                let (packed, rest) = CellList::pack(&list);
+                if self.lists[cell].overflows() {
+                    self.overflow.remove(&(cell as u32));
+                }
+                self.lists[cell] = packed;
+                if let Some(rest) = rest {
+                    self.overflow.insert(cell as u32, rest);
+                }
+            }
         }
-        self.entries = entries;
-        self.garbage = 0;
+    }
+}
+
+/// The smaller of two numbers that are never NaN here (compiles to one instruction).
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The larger of two numbers that are never NaN here (compiles to one instruction).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
     }
 }
 
 /// Gap between coordinate `t` and the unit interval `[a, a + 1]` (0 inside).
 #[inline(always)]
 fn gap(t: f64, a: f64) -> f64 {
-    let before = a - t;
-    let after = t - a - 1.0;
-    let g = if before > after { before } else { after };
-    if g > 0.0 {
-        g
-    } else {
-        0.0
-    }
+    max(max(a - t, t - a - 1.0), 0.0)
 }
 
 fn clamp_rect(rect: CellRect, width: usize, height: usize) -> CellRect {
@@ -409,36 +506,6 @@ fn clamp_rect(rect: CellRect, width: usize, height: usize) -> CellRect {
     }
 }
 
-/// One of the four diagonal quadrants around a cell, as signs: `sx = 1` for squares to the
-/// left (a < i), `-1` to the right; `sy` likewise for below / above. With keys
-/// `kx = sx · a`, `ky = sy · b`, a larger key is closer, and the gap to cell (i, j) is
-/// `sx · i − kx − 1` (and likewise in y).
-#[derive(Clone, Copy)]
-struct Quadrant {
-    sx: i32,
-    sy: i32,
-}
-
-const LOWER_LEFT: Quadrant = Quadrant { sx: 1, sy: 1 };
-const LOWER_RIGHT: Quadrant = Quadrant { sx: -1, sy: 1 };
-const UPPER_LEFT: Quadrant = Quadrant { sx: 1, sy: -1 };
-const UPPER_RIGHT: Quadrant = Quadrant { sx: -1, sy: -1 };
-
-/// The staircases of one row of a sweep, indexed by column within the window.
-struct RowStairs {
-    squares: Vec<Square>,
-    spans: Vec<Span>,
-}
-
-impl RowStairs {
-    fn new(columns: usize) -> Self {
-        Self {
-            squares: Vec::new(),
-            spans: vec![Span::default(); columns],
-        }
-    }
-}
-
 /// Squared gap (cell units²) between square (a, b) and cell (i, j).
 #[inline]
 fn gap2(a: i32, b: i32, i: i32, j: i32) -> i32 {
@@ -447,352 +514,182 @@ fn gap2(a: i32, b: i32, i: i32, j: i32) -> i32 {
     gx * gx + gy * gy
 }
 
-/// Squared distance (cell units²) from square (a, b) to the farthest point of cell (i, j): no
-/// point of the cell is farther than this from its nearest obstacle.
+/// Squared distance (cell units²) from square (a, b) to the farthest point of cell (i, j),
+/// which bounds how far any point of the cell can be from its nearest obstacle.
 #[inline]
 fn far2(a: i32, b: i32, i: i32, j: i32) -> i32 {
     (a - i) * (a - i) + (b - j) * (b - j)
 }
 
-/// The nearest obstacles in the cell's own row and column that are within the radius.
-#[derive(Clone, Copy)]
-struct Blockers {
-    left: Option<i32>,
-    right: Option<i32>,
-    below: Option<i32>,
-    above: Option<i32>,
-}
-
-impl Blockers {
-    /// Whether the diagonal square (a, b) of quadrant `q` is dominated by a blocker: a
-    /// blocker in the same row at least as close in x (or column, in y) is at least as close
-    /// for every point of the cell.
-    #[inline]
-    fn dominates(&self, q: Quadrant, a: i32, b: i32) -> bool {
-        let by_row = if q.sx > 0 { self.left } else { self.right };
-        let by_column = if q.sy > 0 { self.below } else { self.above };
-        by_row.is_some_and(|r| q.sx * a <= q.sx * r)
-            || by_column.is_some_and(|c| q.sy * b <= q.sy * c)
-    }
-
-    /// The blockers as squares of cell (i, j).
-    fn squares(&self, i: i32, j: i32) -> impl Iterator<Item = (i32, i32)> {
-        [
-            self.left.map(|a| (a, j)),
-            self.right.map(|a| (a, j)),
-            self.below.map(|b| (i, b)),
-            self.above.map(|b| (i, b)),
-        ]
-        .into_iter()
-        .flatten()
-    }
-}
-
-/// Builds the lists of one region of cells: sweeps over the region widened by the radius
-/// (the staircases of the region's cells only hold squares within the radius, so the window
-/// sees all of them), then assembles each cell's list.
-struct RegionBuilder<'g> {
-    cells: &'g [bool],
+/// Computes cell lists from the padded occupancy and the column arrays.
+struct ListBuilder<'f> {
+    padded: &'f [bool],
+    below: &'f [u16],
+    above: &'f [u16],
     width: i32,
     height: i32,
     radius: i32,
-    radius2: i32,
-    region: [i32; 4],
-    /// Window columns `[wx0, wx1)`.
-    wx0: i32,
-    wx1: i32,
 }
 
-/// The filtered lower-quadrant squares of each region cell, from the bottom-up sweep.
-struct BottomUp {
-    squares: Vec<Square>,
-    spans: Vec<Span>,
-}
-
-impl<'g> RegionBuilder<'g> {
-    fn new(grid: &'g Grid, region: CellRect, radius: i32) -> Self {
-        let (width, height) = (grid.width() as i32, grid.height() as i32);
-        let region = [
-            region.min_ix as i32,
-            region.min_iy as i32,
-            region.max_ix as i32,
-            region.max_iy as i32,
-        ];
-        Self {
-            cells: grid.cells(),
-            width,
-            height,
-            radius,
-            radius2: radius * radius,
-            region,
-            wx0: (region[0] - radius).max(0),
-            wx1: (region[2] + radius).min(width),
-        }
-    }
-
-    /// Whether square (a, b) is an obstacle; everything outside the grid is.
+impl<'f> ListBuilder<'f> {
+    /// Whether square (a, b) is an obstacle, for `-1 ≤ a ≤ width`, `-1 ≤ b ≤ height` (the
+    /// ring around the grid is).
     #[inline]
     fn obstacle(&self, a: i32, b: i32) -> bool {
-        a < 0
-            || b < 0
-            || a >= self.width
-            || b >= self.height
-            || self.cells[(b * self.width + a) as usize]
+        self.padded[((b + 1) * (self.width + 2) + a + 1) as usize]
     }
 
-    fn region_columns(&self) -> usize {
-        (self.region[2] - self.region[0]) as usize
+    /// Row of the nearest obstacle at or below cell (a, b) in its column (`-1`: the ring).
+    #[inline]
+    fn below(&self, a: i32, b: i32) -> i32 {
+        i32::from(self.below[(b * self.width + a) as usize]) - 1
     }
 
-    /// The staircases of row `j` for quadrant `q`, from the previous row's (`prev`, the row
-    /// at `j − q.sy`; `None` at the window's first row).
-    fn sweep_row(&self, q: Quadrant, j: i32, prev: Option<&RowStairs>, cur: &mut RowStairs) {
-        cur.squares.clear();
-        let columns = (self.wx1 - self.wx0) as usize;
-        let mut previous: Option<Span> = None;
-        for step in 0..columns {
-            let k = if q.sx > 0 { step } else { columns - 1 - step };
-            let i = self.wx0 + k as i32;
-            let start = cur.squares.len();
-            let (apex_a, apex_b) = (i - q.sx, j - q.sy);
-            if self.obstacle(apex_a, apex_b) {
-                // The apex square is at least as close in both axes as any other.
-                cur.squares.push([apex_a as i16, apex_b as i16]);
-            } else {
-                let from_side = previous.map_or(0..0, Span::range);
-                let from_prev = prev.map_or(&[][..], |p| &p.squares[p.spans[k].range()]);
-                merge_staircases(&mut cur.squares, from_side, from_prev, q, i, j, self.radius2);
+    /// Row of the nearest obstacle at or above cell (a, b) in its column (`height`: the ring).
+    #[inline]
+    fn above(&self, a: i32, b: i32) -> i32 {
+        i32::from(self.above[(b * self.width + a) as usize])
+    }
+
+    /// Puts into `out` the squares that can be nearest to some point of cell (i, j) at a
+    /// distance within the radius.
+    ///
+    /// Candidates: the blockers (nearest obstacle left, right, below and above in the cell's
+    /// row and column) and, per diagonal quadrant, its Pareto staircase: scanning columns
+    /// outward, the topmost obstacle below the cell's row in each column (bottommost above),
+    /// kept only when nearer in y than every one in the columns nearer in x and than the
+    /// column blocker. Each candidate's farthest distance to the cell bounds `U`, how far any
+    /// point of the cell can be from an obstacle; the scan stops where the gap in x alone
+    /// reaches `U` or the radius. Kept are candidates within the radius with a gap below `U`
+    /// (one at `U` or beyond can at best tie with the one giving `U`) that no other
+    /// candidate dominates over the cell.
+    fn cell_list(&self, i: i32, j: i32, out: &mut Vec<Square>) {
+        out.clear();
+        if self.obstacle(i, j) {
+            out.push([i as i16, j as i16]);
+            return;
+        }
+        let radius = self.radius;
+        let radius2 = radius * radius;
+        let (below, above) = (self.below(i, j), self.above(i, j));
+        let mut u2 = far2(i, below, i, j).min(far2(i, above, i, j));
+        out.push([i as i16, below as i16]);
+        out.push([i as i16, above as i16]);
+        // Per side (left, right): still scanning; the lower staircase's nearest row so far
+        // (the column blocker dominates what is not above it); the upper one's.
+        let mut alive = [true, true];
+        let mut lower = [below, below];
+        let mut upper = [above, above];
+        let has_lower = j > 0;
+        let has_upper = j + 1 < self.height;
+        for d in 1.. {
+            let gap_x = d - 1;
+            if gap_x > radius || gap_x * gap_x >= u2 || alive == [false, false] {
+                break;
             }
-            let span = Span {
-                start: start as u32,
-                len: (cur.squares.len() - start) as u32,
-            };
-            cur.spans[k] = span;
-            previous = Some(span);
-        }
-    }
-
-    /// The row blockers of the region's cells in row `j` (only those within the radius).
-    fn row_blockers(&self, j: i32, left: &mut Vec<Option<i32>>, right: &mut Vec<Option<i32>>) {
-        let [x0, _, x1, _] = self.region;
-        let reach = self.radius + 1;
-        left.clear();
-        right.clear();
-        let mut last = ((x0 - 1 - reach).max(-1)..x0)
-            .rev()
-            .find(|&a| self.obstacle(a, j));
-        for i in x0..x1 {
-            left.push(last.filter(|&a| i - a - 1 <= self.radius));
-            if self.obstacle(i, j) {
-                last = Some(i);
-            }
-        }
-        let mut last = (x1..=(x1 + reach).min(self.width)).find(|&a| self.obstacle(a, j));
-        right.resize(left.len(), None);
-        for i in (x0..x1).rev() {
-            right[(i - x0) as usize] = last.filter(|&a| a - i - 1 <= self.radius);
-            if self.obstacle(i, j) {
-                last = Some(i);
-            }
-        }
-    }
-
-    fn blockers(
-        &self,
-        j: i32,
-        left: Option<i32>,
-        right: Option<i32>,
-        column: (i32, i32),
-    ) -> Blockers {
-        let (below, above) = column;
-        Blockers {
-            left,
-            right,
-            below: Some(below).filter(|&b| j - b - 1 <= self.radius),
-            above: Some(above).filter(|&b| b - j - 1 <= self.radius),
-        }
-    }
-
-    /// Sweeps rows upward (lower quadrants) and keeps, for each free region cell, its lower
-    /// staircase squares that can matter.
-    fn bottom_up(&self, column_blockers: &dyn Fn(i32, i32) -> (i32, i32)) -> BottomUp {
-        let [x0, y0, x1, y1] = self.region;
-        let columns = (self.wx1 - self.wx0) as usize;
-        let mut out = BottomUp {
-            squares: Vec::new(),
-            spans: vec![Span::default(); self.region_columns() * (y1 - y0) as usize],
-        };
-        let mut ll = (RowStairs::new(columns), RowStairs::new(columns));
-        let mut lr = (RowStairs::new(columns), RowStairs::new(columns));
-        let (mut left, mut right) = (Vec::new(), Vec::new());
-        let first = (y0 - self.radius).max(0);
-        for j in first..y1 {
-            let has_prev = j > first;
-            self.sweep_row(LOWER_LEFT, j, has_prev.then_some(&ll.0), &mut ll.1);
-            self.sweep_row(LOWER_RIGHT, j, has_prev.then_some(&lr.0), &mut lr.1);
-            if j >= y0 {
-                self.row_blockers(j, &mut left, &mut right);
-                for i in x0..x1 {
-                    let r = (i - x0) as usize;
-                    let slot = (j - y0) as usize * self.region_columns() + r;
-                    if self.obstacle(i, j) {
-                        continue;
+            for (side, step) in [(0, -1), (1, 1)] {
+                if !alive[side] {
+                    continue;
+                }
+                let a = i + step * d;
+                if self.obstacle(a, j) {
+                    // The row blocker (the ring, at the latest): nothing beyond it can beat it.
+                    out.push([a as i16, j as i16]);
+                    u2 = u2.min(d * d);
+                    alive[side] = false;
+                    continue;
+                }
+                if has_lower {
+                    let b = self.below(a, j - 1);
+                    if b > lower[side] {
+                        lower[side] = b;
+                        out.push([a as i16, b as i16]);
+                        u2 = u2.min(far2(a, b, i, j));
                     }
-                    let blk = self.blockers(j, left[r], right[r], column_blockers(i, j));
-                    let k = (i - self.wx0) as usize;
-                    let quads = [
-                        (LOWER_LEFT, &ll.1.squares[ll.1.spans[k].range()]),
-                        (LOWER_RIGHT, &lr.1.squares[lr.1.spans[k].range()]),
-                    ];
-                    let start = out.squares.len();
-                    self.keep_candidates(i, j, &blk, &quads, &[], &mut out.squares, false);
-                    out.spans[slot] = Span {
-                        start: start as u32,
-                        len: (out.squares.len() - start) as u32,
-                    };
                 }
-            }
-            std::mem::swap(&mut ll.0, &mut ll.1);
-            std::mem::swap(&mut lr.0, &mut lr.1);
-        }
-        out
-    }
-
-    /// Sweeps rows downward (upper quadrants) and hands each region cell's final list to
-    /// `emit(i, j, list)`.
-    fn top_down(
-        &self,
-        column_blockers: &dyn Fn(i32, i32) -> (i32, i32),
-        bottom_up: &BottomUp,
-        mut emit: impl FnMut(usize, usize, &[Square]),
-    ) {
-        let [x0, y0, x1, y1] = self.region;
-        let columns = (self.wx1 - self.wx0) as usize;
-        let mut ul = (RowStairs::new(columns), RowStairs::new(columns));
-        let mut ur = (RowStairs::new(columns), RowStairs::new(columns));
-        let (mut left, mut right) = (Vec::new(), Vec::new());
-        let mut list: Vec<Square> = Vec::new();
-        let first = (y1 + self.radius).min(self.height) - 1;
-        for j in (y0..=first).rev() {
-            let has_prev = j < first;
-            self.sweep_row(UPPER_LEFT, j, has_prev.then_some(&ul.0), &mut ul.1);
-            self.sweep_row(UPPER_RIGHT, j, has_prev.then_some(&ur.0), &mut ur.1);
-            if j < y1 {
-                self.row_blockers(j, &mut left, &mut right);
-                for i in x0..x1 {
-                    let r = (i - x0) as usize;
-                    list.clear();
-                    if self.obstacle(i, j) {
-                        list.push([i as i16, j as i16]);
-                    } else {
-                        let blk = self.blockers(j, left[r], right[r], column_blockers(i, j));
-                        let k = (i - self.wx0) as usize;
-                        let slot = (j - y0) as usize * self.region_columns() + r;
-                        let quads = [
-                            (UPPER_LEFT, &ul.1.squares[ul.1.spans[k].range()]),
-                            (UPPER_RIGHT, &ur.1.squares[ur.1.spans[k].range()]),
-                        ];
-                        let lower = &bottom_up.squares[bottom_up.spans[slot].range()];
-                        self.keep_candidates(i, j, &blk, &quads, lower, &mut list, true);
+                if has_upper {
+                    let t = self.above(a, j + 1);
+                    if t < upper[side] {
+                        upper[side] = t;
+                        out.push([a as i16, t as i16]);
+                        u2 = u2.min(far2(a, t, i, j));
                     }
-                    emit(i as usize, j as usize, &list);
-                }
-            }
-            std::mem::swap(&mut ul.0, &mut ul.1);
-            std::mem::swap(&mut ur.0, &mut ur.1);
-        }
-    }
-
-    /// Appends to `out` the candidates of free cell (i, j) that can be nearest to some point
-    /// of it: squares not dominated by a blocker whose gap to the cell is at most
-    /// `min(U, radius)`, `U` the smallest farthest-distance of any candidate. `settled` are
-    /// squares already filtered (the lower quadrants); `with_blockers` adds the blockers.
-    #[allow(clippy::too_many_arguments)]
-    fn keep_candidates(
-        &self,
-        i: i32,
-        j: i32,
-        blk: &Blockers,
-        quads: &[(Quadrant, &[Square]); 2],
-        settled: &[Square],
-        out: &mut Vec<Square>,
-        with_blockers: bool,
-    ) {
-        let mut u2 = i32::MAX;
-        for (a, b) in blk.squares(i, j) {
-            u2 = u2.min(far2(a, b, i, j));
-        }
-        for &[a, b] in quads.iter().flat_map(|(_, s)| s.iter()).chain(settled) {
-            u2 = u2.min(far2(i32::from(a), i32::from(b), i, j));
-        }
-        let t2 = u2.min(self.radius2);
-        if with_blockers {
-            for (a, b) in blk.squares(i, j) {
-                if gap2(a, b, i, j) <= t2 {
-                    out.push([a as i16, b as i16]);
                 }
             }
         }
-        for &sq in settled {
-            if gap2(i32::from(sq[0]), i32::from(sq[1]), i, j) <= t2 {
-                out.push(sq);
-            }
-        }
-        for &(q, squares) in quads {
-            for &sq in squares {
-                let (a, b) = (i32::from(sq[0]), i32::from(sq[1]));
-                if !blk.dominates(q, a, b) && gap2(a, b, i, j) <= t2 {
-                    out.push(sq);
-                }
-            }
-        }
+        keep_undominated(out, i, j, u2, radius2);
     }
 }
 
-/// Appends to `out` the staircase of quadrant `q` of cell (i, j): the Pareto-closest squares
-/// of the union of `out[side]` (the neighbouring cell's staircase along the row) and
-/// `from_prev` (the previous row's), each ordered by `kx` descending (`ky` ascending), keeping
-/// only squares within the radius.
-fn merge_staircases(
-    out: &mut Vec<Square>,
-    side: std::ops::Range<usize>,
-    from_prev: &[Square],
-    q: Quadrant,
-    i: i32,
-    j: i32,
-    radius2: i32,
-) {
-    let key = |s: Square| (q.sx * i32::from(s[0]), q.sy * i32::from(s[1]));
-    let (cx, cy) = (q.sx * i, q.sy * j);
-    let (mut ia, end_a) = (side.start, side.end);
-    let mut ib = 0;
-    let mut max_ky = i32::MIN;
-    loop {
-        let take_side = match (ia < end_a, ib < from_prev.len()) {
-            (false, false) => break,
-            (true, false) => true,
-            (false, true) => false,
-            (true, true) => key(out[ia]) >= key(from_prev[ib]),
-        };
-        let s = if take_side {
-            ia += 1;
-            out[ia - 1]
-        } else {
-            ib += 1;
-            from_prev[ib - 1]
-        };
-        let (kx, ky) = key(s);
-        if ky > max_ky {
-            // Not dominated by an earlier (closer in x, at least as close in y) square. Even
-            // when it lies beyond the radius, it dominates the squares after it.
-            max_ky = ky;
-            let gx = cx - kx - 1;
-            let gy = cy - ky - 1;
-            if gx * gx + gy * gy <= radius2 {
-                out.push(s);
-            }
+/// A candidate's squared gaps at the ends of the cell's intervals: `[gx(i)², gx(i + 1)²,
+/// gy(j)², gy(j + 1)²]`.
+///
+/// Within a cell the squared distance to a square is `gx(u)² + gy(v)²`, each gap either 0 or
+/// the distance to a fixed edge outside the cell's interval. So `gx_t² − gx_s²` is linear,
+/// convex, or concave with its vertex outside the interval: its maximum is at an end, which
+/// makes [`EndGaps2::dominates`] an exact test of "at least as close everywhere in the cell".
+#[derive(Clone, Copy)]
+struct EndGaps2([i32; 4]);
+
+impl EndGaps2 {
+    #[inline]
+    fn of(sq: Square, i: i32, j: i32) -> Self {
+        let [gx0, gx1] = end_gaps(i32::from(sq[0]), i);
+        let [gy0, gy1] = end_gaps(i32::from(sq[1]), j);
+        Self([gx0 * gx0, gx1 * gx1, gy0 * gy0, gy1 * gy1])
+    }
+
+    /// Whether `self` is at least as close as `other` everywhere in the cell.
+    #[inline]
+    fn dominates(&self, other: &Self) -> bool {
+        let [t0, t1, t2, t3] = self.0;
+        let [s0, s1, s2, s3] = other.0;
+        (t0 - s0).max(t1 - s1) + (t2 - s2).max(t3 - s3) <= 0
+    }
+}
+
+/// Keeps in `list` the squares within the radius whose gap to cell (i, j) is below `U`
+/// (`u2 = U²`) and that no other kept square dominates over the cell.
+fn keep_undominated(list: &mut Vec<Square>, i: i32, j: i32, u2: i32, radius2: i32) {
+    list.retain(|sq| {
+        let g2 = gap2(i32::from(sq[0]), i32::from(sq[1]), i, j);
+        g2 < u2 && g2 <= radius2
+    });
+    if list.len() < 2 {
+        return;
+    }
+    // Usually a handful; longer lists (far from obstacles) take the heap.
+    let mut stack = [EndGaps2([0; 4]); 16];
+    let mut heap = Vec::new();
+    let gaps: &mut [EndGaps2] = if list.len() <= stack.len() {
+        &mut stack[..list.len()]
+    } else {
+        heap.resize(list.len(), EndGaps2([0; 4]));
+        &mut heap
+    };
+    for (g, &sq) in gaps.iter_mut().zip(list.iter()) {
+        *g = EndGaps2::of(sq, i, j);
+    }
+    // Domination is a strict partial order here (two distinct squares never have the same
+    // distance over a whole cell), so dropping every dominated square at once keeps exactly
+    // the undominated ones, and each dropped one has an undominated dominator.
+    let mut kept = 0;
+    for k in 0..list.len() {
+        let dominated = (0..gaps.len()).any(|m| m != k && gaps[m].dominates(&gaps[k]));
+        if !dominated {
+            list[kept] = list[k];
+            kept += 1;
         }
     }
+    list.truncate(kept);
+}
+
+/// Gaps of the square's interval starting at `a` to the cell's interval `[i, i + 1]`, at the
+/// cell's two ends.
+#[inline]
+fn end_gaps(a: i32, i: i32) -> [i32; 2] {
+    let gap = |t: i32| (a - t).max(t - a - 1).max(0);
+    [gap(i), gap(i + 1)]
 }
 
 #[cfg(test)]
@@ -966,14 +863,14 @@ mod tests {
                 let fresh = DistanceField::with_exact_radius_m(&grid, radius_m);
                 assert_eq!(field.below, fresh.below);
                 assert_eq!(field.above, fresh.above);
+                assert_eq!(field.padded, fresh.padded);
                 for cell in 0..w * h {
                     assert_eq!(
-                        &field.entries[field.spans[cell].range()],
-                        &fresh.entries[fresh.spans[cell].range()],
-                        "cell {} of {w}x{h} after painting {rect:?}",
-                        cell
+                        field.lists[cell], fresh.lists[cell],
+                        "cell {cell} of {w}x{h} after painting {rect:?}"
                     );
                 }
+                assert_eq!(field.overflow, fresh.overflow);
                 check_against_naive(&field, &grid, &mut rng, 100);
             }
         }
@@ -1004,6 +901,10 @@ mod tests {
         let stats = DistanceField::new(&grid).stats();
         let mean = stats.entries as f64 / stats.cells as f64;
         assert!(mean < 3.0, "mean list length {mean}");
-        assert!(stats.max_list_len <= 12, "longest list {}", stats.max_list_len);
+        assert!(
+            stats.max_list_len <= 12,
+            "longest list {}",
+            stats.max_list_len
+        );
     }
 }
