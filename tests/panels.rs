@@ -602,6 +602,57 @@ fn fuzzy_views_show_this_cycles_inference() {
     harness.snapshot("fuzzy_views");
 }
 
+/// Editing the fuzzy system (as the editor does) changes what the views draw at once: the
+/// cached controller and surfaces follow the new system.
+#[test]
+fn fuzzy_views_follow_an_edited_system() {
+    let run = improved_run(60);
+    let trace: Vec<CycleRecord> = run.trace().to_vec();
+    let cycle = 40;
+    let strengths = trace[cycle].rule_strengths.clone();
+    let strongest = fuzzy_panel::strongest_rule(&strengths).expect("a rule fired");
+    struct State {
+        views: fuzzy_views::FuzzyViews,
+        fuzzy: FuzzySystem,
+        trace: Vec<CycleRecord>,
+    }
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(1100.0, 820.0))
+        .build_ui_state(
+            move |ui, s: &mut State| s.views.ui(ui, &s.fuzzy, &s.trace, Some(cycle)),
+            State {
+                views: fuzzy_views::FuzzyViews::new(),
+                fuzzy: FuzzySystem::paper(),
+                trace,
+            },
+        );
+    harness.run();
+    let before = FuzzySystem::paper()
+        .compile()
+        .expect("valid")
+        .centroid(OutputId::Beta, &strengths);
+    harness.get_by_label(&fuzzy_views::centroid_caption(OutputId::Beta, before));
+    // The strongest rule now concludes β is S instead of what Table 1 says.
+    let mut edited = FuzzySystem::paper();
+    edited.rules[strongest].beta = if edited.rules[strongest].beta == "S" {
+        "L"
+    } else {
+        "S"
+    }
+    .to_owned();
+    let after = edited
+        .compile()
+        .expect("valid")
+        .centroid(OutputId::Beta, &strengths);
+    assert!(
+        (after - before).abs() > 1e-3,
+        "the edit changes β ({before} → {after})"
+    );
+    harness.state_mut().fuzzy = edited;
+    harness.run();
+    harness.get_by_label(&fuzzy_views::centroid_caption(OutputId::Beta, after));
+}
+
 #[test]
 fn timeline_steps_scrubs_and_goes_live() {
     let mut harness = Harness::builder()
