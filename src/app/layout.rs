@@ -65,6 +65,9 @@ pub struct App {
     /// Seconds between the last two frames.
     frame_interval_s: f32,
     fuzzy_views: crate::ui::FuzzyViews,
+    fuzzy_editor: crate::ui::FuzzyEditor,
+    /// The candidate shown in the inspector (an index into the shown cycle's candidates).
+    inspected: Option<usize>,
 }
 
 impl App {
@@ -72,6 +75,7 @@ impl App {
     /// offers to restore it.
     pub fn new(state: AppState) -> Self {
         let recovery_offer = state.recovery.as_ref().and_then(Recovery::find);
+        let fuzzy_editor = crate::ui::FuzzyEditor::new(&state.fuzzy);
         Self {
             state,
             canvas: Canvas::default(),
@@ -88,6 +92,8 @@ impl App {
             app_work: None,
             frame_interval_s: 0.0,
             fuzzy_views: crate::ui::FuzzyViews::new(),
+            fuzzy_editor,
+            inspected: None,
         }
     }
 
@@ -498,11 +504,73 @@ impl App {
                     self.state.selected_cycle,
                 );
             });
+        egui::CollapsingHeader::new("Velocity space (this cycle's candidates)")
+            .default_open(false)
+            .show(ui, |ui| self.velocity_space_ui(ui, record.as_ref()));
         ui.separator();
         ui.heading("Planner");
         let mut params = self.state.params.clone();
         if crate::ui::params_ui(ui, &mut params) {
             self.state.set_params(params);
+        }
+        ui.separator();
+        egui::CollapsingHeader::new("Edit the fuzzy system")
+            .default_open(false)
+            .show(ui, |ui| self.fuzzy_editor_ui(ui));
+    }
+
+    fn velocity_space_ui(&mut self, ui: &mut egui::Ui, record: Option<&dwa_planner::CycleRecord>) {
+        let trace = self.state.run.trace();
+        let shown = crate::ui::shown_cycle(self.state.selected_cycle, trace.len());
+        // The robot's velocity when the shown cycle began: the previous cycle's command.
+        let current = shown
+            .and_then(|i| i.checked_sub(1))
+            .and_then(|i| trace.get(i))
+            .map(|r| r.twist)
+            .unwrap_or_default();
+        let count = record
+            .and_then(|r| r.candidates.as_ref())
+            .map_or(0, Vec::len);
+        if self.inspected.is_some_and(|i| i >= count) {
+            self.inspected = None;
+        }
+        let response = crate::ui::velocity_space_ui(
+            ui,
+            record,
+            current,
+            self.state.run.params(),
+            self.inspected,
+        );
+        if let Some(clicked) = response.clicked {
+            self.inspected = Some(clicked);
+        }
+        if let (Some(record), Some(index)) = (record, self.inspected) {
+            crate::ui::candidate_inspector_ui(ui, record, index, self.state.run.params());
+        }
+    }
+
+    fn fuzzy_editor_ui(&mut self, ui: &mut egui::Ui) {
+        use crate::ui::FuzzyEditorAction;
+        match self.fuzzy_editor.ui(ui, &mut self.state.fuzzy) {
+            FuzzyEditorAction::None => {}
+            FuzzyEditorAction::Applied => self.state.reset_run(),
+            FuzzyEditorAction::Save(path) => {
+                match crate::ui::save_fuzzy_file(&path, &self.state.fuzzy) {
+                    Ok(()) => self
+                        .fuzzy_editor
+                        .set_status(format!("saved {}", path.display()), true),
+                    Err(message) => self.fuzzy_editor.set_status(message, false),
+                }
+            }
+            FuzzyEditorAction::Load(path) => match crate::ui::load_fuzzy_file(&path) {
+                Ok(system) => {
+                    self.state.fuzzy = system;
+                    self.state.reset_run();
+                    self.fuzzy_editor
+                        .set_status(format!("loaded {}", path.display()), true);
+                }
+                Err(message) => self.fuzzy_editor.set_status(message, false),
+            },
         }
     }
 

@@ -79,6 +79,7 @@ pub fn run_shell<A: ShellApp>(app: A) -> Result<(), String> {
         ctx: egui::Context::default(),
         fatal: None,
         next_repaint: None,
+        title: String::new(),
     };
     event_loop
         .run_app(&mut shell)
@@ -108,6 +109,8 @@ struct Shell<A: ShellApp> {
     fatal: Option<String>,
     /// When egui next wants a frame (`None`: only on input).
     next_repaint: Option<Instant>,
+    /// The title last given to the window.
+    title: String,
 }
 
 /// The message for "no adapter", with what to install on Linux.
@@ -241,7 +244,11 @@ impl<A: ShellApp> Shell<A> {
         let app = &mut self.app;
         let full_output = self.ctx.run_ui(raw_input, |ui| app.ui(ui));
         egui_state.handle_platform_output(&window, full_output.platform_output);
-        window.set_title(&self.app.title());
+        let title = self.app.title();
+        if title != self.title {
+            window.set_title(&title);
+            self.title = title;
+        }
 
         let repaint_delay = full_output
             .viewport_output
