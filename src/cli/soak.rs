@@ -112,22 +112,23 @@ pub fn random_map_ron(seed: u64, index: u64) -> String {
         }
         target = target.saturating_sub(w * h);
     }
-    let pick_free = |rng: &mut SplitMix64, cells: &[Vec<bool>]| -> (usize, usize) {
+    // `margin` cells from the border on every side (the border counts as an obstacle).
+    let pick_free = |rng: &mut SplitMix64, cells: &[Vec<bool>], margin: usize| -> (usize, usize) {
         for _ in 0..10_000 {
-            let ix = rng.range(0, width - 1);
-            let iy = rng.range(0, height - 1);
+            let ix = rng.range(margin, width - 1 - margin);
+            let iy = rng.range(margin, height - 1 - margin);
             if !cells[iy][ix] {
                 return (ix, iy);
             }
         }
-        (0, 0)
+        (margin, margin)
     };
-    let (start_ix, start_iy) = pick_free(&mut rng, &cells);
+    let (start_ix, start_iy) = pick_free(&mut rng, &cells, 1);
     // One goal in eight may land on an obstacle: the run must still end cleanly.
     let (goal_ix, goal_iy) = if rng.unit() < 0.125 {
         (rng.range(0, width - 1), rng.range(0, height - 1))
     } else {
-        pick_free(&mut rng, &cells)
+        pick_free(&mut rng, &cells, 0)
     };
     if rng.unit() < 0.25 {
         // A U-trap around the goal, open toward the start's side: the local minimum DWA is known for.
@@ -148,9 +149,9 @@ pub fn random_map_ron(seed: u64, index: u64) -> String {
             }
         }
     }
-    // The start and its eight neighbours are free, so the start pose has positive clearance
-    // (cell half-width + one cell > robot radius at both resolutions): a run that then collides
-    // is the planner's fault, not the map's.
+    // The start is one cell from the border and it and its eight neighbours are free, so the
+    // start pose has positive clearance (half a cell + one cell > robot radius at both
+    // resolutions): a run that then collides is the planner's fault, not the map's.
     let near_start = |i: usize, center: usize| i + 1 >= center && i <= center + 1;
     for (iy, row) in cells.iter_mut().enumerate() {
         for (ix, cell) in row.iter_mut().enumerate() {
@@ -417,9 +418,10 @@ fn drive_and_check(
     }
     check_metrics(&run.metrics(), &mut violations);
     if outcome == Some(Outcome::Collided) && !sensor_on {
-        violations.push(
-            "collided although the planner knew every obstacle (no sensor range)".to_string(),
-        );
+        violations.push(format!(
+            "collided at cycle {} although the planner knew every obstacle (no sensor range)",
+            run.trace().len()
+        ));
     }
     if let Some((params, fuzzy)) = repeat_with {
         match start_run(map, params, fuzzy) {
