@@ -386,6 +386,35 @@ fn metrics_box_shows_the_runs_metrics() {
     harness.snapshot("metrics");
 }
 
+#[test]
+fn metrics_table_compares_runs_and_marks_failures() {
+    let going = improved_run(50).metrics();
+    let mut short = Params::paper_original(0.8, 0.3);
+    short.max_steps = 20;
+    let mut failed_run = short_run(short, 0);
+    let failed = failed_run.run_to_end();
+    assert_eq!(failed.outcome, Some(dwa_planner::Outcome::Timeout));
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(360.0, 250.0))
+        .build_ui(move |ui| {
+            metrics_panel::metrics_table_ui(
+                ui,
+                "t",
+                &[("improved", &going), ("original", &failed)],
+            );
+        });
+    harness.run();
+    harness.get_by_label("improved");
+    harness.get_by_label("original");
+    harness.get_by_label("timeout");
+    harness.get_by_label(&going.steps.to_string());
+    harness.get_by_label(&format!("{:.2}", going.path_length_m));
+    // The failed run's path figures read "/", as in the paper's tables.
+    assert!(harness.query_all_by_label("/").count() >= 5);
+    harness.run_steps(4);
+    harness.snapshot("metrics_table");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Teaching views
 

@@ -111,6 +111,7 @@ pub fn metrics_table_ui(ui: &mut Ui, id_salt: &str, runs: &[(&str, &Metrics)]) {
         .num_columns(runs.len() + 1)
         .striped(true)
         .spacing([12.0, 3.0])
+        .min_col_width(64.0)
         .show(ui, |ui| {
             ui.label("");
             for (label, _) in runs {
