@@ -122,6 +122,9 @@ struct Workspace {
     /// Per step k and ω sample (`k * nw + iw`): the path shape S_k.
     shape_x: Vec<f64>,
     shape_y: Vec<f64>,
+    /// Per ω sample: the running sums of the shape.
+    acc_x: Vec<f64>,
+    acc_y: Vec<f64>,
     /// Per ω sample: cos and sin of ω·dt, and the heading vector of the recurrence.
     rot_cos: Vec<f64>,
     rot_sin: Vec<f64>,
@@ -331,25 +334,32 @@ impl Planner {
         }
         ws.head_cos.fill(c0);
         ws.head_sin.fill(s0);
+        resize(&mut ws.acc_x, nw);
+        resize(&mut ws.acc_y, nw);
+        ws.acc_x.fill(0.0);
+        ws.acc_y.fill(0.0);
         {
-            let (rc, rs) = (&ws.rot_cos[..nw], &ws.rot_sin[..nw]);
-            let (hc, hs) = (&mut ws.head_cos[..nw], &mut ws.head_sin[..nw]);
+            let rc = &ws.rot_cos[..nw];
+            let rs = &ws.rot_sin[..nw];
+            let hc = &mut ws.head_cos[..nw];
+            let hs = &mut ws.head_sin[..nw];
+            let ax = &mut ws.acc_x[..nw];
+            let ay = &mut ws.acc_y[..nw];
             let omega = &ws.omega[..nw];
             let heading = &mut ws.end_heading[..nw];
-            for k in 0..steps {
-                let row = k * nw;
-                let (sx_prev, sx) = ws.shape_x.split_at_mut(row);
-                let (sy_prev, sy) = ws.shape_y.split_at_mut(row);
-                let (sx, sy) = (&mut sx[..nw], &mut sy[..nw]);
+            for (row_x, row_y) in ws
+                .shape_x
+                .chunks_exact_mut(nw)
+                .zip(ws.shape_y.chunks_exact_mut(nw))
+                .take(steps)
+            {
+                let (row_x, row_y) = (&mut row_x[..nw], &mut row_y[..nw]);
                 for iw in 0..nw {
                     let (c, s) = (hc[iw], hs[iw]);
-                    let (px, py) = if k > 0 {
-                        (sx_prev[row - nw + iw], sy_prev[row - nw + iw])
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    sx[iw] = px + c;
-                    sy[iw] = py + s;
+                    ax[iw] += c;
+                    ay[iw] += s;
+                    row_x[iw] = ax[iw];
+                    row_y[iw] = ay[iw];
                     hc[iw] = c * rc[iw] - s * rs[iw];
                     hs[iw] = s * rc[iw] + c * rs[iw];
                     heading[iw] += omega[iw] * dt;
@@ -537,8 +547,19 @@ impl Planner {
                     // Then every other pose that can still reach below the bound (a rarely
                     // taken, well predicted branch per pose).
                     let threshold = bound + BRACKET_MARGIN_M;
+                    // Most often none is left: one vectorised minimum says so.
+                    let lowest_other = match first {
+                        Some(k) => {
+                            let kept = lo[k];
+                            lo[k] = f64::INFINITY;
+                            let lowest = min_of(lo);
+                            lo[k] = kept;
+                            lowest
+                        }
+                        None => min_of(lo),
+                    };
                     let first = first.unwrap_or(usize::MAX);
-                    for k in 0..steps {
+                    for k in 0..if lowest_other <= threshold { steps } else { 0 } {
                         if lo[k] <= threshold && k != first {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = min_c.min(c);
