@@ -12,6 +12,7 @@ pub mod experiment;
 pub mod field;
 pub mod fuzzy;
 pub mod grid;
+pub mod map;
 pub mod naive;
 pub mod params;
 pub mod planner;
@@ -26,6 +27,9 @@ pub use fuzzy::{
     OutputId, VarId,
 };
 pub use grid::{CellRect, Grid};
+pub use map::{
+    builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map, validate_map, Map, MapError,
+};
 pub use params::{Improvements, Normalization, ParamError, Params};
 pub use cost::Weights;
 pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner};
