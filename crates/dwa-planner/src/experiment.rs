@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::FuzzySystem;
 use crate::grid::Grid;
+use crate::map::Map;
 use crate::params::{Improvements, Params};
 use crate::robot::Pose;
 use crate::run::{Metrics, Run};
@@ -97,4 +98,29 @@ pub fn try_experiment_on(
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// The paper's table on `map`: [`PAPER_PAIRS`] with the original planner, then the improved
+/// planner, each run to its end from the map's start; everything but the planner choice
+/// from `base`.
+///
+/// When `base` or `fuzzy` is invalid no run can start: every row then has outcome `None`
+/// and zero metrics (use [`try_experiment`] to get the error).
+pub fn experiment(map: &Map, base: &Params, fuzzy: &FuzzySystem) -> Vec<ExperimentRow> {
+    match try_experiment(map, base, fuzzy) {
+        Ok(rows) => rows,
+        Err(_) => experiment_params(base)
+            .into_iter()
+            .map(|(row, _)| row)
+            .collect(),
+    }
+}
+
+/// [`experiment`], with the parameter error of the first row that cannot start.
+pub fn try_experiment(
+    map: &Map,
+    base: &Params,
+    fuzzy: &FuzzySystem,
+) -> Result<Vec<ExperimentRow>, crate::params::ParamError> {
+    try_experiment_on(&map.grid, map.start, map.goal, base, fuzzy)
 }

@@ -10,6 +10,7 @@ pub mod bench;
 pub mod cost;
 pub mod experiment;
 pub mod field;
+pub mod formats;
 pub mod fuzzy;
 pub mod grid;
 pub mod map;
@@ -20,7 +21,8 @@ pub mod robot;
 pub mod run;
 pub mod window;
 
-pub use experiment::{ExperimentRow, PAPER_PAIRS};
+pub use cost::Weights;
+pub use experiment::{experiment, try_experiment, ExperimentRow, PAPER_PAIRS};
 pub use field::DistanceField;
 pub use fuzzy::{
     FuzzyController, FuzzyError, FuzzyOutput, FuzzyRule, FuzzySet, FuzzySystem, FuzzyVariable,
@@ -31,7 +33,6 @@ pub use map::{
     builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map, validate_map, Map, MapError,
 };
 pub use params::{Improvements, Normalization, ParamError, Params};
-pub use cost::Weights;
 pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner};
 pub use robot::{Pose, Twist};
 pub use run::{Metrics, Outcome, Run};

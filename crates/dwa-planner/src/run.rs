@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::field::DistanceField;
 use crate::fuzzy::FuzzySystem;
 use crate::grid::{CellRect, Grid};
+use crate::map::Map;
 use crate::naive::distance_point_square;
 use crate::params::{ParamError, Params};
 use crate::planner::{CycleRecord, PlanRequest, Planner};
@@ -120,6 +121,12 @@ pub struct Run {
 }
 
 impl Run {
+    /// A run on `map` from its start pose at rest. Refuses invalid parameters, an invalid
+    /// fuzzy system (`parameter: "fuzzy"`) and a non-finite start or goal.
+    pub fn new(map: &Map, params: Params, fuzzy: FuzzySystem) -> Result<Run, ParamError> {
+        Self::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)
+    }
+
     /// A run on `grid` from `start` (at rest) to `goal`.
     pub fn from_parts(
         grid: Grid,

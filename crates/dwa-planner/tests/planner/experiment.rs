@@ -40,3 +40,43 @@ fn experiment_has_five_original_rows_and_the_improved_one() {
         }
     }
 }
+
+#[test]
+fn experiment_on_map1_gives_six_rows_with_finite_metrics() {
+    let map = dwa_planner::builtin_map1();
+    let rows = dwa_planner::experiment(&map, &Params::paper_improved(), &FuzzySystem::paper());
+    assert_eq!(rows.len(), 6);
+    assert_eq!(rows.iter().filter(|r| r.planner == "original").count(), 5);
+    for row in &rows {
+        let m = row.metrics;
+        assert!(m.outcome.is_some(), "{row:?}");
+        assert!(m.steps > 0);
+        for v in [
+            m.time_s,
+            m.path_length_m,
+            m.min_clearance_m,
+            m.mean_speed_mps,
+            m.mean_abs_dv,
+            m.accel_sign_changes_per_100,
+            m.total_turn_rad,
+        ] {
+            assert!(v.is_finite(), "{row:?}");
+        }
+        // The planner knows the whole map, so it never collides.
+        assert_ne!(m.outcome, Some(dwa_planner::Outcome::Collided), "{row:?}");
+    }
+}
+
+#[test]
+fn invalid_base_parameters_give_rows_without_outcome() {
+    let map = dwa_planner::builtin_map1();
+    let base = Params {
+        dt_s: 0.0,
+        ..Params::paper_improved()
+    };
+    let rows = dwa_planner::experiment(&map, &base, &FuzzySystem::paper());
+    assert_eq!(rows.len(), 6);
+    assert!(rows.iter().all(|r| r.metrics.outcome.is_none()));
+    let err = dwa_planner::try_experiment(&map, &base, &FuzzySystem::paper()).expect_err("dt = 0");
+    assert_eq!(err.parameter, "dt_s");
+}

@@ -157,3 +157,34 @@ fn same_command_along_runs_on_a_random_map() {
         }
     }
 }
+
+#[test]
+fn same_command_along_runs_on_map1() {
+    let map = dwa_planner::builtin_map1();
+    let field = DistanceField::new(&map.grid);
+    let start_goal = map.start.distance_to_point(map.goal);
+    for params in [
+        Params::paper_improved(),
+        Params::paper_original(0.8, 0.3),
+        Params::paper_original(1.7, 0.4),
+    ] {
+        let mut run =
+            dwa_planner::Run::new(&map, params.clone(), FuzzySystem::paper()).expect("valid");
+        let mut cycle = 0;
+        while run.outcome().is_none() && cycle < 600 {
+            if cycle % 9 == 0 {
+                check_state(
+                    &params,
+                    &map.grid,
+                    &field,
+                    run.pose(),
+                    run.twist(),
+                    map.goal,
+                    start_goal,
+                );
+            }
+            run.step();
+            cycle += 1;
+        }
+    }
+}

@@ -350,3 +350,30 @@ fn captured_candidates_are_kept_for_the_recent_cycles_only() {
         "the most recent ones: {kept:?}"
     );
 }
+
+#[test]
+fn map1_runs_end_and_the_sensor_model_never_knows_more_than_the_world() {
+    let map = dwa_planner::builtin_map1();
+    let params = Params {
+        sensor_range_m: Some(2.0),
+        ..Params::paper_improved()
+    };
+    let mut run = Run::new(&map, params, FuzzySystem::paper()).expect("valid");
+    let m = run.run_to_end();
+    assert!(m.outcome.is_some());
+    let (world, known) = (run.world_grid(), run.known_grid());
+    for iy in 0..world.height() {
+        for ix in 0..world.width() {
+            assert!(!known.is_obstacle(ix, iy) || world.is_obstacle(ix, iy));
+        }
+    }
+    assert!(
+        known.obstacle_count() > 0,
+        "it saw something on a dense map"
+    );
+    // The known field is the field of the known grid.
+    let fresh = dwa_planner::DistanceField::new(known);
+    for p in run.trail().iter().step_by(17) {
+        assert!((fresh.distance_m(p.x, p.y) - run.field().distance_m(p.x, p.y)).abs() < 1e-9);
+    }
+}
