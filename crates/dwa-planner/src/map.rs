@@ -113,24 +113,40 @@ impl MapFormat {
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("ron") => Ok(Self::Ron),
-            Some(other @ ("yaml" | "yml" | "map" | "png" | "pgm")) => Err(MapError::new(
+            Some(other @ ("map" | "png")) => Err(MapError::new(
                 &file,
-                format!("unsupported map format .{other} (not yet supported; use a .ron map)"),
+                format!(
+                    "cannot write .{other} maps (maps are written as .ron or ROS map_server .yaml)"
+                ),
+            )),
+            Some("pgm") => Err(MapError::new(
+                &file,
+                "a .pgm image is opened through its ROS map_server .yaml file",
             )),
             Some(other) => Err(MapError::new(
                 &file,
-                format!("unsupported map format .{other} (supported: .ron)"),
+                format!("unsupported map format .{other} (supported: {SUPPORTED})"),
             )),
             None => Err(MapError::new(
                 &file,
-                "the file has no extension, so its format is unknown (supported: .ron)",
+                format!(
+                    "the file has no extension, so its format is unknown (supported: {SUPPORTED})"
+                ),
             )),
         }
     }
 }
 
-/// Loads a map file, by its extension (`.ron` now).
+/// The extensions `load_map` reads, for messages.
+const SUPPORTED: &str = ".ron, .yaml/.yml (ROS map_server), .map (MovingAI), .png";
+
+/// Loads a map file, by its extension: `.ron` here; ROS `.yaml`/`.yml`, MovingAI `.map` and
+/// `.png` through [`crate::formats`] with default options (see
+/// [`crate::formats::load_map_with`] for a PNG or MovingAI resolution).
 pub fn load_map(path: &Path) -> Result<Map, MapError> {
+    if let Some(format) = crate::formats::Format::from_path(path) {
+        return crate::formats::load_format_as_map(path, format, &Default::default());
+    }
     let file = path.display().to_string();
     match MapFormat::of_path(path)? {
         MapFormat::Ron => {
@@ -372,8 +388,12 @@ fn heading_deg_for_file(heading_rad: f64) -> f64 {
 
 /// Writes a map atomically: a temporary file beside the target is written, flushed and
 /// synced, then renamed over the target, so a crash or a full disk never leaves a
-/// half-written map. The format follows the extension (`.ron` now).
+/// half-written map. The format follows the extension: `.ron`, or ROS map_server
+/// `.yaml`/`.yml` with its PGM beside it ([`crate::formats::save_map_as_ros`]).
 pub fn save_map(path: &Path, map: &Map) -> Result<(), MapError> {
+    if crate::formats::Format::from_path(path) == Some(crate::formats::Format::RosYaml) {
+        return crate::formats::save_map_as_ros(path, map);
+    }
     let file = path.display().to_string();
     let text = match MapFormat::of_path(path)? {
         MapFormat::Ron => map_to_ron_string(map),
@@ -811,9 +831,9 @@ mod tests {
         let e = load_map(&binary).expect_err("binary");
         assert!(e.message.contains("UTF-8"), "{e}");
 
-        let png = dir.join("map.png");
-        std::fs::write(&png, SMALL).expect("write");
-        let e = load_map(&png).expect_err("png");
+        let txt = dir.join("map.txt");
+        std::fs::write(&txt, SMALL).expect("write");
+        let e = load_map(&txt).expect_err("txt");
         assert!(e.message.contains("unsupported"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -1,0 +1,459 @@
+//! Map formats that users already have (SPEC section 7): ROS map_server YAML with its PGM or
+//! PNG image (read and written), MovingAI `.map` (read) and plain PNG images (read).
+//!
+//! Each reader gives an [`ImportedMap`]: the grid, and a start and goal where the format has
+//! them (only the YAML files this crate writes carry them, as extra keys map_server ignores).
+//! [`endpoints_or_defaults`] fills in what is missing, so that a file without a start and goal
+//! still opens; the command line's `--start` / `--goal` then override those.
+//!
+//! Architecture invariant: this module reads and writes bytes and knows nothing of the RON map
+//! format; `map.rs` dispatches to it by file extension.
+
+pub mod movingai;
+pub mod pgm;
+pub mod png;
+mod raster;
+pub mod ros;
+mod yaml;
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::field::DistanceField;
+use crate::grid::Grid;
+use crate::map::{validate_map, Map, MapError};
+use crate::robot::Pose;
+
+pub use crate::map::MAX_MAP_SIDE_CELLS;
+
+/// Metres per cell of a PNG map when the caller names none (SPEC section 7).
+pub const DEFAULT_PNG_RESOLUTION_M: f64 = 0.05;
+
+/// Metres per cell of a MovingAI map when the caller names none.
+///
+/// MovingAI maps are unitless game grids whose corridors are often one cell wide; 0.5 m (the
+/// cell size of the paper-style RON maps) lets the default 0.2 m-radius robot pass such a
+/// corridor, where 0.05 m would make a 512-cell map 25 m wide and every corridor impassable.
+pub const DEFAULT_MOVINGAI_RESOLUTION_M: f64 = 0.5;
+
+/// The clearance (metres to the nearest obstacle or the border) that a default start or goal
+/// looks for: the default robot's 0.2 m radius and a margin.
+pub const DEFAULT_ENDPOINT_CLEARANCE_M: f64 = 0.5;
+
+/// The errors of this module are the map loader's: file, line and column where known.
+pub type FormatError = MapError;
+
+/// An error about the whole file.
+pub(crate) fn file_error(file: &str, message: impl Into<String>) -> FormatError {
+    MapError {
+        file: file.to_string(),
+        line: None,
+        column: None,
+        message: message.into(),
+    }
+}
+
+/// An error on one line (1-based).
+pub(crate) fn line_error(file: &str, line: usize, message: impl Into<String>) -> FormatError {
+    MapError {
+        line: Some(line),
+        ..file_error(file, message)
+    }
+}
+
+/// An error at one line and column (1-based).
+pub(crate) fn place_error(
+    file: &str,
+    line: usize,
+    column: usize,
+    message: impl Into<String>,
+) -> FormatError {
+    MapError {
+        line: Some(line),
+        column: Some(column),
+        ..file_error(file, message)
+    }
+}
+
+/// A map read from a non-RON file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedMap {
+    /// Display name (the file's stem unless the file names one).
+    pub name: String,
+    /// The occupancy grid, row 0 at the bottom.
+    pub grid: Grid,
+    /// The start, where the file has one.
+    pub start: Option<Pose>,
+    /// The goal (metres), where the file has one.
+    pub goal: Option<[f64; 2]>,
+}
+
+/// What a reader needs beyond the file.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImportOptions {
+    /// Metres per cell for formats that have no resolution of their own (PNG, MovingAI);
+    /// `None` takes [`DEFAULT_PNG_RESOLUTION_M`] / [`DEFAULT_MOVINGAI_RESOLUTION_M`].
+    /// ROS maps always use their YAML's `resolution`.
+    pub resolution_m: Option<f64>,
+}
+
+/// The map formats of this module, by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// ROS map_server: `.yaml` / `.yml` and the image it names.
+    RosYaml,
+    /// MovingAI benchmark grid: `.map`.
+    MovingAi,
+    /// A plain image, one cell per pixel: `.png`.
+    Png,
+}
+
+impl Format {
+    /// The format of `path` by its extension (case-insensitive), or `None` for others.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "yaml" | "yml" => Some(Self::RosYaml),
+            "map" => Some(Self::MovingAi),
+            "png" => Some(Self::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Reads a ROS YAML, MovingAI or PNG map, picking the reader by the file's extension.
+pub fn import_map(path: &Path, options: &ImportOptions) -> Result<ImportedMap, FormatError> {
+    match Format::from_path(path) {
+        Some(format) => import_format(path, format, options),
+        None => Err(file_error(
+            &path.display().to_string(),
+            "unknown map format: expected .ron, .yaml/.yml (ROS map_server), .map (MovingAI) or .png",
+        )),
+    }
+}
+
+fn import_format(
+    path: &Path,
+    format: Format,
+    options: &ImportOptions,
+) -> Result<ImportedMap, FormatError> {
+    match format {
+        Format::RosYaml => ros::load_ros_map(path),
+        Format::MovingAi => movingai::load_movingai_map(path, options.resolution_m),
+        Format::Png => png::load_png_map(path, options.resolution_m),
+    }
+}
+
+/// Loads a map in any format by its extension: RON through [`crate::map::load_map`], the
+/// others through this module with `options`, start and goal defaulted where the file has
+/// none (see [`endpoints_or_defaults`]), and validated as RON maps are.
+pub fn load_map_with(path: &Path, options: &ImportOptions) -> Result<Map, MapError> {
+    match Format::from_path(path) {
+        Some(format) => load_format_as_map(path, format, options),
+        None => crate::map::load_map(path),
+    }
+}
+
+/// Reads a non-RON map file of `format` as a validated [`Map`] (what `load_map` calls).
+pub fn load_format_as_map(
+    path: &Path,
+    format: Format,
+    options: &ImportOptions,
+) -> Result<Map, MapError> {
+    let file = path.display().to_string();
+    imported_into_map(import_format(path, format, options)?, &file)
+}
+
+/// An imported map as a [`Map`]: missing endpoints defaulted, then validated.
+pub fn imported_into_map(imported: ImportedMap, file: &str) -> Result<Map, MapError> {
+    let (start, goal) = endpoints_or_defaults(&imported, file)?;
+    let map = Map {
+        name: imported.name,
+        grid: imported.grid,
+        start,
+        goal,
+    };
+    validate_map(&map, file)?;
+    Ok(map)
+}
+
+/// Writes `map` as a ROS map_server YAML at `path` with its PGM beside it (what `save_map`
+/// calls for `.yaml` / `.yml`); see [`ros::save_ros_map`].
+pub fn save_map_as_ros(path: &Path, map: &Map) -> Result<(), MapError> {
+    ros::save_ros_map(path, &map.name, &map.grid, Some(map.start), Some(map.goal))
+}
+
+/// Refuses grids larger than [`MAX_MAP_SIDE_CELLS`] per side, or empty ones, before a reader
+/// allocates them.
+pub fn check_size(width: usize, height: usize, file: &str) -> Result<(), FormatError> {
+    if width == 0 || height == 0 {
+        return Err(file_error(
+            file,
+            format!("the map has no cells ({width} x {height})"),
+        ));
+    }
+    if width > MAX_MAP_SIDE_CELLS || height > MAX_MAP_SIDE_CELLS {
+        return Err(file_error(
+            file,
+            format!(
+                "the map is {width} x {height} cells; the most accepted is \
+                 {MAX_MAP_SIDE_CELLS} x {MAX_MAP_SIDE_CELLS}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a resolution that is not a positive, finite number of metres.
+pub fn check_resolution(resolution_m: f64, file: &str) -> Result<(), FormatError> {
+    if resolution_m.is_finite() && resolution_m > 0.0 {
+        Ok(())
+    } else {
+        Err(file_error(
+            file,
+            format!(
+                "the resolution must be a positive number of metres per cell, not {resolution_m}"
+            ),
+        ))
+    }
+}
+
+/// The start and goal of `map`, with defaults for those the file lacks.
+///
+/// The default start is the centre of the free cell nearest the grid's lower-left corner
+/// that has [`DEFAULT_ENDPOINT_CLEARANCE_M`] of room (to obstacles and the border), the
+/// default goal the same nearest the upper-right corner; where no cell has that much room,
+/// the roomiest cell. Ties go to the lower row, then the left column, so the choice is
+/// deterministic. The default heading points from the start at the goal. Returns an error
+/// only when the grid has no free cell at all.
+pub fn endpoints_or_defaults(
+    map: &ImportedMap,
+    file: &str,
+) -> Result<(Pose, [f64; 2]), FormatError> {
+    if let (Some(start), Some(goal)) = (map.start, map.goal) {
+        return Ok((start, goal));
+    }
+    let grid = &map.grid;
+    let field = DistanceField::with_exact_radius_m(grid, DEFAULT_ENDPOINT_CLEARANCE_M);
+    let goal = match map.goal {
+        Some(goal) => goal,
+        None => free_cell_near(grid, &field, grid.max_corner_m())
+            .ok_or_else(|| file_error(file, "the map has no free cell for a goal"))?,
+    };
+    let start = match map.start {
+        Some(start) => start,
+        None => {
+            let [x, y] = free_cell_near(grid, &field, grid.origin_m())
+                .ok_or_else(|| file_error(file, "the map has no free cell for a start"))?;
+            let heading_rad = if (goal[0] - x).hypot(goal[1] - y) > 0.0 {
+                (goal[1] - y).atan2(goal[0] - x)
+            } else {
+                0.0
+            };
+            Pose::new(x, y, heading_rad)
+        }
+    };
+    Ok((start, goal))
+}
+
+/// The centre of the free cell nearest `corner` with the default clearance, or the roomiest.
+fn free_cell_near(grid: &Grid, field: &DistanceField, corner: [f64; 2]) -> Option<[f64; 2]> {
+    // (distance to the corner, centre) of the nearest roomy cell; (clearance, distance,
+    // centre) of the roomiest cell.
+    let mut nearest_roomy: Option<(f64, [f64; 2])> = None;
+    let mut roomiest: Option<(f64, f64, [f64; 2])> = None;
+    for iy in 0..grid.height() {
+        for ix in 0..grid.width() {
+            if grid.is_obstacle(ix, iy) {
+                continue;
+            }
+            let centre = grid.cell_center_m(ix, iy);
+            let distance = (centre[0] - corner[0]).hypot(centre[1] - corner[1]);
+            let clearance =
+                field.distance_capped_m(centre[0], centre[1], DEFAULT_ENDPOINT_CLEARANCE_M);
+            if clearance >= DEFAULT_ENDPOINT_CLEARANCE_M {
+                if nearest_roomy.is_none_or(|(d, _)| distance < d) {
+                    nearest_roomy = Some((distance, centre));
+                }
+            } else if nearest_roomy.is_none()
+                && roomiest
+                    .is_none_or(|(c, d, _)| clearance > c || (clearance == c && distance < d))
+            {
+                roomiest = Some((clearance, distance, centre));
+            }
+        }
+    }
+    nearest_roomy
+        .map(|(_, centre)| centre)
+        .or(roomiest.map(|(_, _, centre)| centre))
+}
+
+/// The file's stem as a display name, or "Untitled".
+pub(crate) fn stem_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|stem| stem.to_string_lossy().into_owned())
+        .filter(|stem| !stem.is_empty())
+        .unwrap_or_else(|| "Untitled".to_string())
+}
+
+/// Reads a whole file, with an error naming it.
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
+    std::fs::read(path)
+        .map_err(|error| file_error(&path.display().to_string(), format!("cannot read: {error}")))
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, flushed and synced, then
+/// renamed over `path`, so that a crash never leaves half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FormatError> {
+    let file = path.display().to_string();
+    let fail = |what: &str, error: std::io::Error| file_error(&file, format!("{what}: {error}"));
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| file_error(&file, "not a file name"))?;
+    let mut temp_name = std::ffi::OsString::from(".");
+    temp_name.push(file_name);
+    temp_name.push(format!(".{}.tmp", std::process::id()));
+    let temp_path = path.with_file_name(temp_name);
+    let result = (|| {
+        let mut temp = std::fs::File::create(&temp_path).map_err(|e| fail("cannot create", e))?;
+        temp.write_all(bytes).map_err(|e| fail("cannot write", e))?;
+        temp.sync_all().map_err(|e| fail("cannot write", e))?;
+        std::fs::rename(&temp_path, path).map_err(|e| fail("cannot replace", e))
+    })();
+    if result.is_err() {
+        // The temporary file is ours; a failed write should not leave it behind.
+        let _ = std::fs::remove_file(&temp_path);
+    }
+    result
+}
+
+#[cfg(test)]
+pub(crate) mod test_dir {
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A fresh, empty directory under the system temp folder, removed when dropped.
+    pub struct TempDir(pub PathBuf);
+
+    impl TempDir {
+        pub fn new(label: &str) -> Self {
+            static COUNTER: AtomicUsize = AtomicUsize::new(0);
+            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+            let path = std::env::temp_dir()
+                .join(format!("dwa-formats-{label}-{}-{n}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&path);
+            std::fs::create_dir_all(&path).expect("temp dir");
+            Self(path)
+        }
+
+        pub fn join(&self, name: &str) -> PathBuf {
+            self.0.join(name)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn format_follows_the_extension_case_insensitively() {
+        assert_eq!(
+            Format::from_path(Path::new("a/b.YAML")),
+            Some(Format::RosYaml)
+        );
+        assert_eq!(Format::from_path(Path::new("b.yml")), Some(Format::RosYaml));
+        assert_eq!(
+            Format::from_path(Path::new("b.map")),
+            Some(Format::MovingAi)
+        );
+        assert_eq!(Format::from_path(Path::new("b.Png")), Some(Format::Png));
+        assert_eq!(Format::from_path(Path::new("b.ron")), None);
+        assert_eq!(Format::from_path(Path::new("noext")), None);
+    }
+
+    #[test]
+    fn oversized_and_empty_grids_are_refused_with_the_file_named() {
+        assert!(check_size(4096, 4096, "f").is_ok());
+        let error = check_size(4097, 10, "big.png").unwrap_err();
+        assert_eq!(error.file, "big.png");
+        assert!(error.message.contains("4097 x 10"), "{}", error.message);
+        assert!(check_size(0, 3, "f").is_err());
+    }
+
+    #[test]
+    fn default_endpoints_have_room_near_opposite_corners() {
+        // 8 × 8 cells of 0.25 m, one obstacle at cell (2, 2) = [0.5, 0.75]².
+        let mut grid = Grid::new(8, 8, 0.25, [0.0, 0.0]);
+        grid.set(2, 2, true);
+        let map = ImportedMap {
+            name: "t".into(),
+            grid,
+            start: None,
+            goal: None,
+        };
+        let (start, goal) = endpoints_or_defaults(&map, "t").expect("free cells");
+        // Without the obstacle the start would be cell (2, 2) itself, 0.625 m from each
+        // border. With it, cells (5, 2) and (2, 5) are the nearest with 0.5 m of room
+        // (0.625 m to the square); they tie and the lower row wins.
+        assert_eq!([start.x, start.y], [1.375, 0.625]);
+        // Cell (5, 5): 0.625 m from the top and right borders; (6, 6) has only 0.375 m.
+        assert_eq!(goal, [1.375, 1.375]);
+        assert!((start.heading_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn default_endpoints_fall_back_to_the_roomiest_cell() {
+        // 3 × 3 cells of 0.1 m: no cell has 0.5 m of room; the middle one has the most.
+        let map = ImportedMap {
+            name: "t".into(),
+            grid: Grid::new(3, 3, 0.1, [0.0, 0.0]),
+            start: None,
+            goal: None,
+        };
+        let (start, goal) = endpoints_or_defaults(&map, "t").expect("free cells");
+        assert!((start.x - 0.15).abs() < 1e-12 && (start.y - 0.15).abs() < 1e-12);
+        assert_eq!(goal, [start.x, start.y]);
+    }
+
+    #[test]
+    fn given_endpoints_are_kept_and_a_full_grid_is_refused() {
+        let mut grid = Grid::new(2, 2, 1.0, [0.0, 0.0]);
+        let map = ImportedMap {
+            name: "t".into(),
+            grid: grid.clone(),
+            start: Some(Pose::new(0.5, 0.5, 1.0)),
+            goal: Some([1.5, 1.5]),
+        };
+        let (start, goal) = endpoints_or_defaults(&map, "t").expect("given");
+        assert_eq!(start, Pose::new(0.5, 0.5, 1.0));
+        assert_eq!(goal, [1.5, 1.5]);
+        for (ix, iy) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            grid.set(ix, iy, true);
+        }
+        let full = ImportedMap {
+            grid,
+            start: None,
+            goal: None,
+            ..map
+        };
+        assert!(endpoints_or_defaults(&full, "full.png").is_err());
+    }
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_no_temp() {
+        let dir = test_dir::TempDir::new("atomic");
+        let path = dir.join("out.txt");
+        write_atomic(&path, b"one").expect("write");
+        write_atomic(&path, b"two").expect("rewrite");
+        assert_eq!(std::fs::read(&path).expect("read"), b"two");
+        let entries: Vec<_> = std::fs::read_dir(&dir.0).expect("dir").collect();
+        assert_eq!(entries.len(), 1, "only the file itself remains");
+    }
+}
