@@ -20,6 +20,7 @@ use crate::experiment::try_experiment_on;
 use crate::field::DistanceField;
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::{CellRect, Grid};
+use crate::map::{builtin_map1, Map};
 use crate::naive::naive_plan;
 use crate::params::Params;
 use crate::planner::{Decision, PlanRequest, Planner};
@@ -293,31 +294,9 @@ pub fn clear_disc(grid: &mut Grid, x: f64, y: f64, radius_m: f64) {
     }
 }
 
-/// A map as the benchmarks use it: grid, start pose and goal.
-#[derive(Clone, Debug)]
-pub struct BenchMap {
-    pub name: String,
-    pub grid: Grid,
-    pub start: Pose,
-    pub goal: [f64; 2],
-}
-
-/// Map 1 of the paper (12 × 12 m at 0.5 m, start (1, 1) heading 18°, goal (11, 10)).
-///
-/// TEMPORARY: until the map module with the built-in Map 1 lands, a stand-in of the same
-/// size, resolution, start and goal with 12 % seeded random obstacles (start and goal cleared).
-pub fn map1() -> BenchMap {
-    let start = Pose::new(1.0, 1.0, 18f64.to_radians());
-    let goal = [11.0, 10.0];
-    let mut grid = random_grid(24, 0.5, 0.12, 0x4D41_5031);
-    clear_disc(&mut grid, start.x, start.y, 1.0);
-    clear_disc(&mut grid, goal[0], goal[1], 1.0);
-    BenchMap {
-        name: "Map 1 (stand-in)".to_string(),
-        grid,
-        start,
-        goal,
-    }
+/// Map 1 of the paper, the built-in one ([`crate::map::builtin_map1`]).
+pub fn map1() -> Map {
+    builtin_map1()
 }
 
 /// One planner input frozen for timing: the field of what the planner knows, the robot's pose
@@ -363,7 +342,7 @@ impl CycleState {
 
 /// The state halfway through the improved planner's run on `map` with `params`: the run is
 /// driven to its end once, then replayed for half its cycles (at least one).
-pub fn mid_run_state(map: &BenchMap, params: &Params, label: &str) -> Result<CycleState, String> {
+pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleState, String> {
     let fuzzy = FuzzySystem::paper();
     let new_run = || {
         Run::from_parts(
