@@ -13,6 +13,9 @@ RES = 0.5
 SIDE_M = 12.0
 N = int(SIDE_M / RES)
 HERE = Path(__file__).resolve().parent
+# Map 1: free cells kept between blocks (3 cells = 1.5 m: room for a 0.4 m robot to pass
+# with 0.55 m on each side).
+GAP = 3
 
 
 def empty_grid():
@@ -65,8 +68,8 @@ class Lcg:
 
 
 def map1():
-    """Dense small blocks (1 x 1, 1 x 2, 2 x 1 and 2 x 2 cells), at least two free cells
-    (1 m) from each other and from the border, none within 1 m of start or goal."""
+    """Dense small blocks (1 x 1, 1 x 2, 2 x 1 and 2 x 2 cells), at least GAP free cells
+    from each other and from the border, none within 1 m of start or goal."""
     grid = empty_grid()
     start, goal = (1.0, 1.0), (11.0, 10.0)
     rng = Lcg(20240601)
@@ -75,13 +78,18 @@ def map1():
     while len(blocks) < 30 and tries < 20000:
         tries += 1
         w, h = 1 + rng.below(2), 1 + rng.below(2)
-        ix, iy = 2 + rng.below(N - 3 - w), 2 + rng.below(N - 3 - h)
+        ix, iy = GAP + rng.below(N - 2 * GAP - w + 1), GAP + rng.below(N - 2 * GAP - h + 1)
         cells = [(ix + a, iy + b) for a in range(w) for b in range(h)]
-        # Two free cells (1 m) between any two blocks and between a block and the border.
-        if ix < 2 or iy < 2 or ix + w > N - 2 or iy + h > N - 2:
+        # GAP free cells between any two blocks and between a block and the border.
+        if ix < GAP or iy < GAP or ix + w > N - GAP or iy + h > N - GAP:
             continue
         if any(
-            not (ix + w + 2 <= bx or bx + bw + 2 <= ix or iy + h + 2 <= by or by + bh + 2 <= iy)
+            not (
+                ix + w + GAP <= bx
+                or bx + bw + GAP <= ix
+                or iy + h + GAP <= by
+                or by + bh + GAP <= iy
+            )
             for bx, by, bw, bh in blocks
         ):
             continue
@@ -110,22 +118,26 @@ def map2():
     fill(grid, 9.0, 6.0, 10.5, 6.5)  # L: horizontal part
     fill(grid, 5.0, 5.0, 6.0, 6.0)  # small square block
     fill(grid, 1.0, 10.0, 3.5, 10.5)  # bar in the upper left
-    # The U: its bottom (y 9..9.5) joins the right border, its left arm rises to y = 11;
-    # the goal sits inside, 1 m or more from every wall. The only way in is over the top of
-    # the left arm (a 1 m gap below the top border): from the start (lower left) the U shows
-    # its closed back, and heading straight for the goal ends at that back wall.
-    fill(grid, 9.0, 9.0, 12.0, 9.5)  # bottom of the U
+    # The U: its bottom (y 9..9.5, x 9..11) and left arm (x 9..9.5, up to y = 11) hold the
+    # goal, 1 m or more from every wall; the right border is its third side, 1 m past the
+    # bottom's end. The ways in are over the top of the arm and through the 1 m gap at the
+    # right border: from the start (lower left) the U shows its closed back, and heading
+    # straight for the goal ends against it.
+    fill(grid, 9.0, 9.0, 11.0, 9.5)  # bottom of the U
     fill(grid, 9.0, 9.0, 9.5, 11.0)  # left arm
     return grid
 
 
-# Map 3 = Map 2 plus three obstacles on the improved planner's Map 2 path (SPEC / paper 4.3).
-# They were placed where that path (dwa-studio run --map maps/map2-complex.ron, default
-# improved planner) crosses open space: see notes/maps.md for the path points used.
+# Map 3 = Map 2 plus three obstacles on the improved planner's Map 2 path (paper, Section
+# 4.3). The path was taken from `cargo run --release -p dwa-planner --example map_paths`
+# (improved planner, default parameters) on this Map 2; its points at 20 %, 50 % and 70 % of
+# the run were (4.73, 1.84), (7.51, 5.94) and (10.60, 8.16), and each obstacle covers one of
+# them, leaving at least 1 m to every other obstacle and the border. Re-check them against
+# the improved path whenever Map 2 or the planner changes.
 MAP3_EXTRA = [
-    (3.5, 1.5, 4.5, 2.0),
-    (6.0, 6.5, 7.0, 7.0),
-    (8.0, 10.5, 8.5, 11.5),
+    (4.5, 1.5, 5.0, 2.5),
+    (7.0, 5.5, 8.0, 6.0),
+    (10.5, 7.5, 11.0, 8.0),
 ]
 
 
@@ -154,11 +166,12 @@ def u_trap():
 
 
 def slalom():
-    """Three walls, alternately from the bottom and the top border: the robot weaves."""
+    """Three 3 m posts that end on the straight line from start to goal, alternately from
+    above and from below: the robot weaves around their ends."""
     grid = empty_grid()
-    fill(grid, 3.0, 0.0, 3.5, 8.0)
-    fill(grid, 6.0, 4.0, 6.5, 12.0)
-    fill(grid, 9.0, 0.0, 9.5, 8.0)
+    fill(grid, 3.0, 6.0, 3.5, 9.0)
+    fill(grid, 6.0, 3.0, 6.5, 6.0)
+    fill(grid, 9.0, 6.0, 9.5, 9.0)
     return grid
 
 
@@ -229,9 +242,9 @@ that the improved planner drives on Map 2 (MAP3_EXTRA in maps/make_maps.py).
         "slalom.ron",
         "Slalom",
         slalom(),
-        (1.0, 1.0, 18.0),
-        (11.0, 11.0),
-        "Teaching map: three walls from alternate borders; gaps of 4 m.",
+        (1.0, 6.0, 0.0),
+        (11.0, 6.0),
+        "Teaching map: three 3 m posts ending on the straight line to the goal, from alternate sides.",
     )
 
 
