@@ -6,14 +6,23 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use dwa_studio::app::{build_app, App, AppOptions};
+use dwa_studio::editor::generate;
 use egui::{Event, Key, Modifiers, PointerButton, Pos2};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 
-/// The app on its default map, without autosave, with timings hidden.
-fn new_app() -> App {
+/// The app on Map 1 (the default), without autosave, with timings hidden.
+fn map1_app() -> App {
     let mut app = build_app(&AppOptions::default(), None);
     app.deterministic = true;
+    app
+}
+
+/// The app on an empty 12 × 12 m map at 0.5 m, so tests know which cells are free.
+fn new_app() -> App {
+    let mut app = map1_app();
+    let empty = generate::new_map(12.0, 12.0, 0.5).expect("valid size");
+    app.state.install_map(empty, None);
     app
 }
 
@@ -189,7 +198,8 @@ fn whole_window_snapshot() {
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     dwa_studio::render::egui_bridge::install(&render_state);
-    let mut app = new_app();
+    let mut app = map1_app();
+    assert_eq!(app.state.map.name, "Map 1: dense obstacles");
     for _ in 0..25 {
         app.state.step_once();
     }
@@ -346,4 +356,76 @@ fn closing_with_unsaved_edits_asks_first() {
     h.get_by_label("Discard edits").click();
     h.run();
     assert!(h.state().state.quit, "discarding confirms the quit");
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dwa-ui-{label}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+#[test]
+fn save_as_then_dropping_the_file_opens_it_again() {
+    let dir = temp_dir("save");
+    let mut h = harness(new_app());
+    h.run();
+    make_dirty(&mut h);
+    let path = dir.join("edited");
+    assert!(h.state_mut().state.save_as(&path), "saved");
+    let saved = dir.join("edited.ron");
+    assert!(saved.is_file(), "a .ron extension is added");
+    assert!(!h.state().state.dirty);
+    assert_eq!(h.state().state.file.as_deref(), Some(saved.as_path()));
+
+    // A fresh app on Map 1 opens the saved file by drag-and-drop.
+    let mut h2 = harness(map1_app());
+    h2.run();
+    h2.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(saved.clone())));
+    h2.run();
+    let opened = &h2.state().state;
+    assert!(!opened.notices.has_error(), "{:?}", opened.notices.items());
+    assert_eq!(opened.map.grid, h.state().state.map.grid);
+    assert!(opened.map.grid.is_obstacle(5, 5));
+    assert_eq!(h2.state().title(), "DWA Studio — edited.ron");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn autosaved_edits_are_offered_back_at_the_next_start() {
+    use dwa_studio::app::recovery::Recovery;
+    let dir = temp_dir("recovery");
+    let mut app = build_app(&AppOptions::default(), Some(Recovery::in_dir(dir.clone())));
+    app.deterministic = true;
+    let mut h = harness(app);
+    h.run();
+    assert!(
+        h.query_by_label("Restore").is_none(),
+        "no recovery file yet: no offer"
+    );
+    make_dirty(&mut h);
+    h.state_mut().state.autosave();
+    assert!(
+        dir.join("recovery.ron").is_file(),
+        "autosave wrote the copy"
+    );
+    let edited = h.state().state.map.grid.clone();
+    drop(h);
+
+    // The next start offers the copy; Restore brings the edits back, still unsaved.
+    let mut app = build_app(&AppOptions::default(), Some(Recovery::in_dir(dir.clone())));
+    app.deterministic = true;
+    let mut h = harness(app);
+    h.run();
+    assert_ne!(h.state().state.map.grid, edited, "Map 1 until restored");
+    h.get_by_label("Restore").click();
+    h.run();
+    assert_eq!(h.state().state.map.grid, edited);
+    assert!(h.state().state.dirty);
+    // Saving removes the recovery copy.
+    assert!(h.state_mut().state.save_as(&dir.join("kept.ron")));
+    assert!(!dir.join("recovery.ron").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -66,9 +66,7 @@ impl Recovery {
     pub fn write(&mut self, map: &Map, origin: Option<&Path>) -> Result<(), String> {
         let result = std::fs::create_dir_all(&self.dir)
             .map_err(|e| format!("{}: {e}", self.dir.display()))
-            .and_then(|()| {
-                crate::cli::maps::save_map(&self.map_path(), map).map_err(|e| e.to_string())
-            })
+            .and_then(|()| dwa_planner::save_map(&self.map_path(), map).map_err(|e| e.to_string()))
             .and_then(|()| {
                 let text = origin.map(|p| p.display().to_string()).unwrap_or_default();
                 std::fs::write(self.origin_path(), text)
@@ -103,7 +101,7 @@ impl Recovery {
 
     /// Loads the recovery map.
     pub fn load(&self) -> Result<Map, String> {
-        crate::cli::maps::load_map(&self.map_path()).map_err(|e| e.to_string())
+        dwa_planner::load_map(&self.map_path()).map_err(|e| e.to_string())
     }
 
     /// Removes the recovery files (after a save, or when the edits were discarded).

@@ -7,12 +7,12 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use dwa_planner::{CellRect, FuzzySystem, Params, Pose, Run};
+use dwa_planner::{CellRect, FuzzySystem, Params, Run};
 
 use super::playback::{FrameSteps, Playback, MAX_SPEED_BUDGET_S};
 use super::recovery::Recovery;
 use crate::editor::history::{Edit, EditEffect, History};
-use crate::editor::{generate, Editor, EditorOutput, Map};
+use crate::editor::{Editor, EditorOutput, Map};
 
 use super::notices::Notices;
 
@@ -75,21 +75,9 @@ pub fn new_run(map: &Map, params: &Params, fuzzy: &FuzzySystem) -> Result<Run, S
     Ok(run)
 }
 
-/// The map the app opens on when no file is given.
+/// The map the app opens on when no file is given: Map 1 of the paper (Table 4 setting).
 pub fn default_map() -> Map {
-    // Map 1 (SPEC Table 4 setting: 12 × 12 m, start (1, 1) heading 18°) comes from the
-    // planner's map module; until that lands, an empty map of the same size.
-    generate::new_map(12.0, 12.0, 0.5).unwrap_or_else(|_| unreachable_map())
-}
-
-fn unreachable_map() -> Map {
-    // new_map(12, 12, 0.5) cannot fail; this keeps the code free of a panic anyway.
-    Map {
-        name: "Untitled".into(),
-        grid: dwa_planner::Grid::new(24, 24, 0.5, [0.0, 0.0]),
-        start: Pose::new(1.0, 1.0, 18f64.to_radians()),
-        goal: [11.0, 11.0],
-    }
+    dwa_planner::builtin_map1()
 }
 
 impl AppState {
@@ -334,7 +322,7 @@ impl AppState {
 
     /// Loads `path`; a bad file leaves a notice and keeps the current map.
     pub fn open_path(&mut self, path: &Path) {
-        match crate::cli::maps::load_map(path) {
+        match dwa_planner::load_map(path) {
             Ok(map) => {
                 // Only RON files are saved back in place; other formats are "Save as".
                 let is_ron = path
@@ -386,7 +374,7 @@ impl AppState {
         } else {
             path.to_path_buf()
         };
-        match crate::cli::maps::save_map(&path, &self.map) {
+        match dwa_planner::save_map(&path, &self.map) {
             Ok(()) => {
                 self.file = Some(path);
                 self.dirty = false;

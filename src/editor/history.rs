@@ -92,12 +92,7 @@ impl Edit {
             Edit::Cells(changes) => changes.is_empty(),
             Edit::Start { was, now } => was == now,
             Edit::Goal { was, now } => was == now,
-            Edit::ReplaceMap { was, now } => {
-                was.name == now.name
-                    && was.grid == now.grid
-                    && was.start == now.start
-                    && was.goal == now.goal
-            }
+            Edit::ReplaceMap { was, now } => was == now,
         }
     }
 }

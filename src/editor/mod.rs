@@ -16,9 +16,8 @@ pub mod start;
 
 use dwa_planner::{CellRect, Pose};
 
-/// The map type the editor changes. It is named in one place: the map API of the command line
-/// (which becomes the planner's own map module once that lands).
-pub use crate::cli::maps::Map;
+/// The map type the editor changes (the planner's).
+pub use dwa_planner::Map;
 
 use history::{CellChange, Edit, EditEffect};
 
