@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use dwa_planner::Pose;
 
-use super::maps::{load_map, validate_map, Map};
+use super::maps::{load_map_with, validate_map, ImportOptions, Map};
 
 use super::CliError;
 
@@ -61,6 +61,11 @@ pub struct MapArgs {
     #[arg(long, value_name = "F")]
     pub map: PathBuf,
 
+    /// Metres per cell for PNG and MovingAI maps (default 0.05 for PNG); RON and ROS maps
+    /// carry their own.
+    #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub resolution: Option<f64>,
+
     /// Start and goal overrides.
     #[command(flatten)]
     pub overrides: PoseOverrides,
@@ -69,14 +74,20 @@ pub struct MapArgs {
 impl MapArgs {
     /// Loads the map, applies `--start` / `--goal`, and validates the result.
     pub fn load(&self) -> Result<Map, CliError> {
-        load_map_with_overrides(&self.map, &self.overrides)
+        load_map_with_overrides(&self.map, &self.overrides, self.resolution)
     }
 }
 
-/// Loads any supported map format, applies the overrides and validates the result, so that
-/// an override that puts the start inside an obstacle is refused like a bad file.
-pub fn load_map_with_overrides(path: &Path, overrides: &PoseOverrides) -> Result<Map, CliError> {
-    let mut map = load_map(path)?;
+/// Loads any supported map format (`resolution_m` for formats without one), applies the
+/// overrides and validates the result, so that an override that puts the start inside an
+/// obstacle is refused like a bad file.
+pub fn load_map_with_overrides(
+    path: &Path,
+    overrides: &PoseOverrides,
+    resolution_m: Option<f64>,
+) -> Result<Map, CliError> {
+    let options = ImportOptions { resolution_m };
+    let mut map = load_map_with(path, &options)?;
     apply_overrides(&mut map, overrides);
     if overrides.start.is_some() || overrides.goal.is_some() {
         let file = path.display().to_string();

@@ -65,6 +65,7 @@ mod tests {
             run_map1_ms: 11.0,
             experiment_map1_ms: 12.0,
             notes: vec!["not in the JSON".to_string()],
+            cpu: vec![("cycle_paper_us", 0.5)],
         }
     }
 

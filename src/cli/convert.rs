@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::args::{load_map_with_overrides, PoseOverrides};
+use super::args::{load_map_with_overrides, parse_positive, PoseOverrides};
 use super::CliError;
 
 /// Flags of `dwa-studio convert`.
@@ -22,11 +22,16 @@ pub struct ConvertArgs {
     /// Start and goal for formats without them (written into a RON output).
     #[command(flatten)]
     pub overrides: PoseOverrides,
+
+    /// Metres per cell when IN is a PNG or MovingAI map (default 0.05 for PNG).
+    #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub resolution: Option<f64>,
 }
 
 /// `dwa-studio convert`.
 pub fn run(arguments: &ConvertArgs) -> Result<(), CliError> {
-    let map = load_map_with_overrides(&arguments.input, &arguments.overrides)?;
+    let map =
+        load_map_with_overrides(&arguments.input, &arguments.overrides, arguments.resolution)?;
     super::maps::save_map(&arguments.output, &map)?;
     println!(
         "{} -> {} ({} × {} cells)",

@@ -12,7 +12,7 @@ use crate::app::{run_app, AppOptions};
 /// exit code 2 as for every other command; the app itself then loads it.
 pub fn open_app(map: Option<PathBuf>, overrides: &PoseOverrides) -> Result<(), CliError> {
     if let Some(path) = &map {
-        load_map_with_overrides(path, overrides)?;
+        load_map_with_overrides(path, overrides, None)?;
     }
     let options = AppOptions {
         map,

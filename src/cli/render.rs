@@ -3,7 +3,7 @@
 //! Loads the map, runs N cycles with candidate capture on, and draws the map, the robot, its
 //! trail and every candidate of the last cycle with the app's own renderer, offscreen.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use dwa_planner::{FuzzySystem, Params};
@@ -57,6 +57,7 @@ pub struct RenderArgs {
 pub fn run(arguments: &RenderArgs) -> Result<(), CliError> {
     let map = arguments.map.load()?;
     let setup = planner_setup(&arguments.planner)?;
+    check_output_dir(&arguments.out)?;
     if arguments.ui {
         return render_window(arguments, setup.params);
     }
@@ -118,6 +119,19 @@ fn render_window(arguments: &RenderArgs, params: Params) -> Result<(), CliError>
         arguments.height
     );
     Ok(())
+}
+
+/// Fails fast, before the GPU starts, when the PNG's folder does not exist.
+fn check_output_dir(out: &Path) -> Result<(), CliError> {
+    let parent = out.parent().filter(|parent| !parent.as_os_str().is_empty());
+    match parent {
+        Some(parent) if !parent.is_dir() => Err(CliError::bad_input(format!(
+            "{}: cannot write: the folder {} does not exist",
+            out.display(),
+            parent.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// A file the user named that cannot be written, or a size the GPU refuses, is bad input;

@@ -638,6 +638,16 @@ mod tests {
         assert_ne!(random_map_ron(1, 3), random_map_ron(2, 3));
     }
 
+    #[test]
+    fn random_maps_parse() {
+        for index in 0..50 {
+            let text = random_map_ron(42, index);
+            if let Err(error) = parse_map_ron(&text, "soak.ron") {
+                panic!("map {index} refused: {error}\n{text}");
+            }
+        }
+    }
+
     /// A real cycle record of a small open map, after a few cycles.
     fn real_record() -> (CycleRecord, Twist, Params) {
         let grid = dwa_planner::Grid::new(20, 20, 0.5, [0.0, 0.0]);
