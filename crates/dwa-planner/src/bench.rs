@@ -58,6 +58,11 @@ pub struct BenchReport {
     /// What was measured, for the human table (not serialised: the JSON has only figures).
     #[serde(skip)]
     pub notes: Vec<String>,
+    /// Per timed figure (key, value in the key's unit): the mean time this thread spent on a
+    /// CPU, where the system reports it. On a loaded machine the wall-clock figures include
+    /// waiting for a core; this does not. Not serialised.
+    #[serde(skip)]
+    pub cpu: Vec<(&'static str, f64)>,
 }
 
 /// Whether a figure must stay at most or at least its goal.
@@ -121,7 +126,11 @@ impl BenchReport {
     /// The human table: figure, value, goal and whether it is met, then the notes.
     pub fn table(&self) -> String {
         let mut out = String::new();
-        let _ = writeln!(out, "{:<28} {:>12}  {:<10} ", "figure", "value", "goal");
+        let _ = writeln!(
+            out,
+            "{:<28} {:>12}  {:<10} {:<7} {:>12}",
+            "figure", "value", "goal", "", "on-CPU"
+        );
         for (key, value) in self.figures() {
             let goal = GOALS.iter().find(|(k, _, _)| *k == key);
             let (goal_text, verdict) = match goal {
@@ -138,8 +147,20 @@ impl BenchReport {
                 ),
                 None => (String::new(), ""),
             };
-            let _ = writeln!(out, "{key:<28} {value:>12.3}  {goal_text:<10} {verdict}");
+            let cpu = self
+                .cpu
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map_or(String::new(), |(_, v)| format!("{v:.3}"));
+            let _ = writeln!(
+                out,
+                "{key:<28} {value:>12.3}  {goal_text:<10} {verdict:<7} {cpu:>12}"
+            );
         }
+        let _ = writeln!(
+            out,
+            "value: median wall-clock time over short batches; on-CPU: mean time this thread ran"
+        );
         for note in &self.notes {
             let _ = writeln!(out, "  {note}");
         }
@@ -208,8 +229,9 @@ impl Timer {
         }
     }
 
-    /// Seconds per call of `work`, the median over the batches.
-    fn seconds_per_call(&self, mut work: impl FnMut()) -> f64 {
+    /// Seconds per call of `work`: the median over the batches of the wall-clock time, and,
+    /// where the system reports it, the mean on-CPU time of this thread per call.
+    fn time(&self, mut work: impl FnMut()) -> Timing {
         // Warm caches and branch predictors once, then calibrate on a second call.
         work();
         let t = Instant::now();
@@ -227,6 +249,7 @@ impl Timer {
             let calls = (self.batch_s / once_s.max(1e-9)).ceil();
             (self.batches, calls.min(1e7) as usize)
         };
+        let cpu_before = thread_cpu_ns();
         let mut per_call_s: Vec<f64> = (0..batches)
             .map(|_| {
                 let t = Instant::now();
@@ -236,7 +259,56 @@ impl Timer {
                 t.elapsed().as_secs_f64() / calls as f64
             })
             .collect();
-        median(&mut per_call_s)
+        let cpu_s = match (cpu_before, thread_cpu_ns()) {
+            (Some(a), Some(b)) if b >= a => Some((b - a) as f64 * 1e-9 / (batches * calls) as f64),
+            _ => None,
+        };
+        Timing {
+            wall_s: median(&mut per_call_s),
+            cpu_s,
+        }
+    }
+}
+
+/// One measured figure, seconds per call.
+#[derive(Clone, Copy, Debug)]
+struct Timing {
+    /// Median over the batches of the wall-clock time (the figure).
+    wall_s: f64,
+    /// Mean on-CPU time of the measuring thread (Linux only; for context on a loaded machine).
+    cpu_s: Option<f64>,
+}
+
+/// Nanoseconds this thread has run on a CPU, from `/proc/thread-self/schedstat` (Linux; the
+/// kernel updates it at ticks and context switches, so it is only good over many
+/// milliseconds). `None` where unavailable.
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// The 1, 5 and 15 minute load averages (Linux), for the notes.
+fn load_average() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let parts: Vec<&str> = text.split_whitespace().take(3).collect();
+    (parts.len() == 3).then(|| parts.join(" "))
+}
+
+/// Collects the on-CPU times next to the figures.
+struct Recorder {
+    timer: Timer,
+    cpu: Vec<(&'static str, f64)>,
+}
+
+impl Recorder {
+    /// Times `work` for figure `key`; `scale` converts seconds per call into the key's unit
+    /// (e.g. 1e6 for µs, or 1e9 / 256 for ns per inference of a 256-inference call).
+    fn figure(&mut self, key: &'static str, scale: f64, work: impl FnMut()) -> f64 {
+        let timing = self.timer.time(work);
+        if let Some(cpu_s) = timing.cpu_s {
+            self.cpu.push((key, cpu_s * scale));
+        }
+        timing.wall_s * scale
     }
 }
 
@@ -462,19 +534,19 @@ pub fn naive_check(state: &CycleState) -> Result<(), String> {
     }
 }
 
-/// Microseconds per fast cycle on `state`.
-fn time_cycle_us(timer: &Timer, state: &CycleState) -> Result<f64, String> {
+/// Microseconds per fast cycle on `state`, as figure `key`.
+fn time_cycle_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> Result<f64, String> {
     let mut planner = state.planner()?;
     let request = state.request();
-    Ok(timer.seconds_per_call(|| {
+    Ok(rec.figure(key, 1e6, || {
         black_box(planner.plan(black_box(&request)));
-    }) * 1e6)
+    }))
 }
 
-/// Microseconds per naive reference cycle on `state`.
-fn time_naive_us(timer: &Timer, state: &CycleState) -> Result<f64, String> {
+/// Microseconds per naive reference cycle on `state`, as figure `key`.
+fn time_naive_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> Result<f64, String> {
     let controller = FuzzyController::new(&state.fuzzy).map_err(|e| e.to_string())?;
-    Ok(timer.seconds_per_call(|| {
+    Ok(rec.figure(key, 1e6, || {
         black_box(naive_plan(
             black_box(&state.grid),
             state.pose,
@@ -484,7 +556,7 @@ fn time_naive_us(timer: &Timer, state: &CycleState) -> Result<f64, String> {
             &state.params,
             &controller,
         ));
-    }) * 1e6)
+    }))
 }
 
 /// Density of the random grids whose fields are built and updated.
@@ -533,14 +605,20 @@ pub fn fuzzy_inputs(count: usize) -> Vec<(f64, f64)> {
 
 /// Every figure of SPEC section 9. Fails if a set-up fails or the naive check does.
 pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
-    let timer = Timer::new(options);
+    let mut rec = Recorder {
+        timer: Timer::new(options),
+        cpu: Vec::new(),
+    };
     let mut notes = Vec::new();
+    if let Some(load) = load_average() {
+        notes.push(format!("load average at the start: {load}"));
+    }
 
     // Cycles.
     let paper = paper_state()?;
     naive_check(&paper)?;
-    let cycle_paper_us = time_cycle_us(&timer, &paper)?;
-    let cycle_paper_naive_us = time_naive_us(&timer, &paper)?;
+    let cycle_paper_us = time_cycle_us(&mut rec, "cycle_paper_us", &paper)?;
+    let cycle_paper_naive_us = time_naive_us(&mut rec, "cycle_paper_naive_us", &paper)?;
     notes.push(format!(
         "{} ({} candidates); naive check: same command",
         paper.label,
@@ -548,7 +626,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     ));
 
     let dense = dense_state()?;
-    let cycle_dense_us = time_cycle_us(&timer, &dense)?;
+    let cycle_dense_us = time_cycle_us(&mut rec, "cycle_dense_us", &dense)?;
     notes.push(format!(
         "dense window: {} candidates",
         dense.plan_once()?.candidate_count
@@ -559,7 +637,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         // A scan of 57 600 cells per pose: seconds in a debug build, so full runs only.
         naive_check(&many)?;
     }
-    let cycle_many_obstacles_us = time_cycle_us(&timer, &many)?;
+    let cycle_many_obstacles_us = time_cycle_us(&mut rec, "cycle_many_obstacles_us", &many)?;
     notes.push(format!(
         "{}{}",
         many.label,
@@ -572,24 +650,24 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
 
     // Distance field.
     let grid_240 = field_grid(240);
-    let field_build_ms_240 = timer.seconds_per_call(|| {
+    let field_build_ms_240 = rec.figure("field_build_ms_240", 1e3, || {
         black_box(DistanceField::new(black_box(&grid_240)));
-    }) * 1e3;
+    });
     // A debug-build test cannot afford 2000² builds: quick runs time a 400² grid instead.
     let large_side = if options.quick { 400 } else { 2000 };
     let mut grid_2000 = field_grid(large_side);
-    let field_build_ms_2000 = timer.seconds_per_call(|| {
+    let field_build_ms_2000 = rec.figure("field_build_ms_2000", 1e3, || {
         black_box(DistanceField::new(black_box(&grid_2000)));
-    }) * 1e3;
+    });
     let mut field_2000 = DistanceField::new(&grid_2000);
     let rect = brush_rect(&grid_2000);
     let mut paint = true;
     // Alternately paint and erase the square, so that every update has a real change.
-    let field_update_ms_2000 = timer.seconds_per_call(|| {
+    let field_update_ms_2000 = rec.figure("field_update_ms_2000", 1e3, || {
         brush_stroke(&mut grid_2000, &mut field_2000, rect, paint);
         paint = !paint;
         black_box(&field_2000);
-    }) * 1e3;
+    });
     notes.push(format!(
         "fields: random grids at {FIELD_RESOLUTION_M} m, {:.0} % obstacles; update: a 10x10 square painted/erased alternately{}",
         FIELD_DENSITY * 100.0,
@@ -600,18 +678,17 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let controller = FuzzyController::new(&FuzzySystem::paper()).map_err(|e| e.to_string())?;
     let inputs = fuzzy_inputs(256);
     let mut strengths = vec![0.0; controller.rule_count()];
-    let fuzzy_infer_ns = timer.seconds_per_call(|| {
+    let fuzzy_infer_ns = rec.figure("fuzzy_infer_ns", 1e9 / inputs.len() as f64, || {
         for &(d_o, d_g) in &inputs {
             black_box(controller.infer_into(black_box(d_o), black_box(d_g), &mut strengths));
         }
-    }) * 1e9
-        / inputs.len() as f64;
+    });
 
     // Whole runs.
     let map = map1();
     let params = Params::paper_improved();
     let fuzzy = FuzzySystem::paper();
-    let run_map1_ms = timer.seconds_per_call(|| {
+    let run_map1_ms = rec.figure("run_map1_ms", 1e3, || {
         let run = Run::from_parts(
             map.grid.clone(),
             map.start,
@@ -622,7 +699,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         if let Ok(mut run) = run {
             black_box(run.run_to_end());
         }
-    }) * 1e3;
+    });
     // Construction cannot fail for the paper parameters; make sure it did not.
     Run::from_parts(
         map.grid.clone(),
@@ -632,15 +709,19 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         fuzzy.clone(),
     )
     .map_err(|e| e.to_string())?;
-    let experiment_map1_ms = timer.seconds_per_call(|| {
+    let experiment_map1_ms = rec.figure("experiment_map1_ms", 1e3, || {
         black_box(try_experiment_on(&map.grid, map.start, map.goal, &params, &fuzzy).ok());
-    }) * 1e3;
+    });
     notes.push(format!(
         "runs on {}: improved planner; experiment: 5 fixed pairs + improved, one thread",
         map.name
     ));
 
+    if let Some(load) = load_average() {
+        notes.push(format!("load average at the end: {load}"));
+    }
     Ok(BenchReport {
+        cpu: rec.cpu,
         cycle_paper_us,
         cycle_dense_us,
         cycle_paper_naive_us,
