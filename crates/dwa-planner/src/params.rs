@@ -326,7 +326,9 @@ impl Params {
         if v_samples * w_samples > MAX_CANDIDATES as f64 {
             return err(
                 "omega_resolution_radps",
-                format!("together with v_resolution_mps gives more than {MAX_CANDIDATES} candidates"),
+                format!(
+                    "together with v_resolution_mps gives more than {MAX_CANDIDATES} candidates"
+                ),
             );
         }
         Ok(())

@@ -2,14 +2,26 @@
 //!
 //! # Performance
 //! The cycle allocates nothing once its buffers have grown to the window's size: every
-//! per-candidate quantity lives in a reused structure-of-arrays workspace. Rollouts use a
-//! rotation recurrence (the heading vector is turned by the precomputed `cos/sin(ω·dt)` of
-//! each ω sample) instead of two trigonometric calls per pose; headings themselves are summed
-//! exactly as [`crate::robot::step_pose`] does, so endpoint headings match the reference
-//! bit for bit. A rollout stops at its first colliding pose, and distance queries are skipped
-//! where the distance is 1-Lipschitz-bounded above the current minimum (or above the
-//! clearance beyond which nothing changes, see [`crate::cost::clearance_that_matters_m`]),
-//! so the decisions equal those of the naive reference, which evaluates every pose.
+//! per-candidate quantity lives in a reused structure-of-arrays workspace.
+//!
+//! - **Shared path shapes.** With constant (v, ω), pose k is `p0 + v·dt·S_k` where
+//!   `S_k = Σ_{j<k} (cos θ_j, sin θ_j)` depends on ω only. So the shapes are computed once per
+//!   ω sample (a rotation recurrence: the heading vector is turned by the precomputed
+//!   `cos/sin(ω·dt)`, no trigonometry per pose) and every v reuses them. Endpoint headings
+//!   are summed exactly as [`crate::robot::step_pose`] does.
+//! - **Clearance brackets instead of queries.** The distance is 1-Lipschitz, and pose k of a
+//!   candidate is close to pose k of its lattice neighbours (previous v: at most
+//!   `|Δv|·dt·k` apart; previous ω: at most `v·dt·|Δω|·dt·k(k−1)/2`). Every pose carries a
+//!   bracket `[lo, hi]` of its clearance, widened from the neighbours' brackets; only poses
+//!   whose `lo` reaches below the candidate's bound (the smallest `hi`, or the clearance
+//!   beyond which nothing changes, [`crate::cost::clearance_that_matters_m`]) are queried,
+//!   the most promising one first. The minimum below that clearance is therefore exact, the
+//!   same as querying every pose; typically two or three of the 30 poses are queried.
+//! - Queries use [`DistanceField::distance_capped_m`], which stops early far from obstacles.
+//!
+//! The naive reference ([`crate::naive::naive_plan`]) computes every pose with trigonometry
+//! and every distance by scanning the grid; tests check that both pick the same command and
+//! that every candidate's clearance agrees.
 //!
 //! # Determinism
 //! No clocks, no hashing, no threads, a fixed evaluation order: the same inputs give the same
