@@ -609,11 +609,11 @@ impl App {
             }
             ui.separator();
             let outcome = match self.state.run.outcome() {
-                Some(o) => o.to_string(),
+                Some(o) => format!("outcome: {o}"),
                 None if self.state.playback.playing => "running".to_string(),
                 None => "paused".to_string(),
             };
-            ui.label(format!("outcome: {outcome}"));
+            ui.label(outcome);
             ui.separator();
             ui.label(format!("cycle {}", self.state.run.steps()));
             ui.separator();
