@@ -1,10 +1,10 @@
 //! UI tests of the panels in `dwa_studio::ui` (egui_kittest): each panel is rendered from a
-//! real cycle of a short planner run and must show that cycle's values; controls must keep
-//! the parameters valid. Snapshot images go to `tests/snapshots/` (regenerate with
-//! `UPDATE_SNAPSHOTS=1 cargo test --test panels`).
+//! real cycle of a short planner run on the built-in Map 1 and must show that cycle's values;
+//! controls must keep the parameters valid. Snapshot images go to `tests/snapshots/`
+//! (regenerate with `UPDATE_SNAPSHOTS=1 cargo test --test panels`).
 
 use dwa_planner::{
-    CycleRecord, FuzzySystem, Grid, Improvements, OutputId, Params, Pose, Run, Twist,
+    builtin_map1, CycleRecord, FuzzySystem, Improvements, OutputId, Params, Run, Twist,
 };
 use dwa_studio::ui::{
     candidate_inspector, fuzzy_editor, fuzzy_panel, fuzzy_views, metrics_panel, params_panel,
@@ -15,31 +15,11 @@ use egui::Vec2;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use egui_kittest::Harness;
 
-/// A 12 × 12 m world at 0.5 m per cell with a block straight ahead of the start heading, so a
-/// short run has colliding and Va-refused candidates to show.
-fn test_world() -> (Grid, Pose, [f64; 2]) {
-    let mut rows = vec![vec![false; 24]; 24];
-    // Rows are top first: row 0 is y in [11.5, 12]. The block covers x in [3, 4.5], y in [1.5, 3].
-    for row in rows.iter_mut().take(24 - 3).skip(24 - 6) {
-        for cell in row.iter_mut().take(9).skip(6) {
-            *cell = true;
-        }
-    }
-    // A second block further on, nearer the goal.
-    for row in rows.iter_mut().take(24 - 10).skip(24 - 13) {
-        for cell in row.iter_mut().take(17).skip(14) {
-            *cell = true;
-        }
-    }
-    let grid = Grid::from_rows_top_first(&rows, 0.5, [0.0, 0.0]).expect("equal rows");
-    (grid, Pose::new(1.0, 1.0, 18f64.to_radians()), [11.0, 10.0])
-}
-
-/// A run of the improved planner for `cycles` cycles with candidates captured.
+/// A run on the built-in Map 1 (the paper's dense-obstacle map) for `cycles` cycles with
+/// candidates captured.
 fn short_run(params: Params, cycles: usize) -> Run {
-    let (grid, start, goal) = test_world();
-    let mut run =
-        Run::from_parts(grid, start, goal, params, FuzzySystem::paper()).expect("valid run");
+    let map = builtin_map1();
+    let mut run = Run::new(&map, params, FuzzySystem::paper()).expect("valid run");
     run.set_capture_candidates(true);
     for _ in 0..cycles {
         if run.step().is_some() {
