@@ -6,12 +6,14 @@
 //! touches the window and the surface.
 
 pub mod canvas;
+pub mod export;
 pub mod file_dialog;
 pub mod layout;
 pub mod notices;
 pub mod offscreen_ui;
 pub mod playback;
 pub mod recovery;
+pub mod settings;
 pub mod shell;
 pub mod state;
 
