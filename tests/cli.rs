@@ -7,7 +7,7 @@
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
 
 use serde_json::Value;
@@ -647,4 +647,32 @@ fn render_ui_writes_the_whole_window() {
         "a whole window: {} colours",
         colour_count(&image)
     );
+}
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    let dir = test_dir("closed-stdout");
+    let path = open_map(&dir);
+    for arguments in [
+        vec!["info", "--map", path.as_str()],
+        vec!["experiment", "--map", path.as_str(), "--max-steps", "50"],
+    ] {
+        let mut child = Command::new(BIN)
+            .args(&arguments)
+            .env("XDG_RUNTIME_DIR", runtime_dir())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary starts");
+        // The reader goes away before anything is written (as `| head -0` would).
+        drop(child.stdout.take());
+        let output = child.wait_with_output().expect("the binary ends");
+        assert!(
+            output.status.success(),
+            "{arguments:?}: {:?} {}",
+            output.status.code(),
+            stderr(&output)
+        );
+        assert!(!stderr(&output).contains("panicked"), "{}", stderr(&output));
+    }
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::args::{load_map_with_overrides, parse_positive, PoseOverrides};
-use super::CliError;
+use super::{print_stdout, CliError};
 
 /// Flags of `dwa-studio convert`.
 #[derive(Clone, Debug, Args)]
@@ -33,12 +33,12 @@ pub fn run(arguments: &ConvertArgs) -> Result<(), CliError> {
     let map =
         load_map_with_overrides(&arguments.input, &arguments.overrides, arguments.resolution)?;
     super::maps::save_map(&arguments.output, &map)?;
-    println!(
-        "{} -> {} ({} × {} cells)",
+    print_stdout(&format!(
+        "{} -> {} ({} × {} cells)\n",
         arguments.input.display(),
         arguments.output.display(),
         map.grid.width(),
         map.grid.height()
-    );
+    ))?;
     Ok(())
 }

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use super::args::MapArgs;
 use super::maps::Map;
 use super::run::{start_run, RunReport};
-use super::CliError;
+use super::{print_stdout, CliError};
 
 /// Flags of `dwa-studio experiment`.
 #[derive(Clone, Debug, Args)]
@@ -106,10 +106,10 @@ pub fn run(arguments: &ExperimentArgs) -> Result<(), CliError> {
         let reports: Vec<&RunReport> = rows.iter().map(|row| &row.report).collect();
         let json = serde_json::to_string_pretty(&reports)
             .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))?;
-        println!("{json}");
+        print_stdout(&format!("{json}\n"))?;
     } else {
         let title = format!("{} ({})", map.name, arguments.map.map.display());
-        print!("{}", format_table(&title, &rows));
+        print_stdout(&format_table(&title, &rows))?;
     }
     Ok(())
 }

@@ -1,11 +1,13 @@
 //! `dwa-studio info`: what a map holds (SPEC section 8).
 
+use std::fmt::Write as _;
+
 use clap::Args;
 use serde::Serialize;
 
 use super::args::MapArgs;
 use super::maps::Map;
-use super::CliError;
+use super::{print_stdout, CliError};
 
 /// Flags of `dwa-studio info`.
 #[derive(Clone, Debug, Args)]
@@ -90,27 +92,31 @@ pub fn run(arguments: &InfoArgs) -> Result<(), CliError> {
     if arguments.json {
         let json = serde_json::to_string_pretty(&info)
             .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))?;
-        println!("{json}");
+        print_stdout(&format!("{json}\n"))?;
     } else {
+        let mut text = String::new();
         let origin = map.grid.origin_m();
         let size = map.grid.max_corner_m();
-        println!("name            {}", map.name);
-        println!("file            {}", arguments.map.map.display());
-        println!(
+        let _ = writeln!(text, "name            {}", map.name);
+        let _ = writeln!(text, "file            {}", arguments.map.map.display());
+        let _ = writeln!(
+            text,
             "size            {} × {} cells, {:.2} × {:.2} m",
             info.width,
             info.height,
             size[0] - origin[0],
             size[1] - origin[1]
         );
-        println!("resolution      {} m/cell", info.resolution);
-        println!("origin          ({}, {}) m", origin[0], origin[1]);
-        println!("obstacle_cells  {}", info.obstacle_cells);
-        println!(
+        let _ = writeln!(text, "resolution      {} m/cell", info.resolution);
+        let _ = writeln!(text, "origin          ({}, {}) m", origin[0], origin[1]);
+        let _ = writeln!(text, "obstacle_cells  {}", info.obstacle_cells);
+        let _ = writeln!(
+            text,
             "start           ({}, {}) m, heading {}°",
             info.start.x, info.start.y, info.start.heading_deg
         );
-        println!("goal            ({}, {}) m", info.goal.x, info.goal.y);
+        let _ = writeln!(text, "goal            ({}, {}) m", info.goal.x, info.goal.y);
+        print_stdout(&text)?;
     }
     Ok(())
 }

@@ -18,6 +18,7 @@ pub mod soak;
 pub mod trace_csv;
 
 use std::ffi::OsString;
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -88,7 +89,7 @@ where
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("dwa-studio: error: {}", error.message);
+            print_error_line(&error.message);
             ExitCode::from(error.exit_code)
         }
     }
@@ -128,6 +129,28 @@ fn report_clap_error(error: clap::Error) -> ExitCode {
             ExitCode::from(error::EXIT_BAD_INPUT)
         }
     }
+}
+
+/// Writes `text` to stdout. A reader that went away (`dwa-studio experiment … | head -1`) is
+/// not an error; any other failure is one line with exit code 1, never `println!`'s panic.
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Ok(()) => Ok(()),
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(error) => Err(CliError::failure(format!(
+            "cannot write to stdout: {error}"
+        ))),
+    }
+}
+
+/// The one error line on stderr. If stderr itself is gone there is nobody left to tell, so a
+/// failed write is ignored rather than turned into a panic.
+fn print_error_line(message: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "dwa-studio: error: {message}");
 }
 
 /// clap's message folded onto one line: its lines up to the usage block, without the

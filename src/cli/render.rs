@@ -10,7 +10,7 @@ use dwa_planner::{FuzzySystem, Params};
 
 use super::args::MapArgs;
 use super::run::{planner_setup, start_run, PlannerArgs};
-use super::CliError;
+use super::{print_stdout, CliError};
 use crate::app::{build_app, render_app_ui, AppOptions};
 use crate::render::{render_run_png, save_png, RenderError, SceneOptions};
 
@@ -77,15 +77,15 @@ pub fn run(arguments: &RenderArgs) -> Result<(), CliError> {
         &arguments.out,
     )
     .map_err(render_error)?;
-    println!(
-        "{}: {} × {} px after {} cycles{}",
+    print_stdout(&format!(
+        "{}: {} × {} px after {} cycles{}\n",
         arguments.out.display(),
         arguments.width,
         arguments.height,
         run.trace().len(),
         run.outcome()
             .map_or_else(String::new, |outcome| format!(" (run ended: {outcome})"))
-    );
+    ))?;
     Ok(())
 }
 
@@ -112,12 +112,12 @@ fn render_window(arguments: &RenderArgs, params: Params) -> Result<(), CliError>
     let image = render_app_ui(&mut app, arguments.width, arguments.height, 1.0, UI_FRAMES)
         .map_err(CliError::failure)?;
     save_png(&image, &arguments.out).map_err(render_error)?;
-    println!(
-        "{}: the app window, {} × {} px, after {cycles} cycles",
+    print_stdout(&format!(
+        "{}: the app window, {} × {} px, after {cycles} cycles\n",
         arguments.out.display(),
         arguments.width,
         arguments.height
-    );
+    ))?;
     Ok(())
 }
 

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::args::{parse_non_negative, parse_positive, MapArgs};
 use super::maps::Map;
-use super::{trace_csv, CliError};
+use super::{print_stdout, trace_csv, CliError};
 
 /// Which planner drives the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -271,9 +271,9 @@ pub fn run(arguments: &RunArgs) -> Result<(), CliError> {
     if arguments.json {
         let json = serde_json::to_string_pretty(&report)
             .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))?;
-        println!("{json}");
+        print_stdout(&format!("{json}\n"))?;
     } else {
-        print!("{}", report.text());
+        print_stdout(&report.text())?;
     }
     Ok(())
 }

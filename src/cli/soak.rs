@@ -25,7 +25,7 @@ use rayon::prelude::*;
 
 use super::maps::{parse_map_ron, Map};
 use super::run::start_run;
-use super::CliError;
+use super::{print_stdout, CliError};
 
 /// Flags of `dwa-studio soak`.
 #[derive(Clone, Debug, Args)]
@@ -252,7 +252,9 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
         .collect();
     results.sort_by_key(|result| (result.map_index, result.planner.name()));
 
-    println!(
+    let mut report = String::new();
+    let _ = writeln!(
+        report,
         "soak: {} maps from seed {seed}, {} runs (improved and original)",
         arguments.maps,
         results.len()
@@ -264,7 +266,8 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
                 .filter(|r| r.planner.name() == planner && r.outcome == wanted)
                 .count()
         };
-        println!(
+        let _ = writeln!(
+            report,
             "{planner:<9} reached {:>4}  collided {:>4}  stuck {:>4}  timeout {:>4}  unfinished {:>4}",
             count(Some(Outcome::Reached)),
             count(Some(Outcome::Collided)),
@@ -279,22 +282,24 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
         .filter(|result| !result.violations.is_empty())
         .collect();
     let violation_count: usize = failing.iter().map(|result| result.violations.len()).sum();
-    println!("violations: {violation_count}");
+    let _ = writeln!(report, "violations: {violation_count}");
     for result in &failing {
         for violation in result.violations.iter().take(5) {
-            println!(
+            let _ = writeln!(
+                report,
                 "  map {} ({}): {violation}",
                 result.map_index,
                 planner_label(result.planner)
             );
         }
         if result.violations.len() > 5 {
-            println!("  … and {} more", result.violations.len() - 5);
+            let _ = writeln!(report, "  … and {} more", result.violations.len() - 5);
         }
         if arguments.show_failing_maps {
-            println!("{}", random_map_ron(seed, result.map_index));
+            let _ = writeln!(report, "{}", random_map_ron(seed, result.map_index));
         }
     }
+    print_stdout(&report)?;
     if violation_count > 0 {
         return Err(CliError::failure(format!(
             "soak failed: {violation_count} violations in {} of {} runs (seed {seed}; --show-failing-maps prints the maps)",
