@@ -8,8 +8,10 @@ use super::help;
 use super::palette;
 use super::widgets::{fmt_num, value_bar, BarSpec};
 
-/// Width of a gauge bar in points.
-const GAUGE_WIDTH: f32 = 150.0;
+/// Narrowest and widest gauge bar in points (they fill the panel in between).
+const GAUGE_WIDTH_RANGE: (f32, f32) = (110.0, 240.0);
+/// Room the symbol and set-label columns of the gauge grid take.
+const GAUGE_LABELS_WIDTH: f32 = 95.0;
 /// Height of a gauge bar in points.
 const GAUGE_HEIGHT: f32 = 18.0;
 
@@ -50,6 +52,8 @@ pub fn fuzzy_gauges_ui(
     fuzzy: &FuzzySystem,
     fuzzy_on: bool,
 ) {
+    let gauge_width =
+        (ui.available_width() - GAUGE_LABELS_WIDTH).clamp(GAUGE_WIDTH_RANGE.0, GAUGE_WIDTH_RANGE.1);
     let weights = record.map(|r| r.weights);
     let nan = f64::NAN;
     ui.horizontal(|ui| {
@@ -82,7 +86,7 @@ pub fn fuzzy_gauges_ui(
                         color,
                         text: &fmt_num(value, 3),
                         accessible_name: &gauge_name(symbol, value),
-                        size: Vec2::new(GAUGE_WIDTH, GAUGE_HEIGHT),
+                        size: Vec2::new(gauge_width, GAUGE_HEIGHT),
                         highlight: false,
                         ticks: &ticks,
                     },
@@ -105,7 +109,7 @@ pub fn fuzzy_gauges_ui(
                     color: palette::ALPHA,
                     text: &fmt_num(alpha, 3),
                     accessible_name: &gauge_name("α", alpha),
-                    size: Vec2::new(GAUGE_WIDTH, GAUGE_HEIGHT),
+                    size: Vec2::new(gauge_width, GAUGE_HEIGHT),
                     highlight: false,
                     ticks: &[],
                 },
@@ -145,7 +149,7 @@ pub fn fuzzy_gauges_ui(
                         color,
                         text: &format!("{} m", fmt_num(value, 2)),
                         accessible_name: &format!("{symbol} = {} m", fmt_num(value, 2)),
-                        size: Vec2::new(GAUGE_WIDTH, GAUGE_HEIGHT),
+                        size: Vec2::new(gauge_width, GAUGE_HEIGHT),
                         highlight: false,
                         ticks: &ticks,
                     },
