@@ -81,6 +81,32 @@ pub fn admissible(clearance_m: f64, v_mps: f64, omega_radps: f64, params: &Param
         && omega_radps.abs() > (2.0 * clearance_m * params.accel_omega_radps2).sqrt())
 }
 
+/// The smallest clearance at which (v, ω) passes Va: `v²/(2 a_v)` for v > 0 (and
+/// `ω²/(2 a_ω)` with the angular part on); 0 at rest (then only `c > 0` is asked);
+/// infinite when an acceleration is 0 and the velocity is not.
+#[inline]
+pub fn admissible_clearance_m(v_mps: f64, omega_radps: f64, params: &Params) -> f64 {
+    let part = |x: f64, accel: f64| {
+        if x == 0.0 {
+            0.0
+        } else if accel > 0.0 {
+            x * x / (2.0 * accel)
+        } else {
+            f64::INFINITY
+        }
+    };
+    let linear = if v_mps > 0.0 {
+        part(v_mps, params.accel_v_mps2)
+    } else {
+        0.0
+    };
+    if params.angular_admissibility {
+        linear.max(part(omega_radps, params.accel_omega_radps2))
+    } else {
+        linear
+    }
+}
+
 /// The clearance above which neither `dist` nor admissibility of (v, ω) can change, with a
 /// small safety margin: the planner may stop refining a candidate's clearance there.
 #[inline]

@@ -455,6 +455,14 @@ impl Planner {
                 } else {
                     cost::clearance_that_matters_m(v, omega, p)
                 };
+                // A clearance certainly below this makes the candidate inadmissible (Va),
+                // and then its exact value no longer matters (except when captured).
+                let too_fast_below = if capture {
+                    f64::NEG_INFINITY
+                } else {
+                    cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9
+                };
+                let mut known_inadmissible = false;
                 let shape_x = &ws.shape_x[iw..];
                 let shape_y = &ws.shape_y[iw..];
                 let (row_before, row_rest) = ws.row_lo.split_at_mut(base);
@@ -547,11 +555,13 @@ impl Planner {
                     // The pose with the lowest upper bracket first: it is most likely the
                     // minimum, and its value lets most others be skipped.
                     let mut first = None;
-                    if best_hi < bound + BRACKET_MARGIN_M {
+                    known_inadmissible = best_hi < too_fast_below;
+                    if !known_inadmissible && best_hi < bound + BRACKET_MARGIN_M {
                         if let Some(k) = hi.iter().position(|&h| h == best_hi) {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = c;
                                 bound = bound.min(c);
+                                known_inadmissible = c < too_fast_below;
                             }
                             first = Some(k);
                         }
@@ -571,21 +581,29 @@ impl Planner {
                         None => min_of(lo),
                     };
                     let first = first.unwrap_or(usize::MAX);
-                    for k in 0..if lowest_other <= threshold { steps } else { 0 } {
+                    let rest = if lowest_other <= threshold && !known_inadmissible {
+                        steps
+                    } else {
+                        0
+                    };
+                    for k in 0..rest {
                         if lo[k] <= threshold && k != first {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = min_c.min(c);
                             }
                         }
                     }
-                    collided = min_c <= 0.0;
+                    // An upper bracket at or below 0 is a certain collision.
+                    collided = min_c <= 0.0 || best_hi <= 0.0;
+                    min_c = min_c.min(best_hi);
                 }
                 let clearance = min_c.min(need);
                 ws.clearance[i] = clearance;
                 ws.end_x[i] = pose.x + vdt * shape_x[(steps - 1) * nw];
                 ws.end_y[i] = pose.y + vdt * shape_y[(steps - 1) * nw];
                 ws.colliding[i] = collided;
-                let ok = !collided && cost::admissible(clearance, v, omega, p);
+                let ok =
+                    !known_inadmissible && !collided && cost::admissible(clearance, v, omega, p);
                 ws.admissible[i] = ok;
                 admissible_count += ok as usize;
             }

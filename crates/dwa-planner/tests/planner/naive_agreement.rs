@@ -35,17 +35,20 @@ fn check_state(
         d.admissible_count,
         n.admissible.iter().filter(|&&a| a).count()
     );
-    // Without capture, clearances are exact below the clearance that matters, and at least
-    // that above it; collisions and admissibility agree candidate by candidate.
+    // Without capture: admissibility agrees candidate by candidate; an admissible
+    // candidate's clearance is exact below the clearance that matters (and at least that
+    // above it); an inadmissible one may stop early with an upper bound of its clearance,
+    // and reports a collision only when it is certain.
     for (i, c) in fast.candidates().iter().enumerate() {
         let exact = n.clearances_m[i];
-        assert_eq!(
-            c.colliding,
-            exact <= 0.0,
-            "candidate {i} {c:?} naive {exact}"
-        );
         assert_eq!(c.admissible, n.admissible[i], "candidate {i}");
-        if !c.colliding {
+        if c.colliding {
+            assert!(
+                exact <= 0.0,
+                "candidate {i}: reported colliding, naive {exact}"
+            );
+        }
+        if c.admissible {
             let need = dwa_planner::cost::clearance_that_matters_m(
                 c.twist.v_mps,
                 c.twist.omega_radps,
@@ -64,6 +67,12 @@ fn check_state(
                     c.clearance_m
                 );
             }
+        } else {
+            assert!(
+                c.clearance_m >= exact - 1e-9,
+                "candidate {i}: {} below the true {exact}",
+                c.clearance_m
+            );
         }
     }
     // With capture on (exact clearances) the decision is the same.
