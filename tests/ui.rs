@@ -429,3 +429,68 @@ fn autosaved_edits_are_offered_back_at_the_next_start() {
     assert!(!dir.join("recovery.ron").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Drags the primary button across the canvas from world point `a` to `b`.
+fn drag_world(h: &mut Harness<'_, App>, a: [f64; 2], b: [f64; 2]) {
+    let pa = h.state().canvas.screen_from_world(a).expect("laid out");
+    let pb = h.state().canvas.screen_from_world(b).expect("laid out");
+    h.event(Event::PointerMoved(pa));
+    press(h, pa, true);
+    h.step();
+    for i in 1..=5 {
+        h.event(Event::PointerMoved(pa + (pb - pa) * (i as f32 / 5.0)));
+        h.step();
+    }
+    press(h, pb, false);
+    h.run();
+}
+
+#[test]
+fn rectangle_and_start_tools_work_through_the_canvas() {
+    let mut h = harness(new_app());
+    h.run();
+    h.get_by_label("Rectangle").click();
+    h.run();
+    let grid = h.state().state.map.grid.clone();
+    drag_world(&mut h, grid.cell_center_m(4, 8), grid.cell_center_m(6, 9));
+    {
+        let run = &h.state().state.run;
+        for ix in 4..=6 {
+            for iy in 8..=9 {
+                assert!(run.known_grid().is_obstacle(ix, iy), "({ix}, {iy}) filled");
+            }
+        }
+        assert_eq!(run.known_grid().obstacle_count(), 6);
+    }
+
+    // Start: press at a free point, drag straight up: heading 90°.
+    h.get_by_label("Start").click();
+    h.run();
+    drag_world(&mut h, [8.0, 3.0], [8.0, 5.0]);
+    let start = h.state().state.map.start;
+    assert!(
+        (start.x - 8.0).abs() < 0.05 && (start.y - 3.0).abs() < 0.05,
+        "{start:?}"
+    );
+    assert!(
+        (start.heading_rad - std::f64::consts::FRAC_PI_2).abs() < 0.05,
+        "heading {}",
+        start.heading_rad
+    );
+    assert_eq!(
+        h.state().state.run.start(),
+        start,
+        "the run restarts from it"
+    );
+
+    // Undo twice: the start goes back, then the rectangle.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().state.run.known_grid().obstacle_count(), 0);
+    assert!((h.state().state.map.start.x - 8.0).abs() > 0.5);
+    // Redo with Ctrl+Y brings the rectangle back.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Y);
+    h.run();
+    assert_eq!(h.state().state.run.known_grid().obstacle_count(), 6);
+}

@@ -190,27 +190,21 @@ impl App {
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        let redo_shift = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
-        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
-        let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
-        let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
-        let (do_redo, do_undo, do_save, do_open) = ctx.input_mut(|i| {
-            // The more specific shortcut first: Ctrl+Shift+Z must not also undo.
-            let redo = i.consume_shortcut(&redo_shift) || i.consume_shortcut(&redo_y);
-            let undo = i.consume_shortcut(&undo);
-            (
-                redo,
-                undo,
-                i.consume_shortcut(&save),
-                i.consume_shortcut(&open),
-            )
+        let (redos, undos, do_save, do_open) = ctx.input_mut(|i| {
+            // The more specific shortcut first: Ctrl+Shift+Z must not also undo. Counted, so
+            // that presses arriving in one frame each undo one edit.
+            let redos = i.count_and_consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
+                + i.count_and_consume_key(Modifiers::COMMAND, Key::Y);
+            let undos = i.count_and_consume_key(Modifiers::COMMAND, Key::Z);
+            let save = i.consume_shortcut(&KeyboardShortcut::new(Modifiers::COMMAND, Key::S));
+            let open = i.consume_shortcut(&KeyboardShortcut::new(Modifiers::COMMAND, Key::O));
+            (redos, undos, save, open)
         });
-        if do_redo {
-            self.state.redo();
-        }
-        if do_undo {
+        for _ in 0..undos {
             self.state.undo();
+        }
+        for _ in 0..redos {
+            self.state.redo();
         }
         if do_save {
             self.save_or_ask();
@@ -222,19 +216,22 @@ impl App {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let (space, right, reset) = ctx.input_mut(|i| {
+        let (space, steps, reset) = ctx.input_mut(|i| {
             (
                 i.consume_key(Modifiers::NONE, Key::Space),
-                i.consume_key(Modifiers::NONE, Key::ArrowRight),
+                // Holding the arrow (key repeat) steps once per repeat.
+                i.count_and_consume_key(Modifiers::NONE, Key::ArrowRight),
                 i.consume_key(Modifiers::NONE, Key::R),
             )
         });
         if space {
             self.toggle_play();
         }
-        if right {
+        if steps > 0 {
             self.state.playback.stop();
-            self.state.step_once();
+            for _ in 0..steps {
+                self.state.step_once();
+            }
         }
         if reset {
             self.state.reset_run();
