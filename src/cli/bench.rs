@@ -4,7 +4,7 @@
 use clap::Args;
 use dwa_planner::bench::{run_benchmarks, BenchOptions, BenchReport};
 
-use super::CliError;
+use super::{print_stdout, CliError};
 
 /// Flags of `dwa-studio bench`.
 #[derive(Clone, Debug, Args)]
@@ -36,14 +36,13 @@ pub fn run(arguments: &BenchArgs) -> Result<(), CliError> {
     // A failed set-up or naive check is a failed check (exit 1), not bad input.
     let report = run_benchmarks(&options).map_err(CliError::failure)?;
     if arguments.json {
-        println!("{}", report_json(&report)?);
+        print_stdout(&format!("{}\n", report_json(&report)?))
     } else {
-        println!(
-            "planner benchmarks (SPEC section 9): one thread, medians; release build expected"
-        );
-        print!("{}", report.table());
+        print_stdout(&format!(
+            "planner benchmarks (SPEC section 9): one thread, medians; release build expected\n{}",
+            report.table()
+        ))
     }
-    Ok(())
 }
 
 #[cfg(test)]
