@@ -74,11 +74,12 @@ pub fn admissible(clearance_m: f64, v_mps: f64, omega_radps: f64, params: &Param
     if clearance_m.is_nan() || clearance_m <= 0.0 {
         return false;
     }
-    if v_mps > (2.0 * clearance_m * params.accel_v_mps2).sqrt() {
+    // Squared (both sides are non-negative where it matters): no square root per candidate.
+    if v_mps > 0.0 && v_mps * v_mps > 2.0 * clearance_m * params.accel_v_mps2 {
         return false;
     }
     !(params.angular_admissibility
-        && omega_radps.abs() > (2.0 * clearance_m * params.accel_omega_radps2).sqrt())
+        && omega_radps * omega_radps > 2.0 * clearance_m * params.accel_omega_radps2)
 }
 
 /// The smallest clearance at which (v, ω) passes Va: `v²/(2 a_v)` for v > 0 (and
