@@ -157,6 +157,10 @@ pub struct DistanceField {
     /// Occupancy with the border ring: `(width + 2) × (height + 2)`, cell (a, b) at
     /// `(b + 1) · (width + 2) + a + 1`.
     padded: Vec<bool>,
+    /// How lists are computed: per cell by scanning outward (cheapest when obstacles are
+    /// near everywhere) or by row sweeps (cheapest on sparse grids). Both give the same
+    /// squares; chosen once from the obstacle density so that updates match the build.
+    scan_cells: bool,
 }
 
 impl DistanceField {
@@ -213,6 +217,8 @@ impl DistanceField {
             below: vec![0; cells],
             above: vec![0; cells],
             padded: vec![true; (width + 2) * (height + 2)],
+            // At 5 % obstacles and more the outward scans stop within a few cells.
+            scan_cells: grid.obstacle_count() * 20 >= cells,
         };
         field.copy_cells(grid, grid.full_rect());
         field.build_columns(grid, 0, width);
@@ -453,20 +459,43 @@ impl DistanceField {
             height: self.height as i32,
             radius: self.radius_cells,
         };
-        let mut list = Vec::new();
-        for j in region.min_iy..region.max_iy {
-            for i in region.min_ix..region.max_ix {
-                builder.cell_list(i as i32, j as i32, &mut list);
-                let cell = j * self.width + i;
-                let (packed, rest) = CellList::pack(&list);
-                if self.lists[cell].overflows() {
-                    self.overflow.remove(&(cell as u32));
-                }
-                self.lists[cell] = packed;
-                if let Some(rest) = rest {
-                    self.overflow.insert(cell as u32, rest);
+        let mut scratch = RowScratch::default();
+        let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
+        if self.scan_cells {
+            let mut list = Vec::new();
+            for j in region.min_iy..region.max_iy {
+                for i in region.min_ix..region.max_ix {
+                    builder.cell_list(i as i32, j as i32, &mut list);
+                    // A canonical order, so that either way of computing gives equal lists.
+                    list.sort_unstable();
+                    let cell = j * self.width + i;
+                    let (packed, rest) = CellList::pack(&list);
+                    if self.lists[cell].overflows() {
+                        self.overflow.remove(&(cell as u32));
+                    }
+                    self.lists[cell] = packed;
+                    if let Some(rest) = rest {
+                        self.overflow.insert(cell as u32, rest);
+                    }
                 }
             }
+            return;
+        }
+        for j in region.min_iy..region.max_iy {
+            let lists = &mut self.lists;
+            let overflow = &mut self.overflow;
+            let row = j * self.width;
+            builder.row_lists(j as i32, x0, x1, &mut scratch, |i, list| {
+                let cell = row + i as usize;
+                let (packed, rest) = CellList::pack(list);
+                if lists[cell].overflows() {
+                    overflow.remove(&(cell as u32));
+                }
+                lists[cell] = packed;
+                if let Some(rest) = rest {
+                    overflow.insert(cell as u32, rest);
+                }
+            });
         }
     }
 }
@@ -552,7 +581,8 @@ impl<'f> ListBuilder<'f> {
     }
 
     /// Puts into `out` the squares that can be nearest to some point of cell (i, j) at a
-    /// distance within the radius.
+    /// distance within the radius. (Cheapest where obstacles are near everywhere; on sparse
+    /// grids [`row_lists`](Self::row_lists) gives the same squares faster.)
     ///
     /// Candidates: the blockers (nearest obstacle left, right, below and above in the cell's
     /// row and column) and, per diagonal quadrant, its Pareto staircase: scanning columns
@@ -621,6 +651,178 @@ impl<'f> ListBuilder<'f> {
     }
 }
 
+/// Reused buffers of [`ListBuilder::row_lists`].
+#[derive(Default)]
+struct RowScratch {
+    /// Staircase of the lower quadrant on the side being swept: nearest column last.
+    lower: Vec<Square>,
+    /// Staircase of the upper quadrant on the side being swept: nearest column last.
+    upper: Vec<Square>,
+    /// The right-side candidates of every cell of the row, and each cell's range of them.
+    right: Vec<Square>,
+    right_spans: Vec<(u32, u32)>,
+    list: Vec<Square>,
+}
+
+impl<'f> ListBuilder<'f> {
+    /// Adds column `a` (the new nearest column of the sweep) to the staircases of row `j`:
+    /// its topmost obstacle below the row and bottommost above it, each replacing the
+    /// staircase squares it dominates (as near in y or less, and farther in x).
+    #[inline]
+    fn push_column(&self, a: i32, j: i32, scratch: &mut RowScratch) {
+        if j > 0 {
+            let b = self.below(a, j - 1);
+            while scratch.lower.last().is_some_and(|s| i32::from(s[1]) <= b) {
+                scratch.lower.pop();
+            }
+            scratch.lower.push([a as i16, b as i16]);
+        }
+        if j + 1 < self.height {
+            let t = self.above(a, j + 1);
+            while scratch.upper.last().is_some_and(|s| i32::from(s[1]) >= t) {
+                scratch.upper.pop();
+            }
+            scratch.upper.push([a as i16, t as i16]);
+        }
+    }
+
+    /// Appends to `out` the staircase squares of one side of free cell (i, j) that can
+    /// matter, nearest column first, lowering `u2` by each one's farthest distance: squares
+    /// the cell's column blockers dominate are skipped, and the walk stops where the gap in x
+    /// alone reaches `U` or exceeds the radius.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn gather(
+        &self,
+        stair: &[Square],
+        i: i32,
+        j: i32,
+        column_blocker: i32,
+        lower: bool,
+        u2: &mut i32,
+        out: &mut Vec<Square>,
+    ) {
+        for &sq in stair.iter().rev() {
+            let (a, b) = (i32::from(sq[0]), i32::from(sq[1]));
+            let gap_x = (a - i).abs() - 1;
+            if gap_x > self.radius || gap_x * gap_x >= *u2 {
+                break;
+            }
+            let dominated = if lower {
+                b <= column_blocker
+            } else {
+                b >= column_blocker
+            };
+            if !dominated {
+                out.push(sq);
+                *u2 = (*u2).min(far2(a, b, i, j));
+            }
+        }
+    }
+
+    /// The lists of the cells `[x0, x1)` of row `j`, handed to `emit(i, list)` in order.
+    ///
+    /// Equivalent to [`cell_list`](Self::cell_list) per cell, but sweeping the row twice
+    /// (right to left, then left to right) with each side's staircases kept as stacks, so a
+    /// cell costs O(1) amortised plus its few candidates.
+    fn row_lists(
+        &self,
+        j: i32,
+        x0: i32,
+        x1: i32,
+        scratch: &mut RowScratch,
+        mut emit: impl FnMut(i32, &[Square]),
+    ) {
+        let radius = self.radius;
+        let columns = (x1 - x0) as usize;
+        scratch.right.clear();
+        scratch.right_spans.clear();
+        scratch.right_spans.resize(columns, (0, 0));
+
+        // Right to left: each free cell's right blocker and right staircase candidates.
+        scratch.lower.clear();
+        scratch.upper.clear();
+        // Seed with the columns right of the region that can matter (the ring included).
+        let mut blocker = None;
+        for c in (x1..=(x1 + radius).min(self.width)).rev() {
+            if self.obstacle(c, j) {
+                blocker = Some(c);
+                scratch.lower.clear();
+                scratch.upper.clear();
+            } else {
+                self.push_column(c, j, scratch);
+            }
+        }
+        for i in (x0..x1).rev() {
+            if self.obstacle(i, j) {
+                blocker = Some(i);
+                scratch.lower.clear();
+                scratch.upper.clear();
+                continue;
+            }
+            let (below, above) = (self.below(i, j), self.above(i, j));
+            let mut u2 = far2(i, below, i, j).min(far2(i, above, i, j));
+            let mut right = std::mem::take(&mut scratch.right);
+            let start = right.len();
+            if let Some(a) = blocker.filter(|&a| a - i - 1 <= radius) {
+                right.push([a as i16, j as i16]);
+                u2 = u2.min(far2(a, j, i, j));
+            }
+            self.gather(&scratch.lower, i, j, below, true, &mut u2, &mut right);
+            self.gather(&scratch.upper, i, j, above, false, &mut u2, &mut right);
+            scratch.right_spans[(i - x0) as usize] = (start as u32, (right.len() - start) as u32);
+            scratch.right = right;
+            self.push_column(i, j, scratch);
+        }
+
+        // Left to right: the left side, then the whole list.
+        scratch.lower.clear();
+        scratch.upper.clear();
+        let mut blocker = None;
+        for c in (x0 - radius - 1).max(-1)..x0 {
+            if self.obstacle(c, j) {
+                blocker = Some(c);
+                scratch.lower.clear();
+                scratch.upper.clear();
+            } else {
+                self.push_column(c, j, scratch);
+            }
+        }
+        let mut list = std::mem::take(&mut scratch.list);
+        for i in x0..x1 {
+            list.clear();
+            if self.obstacle(i, j) {
+                blocker = Some(i);
+                scratch.lower.clear();
+                scratch.upper.clear();
+                list.push([i as i16, j as i16]);
+                emit(i, &list);
+                continue;
+            }
+            let (below, above) = (self.below(i, j), self.above(i, j));
+            list.push([i as i16, below as i16]);
+            list.push([i as i16, above as i16]);
+            let mut u2 = far2(i, below, i, j).min(far2(i, above, i, j));
+            let (start, len) = scratch.right_spans[(i - x0) as usize];
+            for &sq in &scratch.right[start as usize..(start + len) as usize] {
+                list.push(sq);
+                u2 = u2.min(far2(i32::from(sq[0]), i32::from(sq[1]), i, j));
+            }
+            if let Some(a) = blocker.filter(|&a| i - a - 1 <= radius) {
+                list.push([a as i16, j as i16]);
+                u2 = u2.min(far2(a, j, i, j));
+            }
+            self.gather(&scratch.lower, i, j, below, true, &mut u2, &mut list);
+            self.gather(&scratch.upper, i, j, above, false, &mut u2, &mut list);
+            keep_undominated(&mut list, i, j, u2, radius * radius);
+            list.sort_unstable();
+            emit(i, &list);
+            self.push_column(i, j, scratch);
+        }
+        scratch.list = list;
+    }
+}
+
 /// A candidate's squared gaps at the ends of the cell's intervals: `[gx(i)², gx(i + 1)²,
 /// gy(j)², gy(j + 1)²]`.
 ///
@@ -649,13 +851,16 @@ impl EndGaps2 {
 }
 
 /// Keeps in `list` the squares within the radius whose gap to cell (i, j) is below `U`
-/// (`u2 = U²`) and that no other kept square dominates over the cell.
+/// (`u2 = U²`) and, when more than fit the inline slots, only those that no other kept
+/// square dominates over the cell.
 fn keep_undominated(list: &mut Vec<Square>, i: i32, j: i32, u2: i32, radius2: i32) {
     list.retain(|sq| {
         let g2 = gap2(i32::from(sq[0]), i32::from(sq[1]), i, j);
         g2 < u2 && g2 <= radius2
     });
-    if list.len() < 2 {
+    // The query always evaluates all inline slots, so pruning a list that fits them buys
+    // nothing at query time; only longer lists are pruned to what can be nearest.
+    if list.len() <= SLOTS {
         return;
     }
     // Usually a handful; longer lists (far from obstacles) take the heap.
@@ -872,6 +1077,39 @@ mod tests {
                 }
                 assert_eq!(field.overflow, fresh.overflow);
                 check_against_naive(&field, &grid, &mut rng, 100);
+            }
+        }
+    }
+
+    /// The row sweeps give, cell by cell, the same squares as the direct per-cell scan.
+    #[test]
+    fn row_sweeps_match_the_per_cell_reference() {
+        let mut rng = Rng(33);
+        for case in 0..40 {
+            let (w, h) = (1 + rng.below(35), 1 + rng.below(35));
+            let density = [0.0, 0.03, 0.1, 0.3, 0.7][case % 5];
+            let grid = random_grid(&mut rng, w, h, density);
+            let radius_m = [0.2, 0.7, 3.0][rng.below(3)];
+            let field = DistanceField::with_exact_radius_m(&grid, radius_m);
+            let builder = ListBuilder {
+                padded: &field.padded,
+                below: &field.below,
+                above: &field.above,
+                width: w as i32,
+                height: h as i32,
+                radius: field.radius_cells,
+            };
+            let (x0, x1) = (rng.below(w), w - rng.below(w / 2 + 1));
+            let mut scratch = RowScratch::default();
+            let mut reference = Vec::new();
+            for j in 0..h as i32 {
+                builder.row_lists(j, x0 as i32, x1.max(x0) as i32, &mut scratch, |i, list| {
+                    builder.cell_list(i, j, &mut reference);
+                    let mut got = list.to_vec();
+                    got.sort_unstable();
+                    reference.sort_unstable();
+                    assert_eq!(got, reference, "cell ({i}, {j}) of {w}x{h}, case {case}");
+                });
             }
         }
     }
