@@ -19,7 +19,6 @@ mod yaml;
 use std::io::Write;
 use std::path::Path;
 
-use crate::field::DistanceField;
 use crate::grid::Grid;
 use crate::map::{validate_map, Map, MapError};
 use crate::robot::Pose;
@@ -223,9 +222,14 @@ pub fn check_resolution(resolution_m: f64, file: &str) -> Result<(), FormatError
 /// The default start is the centre of the free cell nearest the grid's lower-left corner
 /// that has [`DEFAULT_ENDPOINT_CLEARANCE_M`] of room (to obstacles and the border), the
 /// default goal the same nearest the upper-right corner; where no cell has that much room,
-/// the roomiest cell. Ties go to the lower row, then the left column, so the choice is
-/// deterministic. The default heading points from the start at the goal. Returns an error
-/// only when the grid has no free cell at all.
+/// half as much is asked for, and so on, down to any free cell. Ties go to the lower row,
+/// then the left column, so the choice is deterministic. The default heading points from
+/// the start at the goal. Returns an error only when the grid has no free cell at all.
+///
+/// # Performance
+/// The search walks outward from the corner and stops at the first ring of cells farther
+/// than the best cell found, checking each cell's room against the cells around it, so an
+/// open 4096 × 4096 map costs about as much as a small one.
 pub fn endpoints_or_defaults(
     map: &ImportedMap,
     file: &str,
@@ -234,16 +238,15 @@ pub fn endpoints_or_defaults(
         return Ok((start, goal));
     }
     let grid = &map.grid;
-    let field = DistanceField::with_exact_radius_m(grid, DEFAULT_ENDPOINT_CLEARANCE_M);
     let goal = match map.goal {
         Some(goal) => goal,
-        None => free_cell_near(grid, &field, grid.max_corner_m())
+        None => roomy_cell_near(grid, Corner::UpperRight)
             .ok_or_else(|| file_error(file, "the map has no free cell for a goal"))?,
     };
     let start = match map.start {
         Some(start) => start,
         None => {
-            let [x, y] = free_cell_near(grid, &field, grid.origin_m())
+            let [x, y] = roomy_cell_near(grid, Corner::LowerLeft)
                 .ok_or_else(|| file_error(file, "the map has no free cell for a start"))?;
             let heading_rad = if (goal[0] - x).hypot(goal[1] - y) > 0.0 {
                 (goal[1] - y).atan2(goal[0] - x)
@@ -256,36 +259,99 @@ pub fn endpoints_or_defaults(
     Ok((start, goal))
 }
 
-/// The centre of the free cell nearest `corner` with the default clearance, or the roomiest.
-fn free_cell_near(grid: &Grid, field: &DistanceField, corner: [f64; 2]) -> Option<[f64; 2]> {
-    // (distance to the corner, centre) of the nearest roomy cell; (clearance, distance,
-    // centre) of the roomiest cell.
-    let mut nearest_roomy: Option<(f64, [f64; 2])> = None;
-    let mut roomiest: Option<(f64, f64, [f64; 2])> = None;
-    for iy in 0..grid.height() {
-        for ix in 0..grid.width() {
+/// The grid corner a default endpoint is sought near.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Corner {
+    LowerLeft,
+    UpperRight,
+}
+
+/// The centre of the free cell nearest `corner` with the most room asked for that any cell
+/// has: [`DEFAULT_ENDPOINT_CLEARANCE_M`], halved until found; `None` for a grid without a
+/// free cell.
+fn roomy_cell_near(grid: &Grid, corner: Corner) -> Option<[f64; 2]> {
+    let mut clearance_m = DEFAULT_ENDPOINT_CLEARANCE_M;
+    // Every free cell's centre has half a cell of room, so below that any free cell does;
+    // the last try asks for none at all, so rounding cannot turn a free cell away.
+    while clearance_m > 0.5 * grid.resolution_m() {
+        if let Some(centre) = nearest_with_clearance(grid, corner, clearance_m) {
+            return Some(centre);
+        }
+        clearance_m *= 0.5;
+    }
+    nearest_with_clearance(grid, corner, 0.0)
+}
+
+/// The centre of the free cell nearest `corner` whose centre is at least `clearance_m` from
+/// every obstacle cell and from the border.
+fn nearest_with_clearance(grid: &Grid, corner: Corner, clearance_m: f64) -> Option<[f64; 2]> {
+    let (width, height) = (grid.width(), grid.height());
+    let resolution_m = grid.resolution_m();
+    // Cell (i, j) counted from the corner, as grid cell (ix, iy).
+    let cell = |i: usize, j: usize| match corner {
+        Corner::LowerLeft => (i, j),
+        Corner::UpperRight => (width - 1 - i, height - 1 - j),
+    };
+    // (distance², iy, ix) of the best cell so far: nearest, then lower row, then left column.
+    let mut best: Option<(f64, usize, usize)> = None;
+    for ring in 0..width.max(height) {
+        // Every centre of ring k is at least (k + ½) cells from the corner.
+        let ring_min_m = (ring as f64 + 0.5) * resolution_m;
+        if best.is_some_and(|(d2, _, _)| ring_min_m * ring_min_m > d2) {
+            break;
+        }
+        // Ring k: i = k with j ≤ k, and j = k with i < k (within the grid).
+        let column = (ring < width).then_some(ring);
+        let row = (ring < height).then_some(ring);
+        let side_a = column
+            .into_iter()
+            .flat_map(|i| (0..=ring.min(height - 1)).map(move |j| (i, j)));
+        let side_b = row
+            .into_iter()
+            .flat_map(|j| (0..ring.min(width)).map(move |i| (i, j)));
+        for (i, j) in side_a.chain(side_b) {
+            let (ix, iy) = cell(i, j);
             if grid.is_obstacle(ix, iy) {
                 continue;
             }
-            let centre = grid.cell_center_m(ix, iy);
-            let distance = (centre[0] - corner[0]).hypot(centre[1] - corner[1]);
-            let clearance =
-                field.distance_capped_m(centre[0], centre[1], DEFAULT_ENDPOINT_CLEARANCE_M);
-            if clearance >= DEFAULT_ENDPOINT_CLEARANCE_M {
-                if nearest_roomy.is_none_or(|(d, _)| distance < d) {
-                    nearest_roomy = Some((distance, centre));
-                }
-            } else if nearest_roomy.is_none()
-                && roomiest
-                    .is_none_or(|(c, d, _)| clearance > c || (clearance == c && distance < d))
-            {
-                roomiest = Some((clearance, distance, centre));
+            let d2 = ((i as f64 + 0.5) * resolution_m).powi(2)
+                + ((j as f64 + 0.5) * resolution_m).powi(2);
+            let better = best.is_none_or(|(bd2, biy, bix)| (d2, iy, ix) < (bd2, biy, bix));
+            if better && has_clearance(grid, ix, iy, clearance_m) {
+                best = Some((d2, iy, ix));
             }
         }
     }
-    nearest_roomy
-        .map(|(_, centre)| centre)
-        .or(roomiest.map(|(_, _, centre)| centre))
+    best.map(|(_, iy, ix)| grid.cell_center_m(ix, iy))
+}
+
+/// Whether the centre of cell (ix, iy) is at least `clearance_m` from the border and from
+/// every obstacle cell (only the cells within that distance are looked at).
+fn has_clearance(grid: &Grid, ix: usize, iy: usize, clearance_m: f64) -> bool {
+    let [x, y] = grid.cell_center_m(ix, iy);
+    let [x0, y0] = grid.origin_m();
+    let [x1, y1] = grid.max_corner_m();
+    if x - x0 < clearance_m || x1 - x < clearance_m || y - y0 < clearance_m || y1 - y < clearance_m
+    {
+        return false;
+    }
+    let resolution_m = grid.resolution_m();
+    let reach = (clearance_m / resolution_m).ceil() as usize + 1;
+    let limit2 = clearance_m * clearance_m;
+    for b in iy.saturating_sub(reach)..(iy + reach + 1).min(grid.height()) {
+        for a in ix.saturating_sub(reach)..(ix + reach + 1).min(grid.width()) {
+            if !grid.is_obstacle(a, b) {
+                continue;
+            }
+            let [sx, sy] = grid.cell_min_corner_m(a, b);
+            let dx = (sx - x).max(x - (sx + resolution_m)).max(0.0);
+            let dy = (sy - y).max(y - (sy + resolution_m)).max(0.0);
+            if dx * dx + dy * dy < limit2 {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// The file's stem as a display name, or "Untitled".
@@ -420,6 +486,60 @@ mod tests {
         let (start, goal) = endpoints_or_defaults(&map, "t").expect("free cells");
         assert!((start.x - 0.15).abs() < 1e-12 && (start.y - 0.15).abs() < 1e-12);
         assert_eq!(goal, [start.x, start.y]);
+    }
+
+    #[test]
+    fn ring_search_agrees_with_a_brute_force_search() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for case in 0..300 {
+            let (width, height) = (1 + (next() % 14) as usize, 1 + (next() % 14) as usize);
+            let resolution_m = [0.1, 0.25, 0.5][case % 3];
+            let density = (next() % 60) as f64 / 100.0;
+            let mut grid = Grid::new(width, height, resolution_m, [-1.0, 2.0]);
+            for iy in 0..height {
+                for ix in 0..width {
+                    if (next() % 1000) as f64 / 1000.0 < density {
+                        grid.set(ix, iy, true);
+                    }
+                }
+            }
+            for clearance_m in [0.0, 0.1, 0.3, 0.5] {
+                for corner in [Corner::LowerLeft, Corner::UpperRight] {
+                    // Every free cell, its distance from the corner in cells counted from it.
+                    let mut expected: Option<(f64, usize, usize)> = None;
+                    for iy in 0..height {
+                        for ix in 0..width {
+                            let [x, y] = grid.cell_center_m(ix, iy);
+                            let room = crate::naive::naive_obstacle_distance_m(&grid, x, y);
+                            if grid.is_obstacle(ix, iy) || room < clearance_m {
+                                continue;
+                            }
+                            let (i, j) = match corner {
+                                Corner::LowerLeft => (ix, iy),
+                                Corner::UpperRight => (width - 1 - ix, height - 1 - iy),
+                            };
+                            let d2 = ((i as f64 + 0.5) * resolution_m).powi(2)
+                                + ((j as f64 + 0.5) * resolution_m).powi(2);
+                            if expected.is_none_or(|e| (d2, iy, ix) < e) {
+                                expected = Some((d2, iy, ix));
+                            }
+                        }
+                    }
+                    let expected = expected.map(|(_, iy, ix)| grid.cell_center_m(ix, iy));
+                    assert_eq!(
+                        nearest_with_clearance(&grid, corner, clearance_m),
+                        expected,
+                        "case {case}, {width} × {height}, {clearance_m} m, {corner:?}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
