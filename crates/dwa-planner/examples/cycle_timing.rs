@@ -15,8 +15,14 @@ use dwa_planner::map::builtin_map1;
 use dwa_planner::naive::naive_plan;
 use dwa_planner::{FuzzyController, FuzzySystem, Params, PlanRequest, Planner, Run};
 
-/// Median of `samples` timings (each the mean of `inner` calls) of `f`, in microseconds.
-fn median_us(samples: usize, inner: usize, mut f: impl FnMut()) -> f64 {
+/// Timings of `f` in microseconds: `samples` batches, each the mean of `inner` calls.
+struct Timing {
+    median_us: f64,
+    /// The fastest batch: on a loaded machine the closest to the uncontended time.
+    min_us: f64,
+}
+
+fn time_us(samples: usize, inner: usize, mut f: impl FnMut()) -> Timing {
     let mut times = Vec::with_capacity(samples);
     for _ in 0..samples {
         let t = Instant::now();
@@ -26,7 +32,10 @@ fn median_us(samples: usize, inner: usize, mut f: impl FnMut()) -> f64 {
         times.push(t.elapsed().as_secs_f64() * 1e6 / inner as f64);
     }
     times.sort_by(|a, b| a.total_cmp(b));
-    times[samples / 2]
+    Timing {
+        median_us: times[samples / 2],
+        min_us: times[0],
+    }
 }
 
 fn main() {
@@ -66,14 +75,15 @@ fn main() {
         omega_resolution_radps: 0.1f64.to_radians(),
         ..params.clone()
     };
-    for (name, p, samples, inner) in [("paper", &params, 201, 2000), ("dense", &dense, 101, 50)] {
+    println!("figure: median (fastest batch); the fastest batch is the best guess of the uncontended time on a loaded machine");
+    for (name, p, samples, inner) in [("paper", &params, 1001, 100), ("dense", &dense, 201, 5)] {
         let mut planner = Planner::new(p.clone(), &fuzzy).expect("valid");
         let decision = planner.plan(&request);
-        let us = median_us(samples, inner, || {
+        let t = time_us(samples, inner, || {
             black_box(planner.plan(black_box(&request)));
         });
         let controller = FuzzyController::new(&fuzzy).expect("paper system");
-        let naive = naive_plan(
+        let naive_decision = naive_plan(
             &map.grid,
             pose,
             twist,
@@ -82,7 +92,7 @@ fn main() {
             p,
             &controller,
         );
-        let naive_us = median_us(11, 3, || {
+        let naive = time_us(11, 1, || {
             black_box(naive_plan(
                 &map.grid,
                 pose,
@@ -94,13 +104,18 @@ fn main() {
             ));
         });
         println!(
-            "cycle_{name}_us {us:.2} ({} candidates, {} admissible, {} of {} poses queried); naive {naive_us:.0} us, speedup {:.0}x, same command: {}",
+            "cycle_{name}_us {:.2} ({:.2}); {} candidates, {} admissible, {} of {} poses queried; naive {:.0} us ({:.0}), speedup {:.0}x ({:.0}x); same command: {}",
+            t.median_us,
+            t.min_us,
             decision.candidate_count,
             decision.admissible_count,
             planner.last_query_count(),
             decision.candidate_count * p.predict_steps(),
-            naive_us / us,
-            naive.twist == decision.twist
+            naive.median_us,
+            naive.min_us,
+            naive.median_us / t.median_us,
+            naive.min_us / t.min_us,
+            naive_decision.twist == decision.twist
         );
     }
 
@@ -109,10 +124,14 @@ fn main() {
         ("original 0.8/0.3", Params::paper_original(0.8, 0.3)),
     ] {
         let mut steps = 0;
-        let ms = median_us(21, 1, || {
+        let t = time_us(31, 1, || {
             let mut r = Run::new(&map, p.clone(), fuzzy.clone()).expect("valid");
             steps = r.run_to_end().steps;
-        }) / 1000.0;
-        println!("run_map1_ms ({label}) {ms:.3} ({steps} cycles)");
+        });
+        println!(
+            "run_map1_ms ({label}) {:.3} ({:.3}); {steps} cycles",
+            t.median_us / 1000.0,
+            t.min_us / 1000.0
+        );
     }
 }
