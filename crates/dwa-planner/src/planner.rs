@@ -410,13 +410,14 @@ impl Planner {
         resize(&mut ws.prev_lo, m);
         resize(&mut ws.prev_hi, m);
 
-        // Rollouts. Each pose's clearance is bracketed [lo, hi] before it is queried: from the
-        // same pose of the previous v (same ω) or, in the first v row, of the previous ω,
-        // widened by how far apart the two poses can be (the distance is 1-Lipschitz), and
-        // from the candidate's own last query widened by the path length since. A pose is
-        // queried only if its bracket reaches below the bound: the smallest upper bracket so
-        // far, or the clearance beyond which nothing changes. So the minimum below that
-        // clearance is exact, the same as querying every pose.
+        // Rollouts. Each pose's clearance is bracketed [lo, hi] before it is queried, from the
+        // same pose of the lattice neighbours (previous v, previous ω; the seed candidate has
+        // none and uses its own last query), widened by how far apart the poses can be (the
+        // distance is 1-Lipschitz). The pose with the lowest upper bracket is queried first,
+        // then every pose whose lower bracket still reaches below the bound (the smallest
+        // clearance found, or the clearance beyond which nothing changes). So the minimum
+        // below that clearance is exact, the same as querying every pose. A candidate whose
+        // clearance is certainly too small for Va stops early: it is inadmissible either way.
         let capture = self.exact_clearance;
         let mut clearance_cap = f64::INFINITY;
         if !capture {
