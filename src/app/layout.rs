@@ -160,6 +160,24 @@ impl App {
                     self.notices_ui(ui);
                 });
         }
+        // A file held over the window: say what dropping it does.
+        let hovering = ctx.input(|i| i.raw.hovered_files.len());
+        if hovering > 0 {
+            if let Some(rect) = self.canvas.rect {
+                let painter = ctx.layer_painter(egui::LayerId::new(
+                    egui::Order::Foreground,
+                    egui::Id::unique("dwa-drop-hint"),
+                ));
+                painter.rect_filled(rect, 0.0, egui::Color32::from_black_alpha(150));
+                painter.text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "Drop to open the map",
+                    egui::FontId::proportional(24.0),
+                    egui::Color32::WHITE,
+                );
+            }
+        }
         self.dialogs_ui(&ctx);
 
         if self.last_autosave.elapsed() >= AUTOSAVE_INTERVAL {

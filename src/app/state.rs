@@ -85,10 +85,12 @@ impl AppState {
     pub fn new(map: Map, recovery: Option<Recovery>) -> Self {
         let params = Params::paper_improved();
         let fuzzy = FuzzySystem::paper();
+        let mut notices = Notices::default();
         let (map, run) = match new_run(&map, &params, &fuzzy) {
             Ok(run) => (map, run),
-            Err(_) => {
+            Err(message) => {
                 // The paper parameters are valid; only a map with non-finite endpoints fails.
+                notices.error(format!("cannot run on that map ({message}): Map 1 instead"));
                 let map = default_map();
                 let run = new_run(&map, &params, &fuzzy)
                     .unwrap_or_else(|e| panic!("the built-in map must give a run: {e}"));
@@ -105,7 +107,7 @@ impl AppState {
             history: History::new(),
             file: None,
             dirty: false,
-            notices: Notices::default(),
+            notices,
             cursor_world: None,
             selected_cycle: None,
             pending: None,
