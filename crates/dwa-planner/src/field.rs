@@ -11,14 +11,20 @@
 //!   square at least as close in x *and* in y dominates another for every point of `C`, so
 //!   only the Pareto staircase of the quadrant can be nearest (less what a blocker dominates).
 //!
-//! The staircase of a quadrant is the staircase of its two neighbours' quadrants merged (plus
-//! the square at the quadrant's apex, which dominates all), so four raster sweeps compute every
-//! staircase in O(cells · staircase length), in integer arithmetic. Each cell then keeps the
-//! blockers and staircase squares that can be nearest somewhere in it: those whose gap to the
-//! cell is below a bound on how far any of its points can be from an obstacle, and that no
-//! other kept square dominates over the whole cell (an exact test, see
-//! [`EndGaps2::dominates`]). A query is one cell lookup and a branch-free min over four slots
-//! (longer lists, rare, continue in a side table); obstacle cells hold themselves and give 0.
+//! Within a quadrant the staircase is, column by column outward, the nearest obstacle on the
+//! far side of the cell's row (from the per-column "nearest obstacle below / above" arrays),
+//! kept when it is nearer in y than every one before it. Each cell keeps the blockers and
+//! staircase squares that can be nearest somewhere in it: those whose gap to the cell is below
+//! `U`, the smallest farthest-distance of any candidate (no point of the cell is farther than
+//! `U` from an obstacle, and a square at `U` can only tie), and, when more than four remain,
+//! only those that no other dominates over the whole cell (an exact test, see
+//! `EndGaps2::dominates`). The scan outward stops where the gap in x alone reaches `U`, so on
+//! grids where obstacles are near everywhere a cell costs a few lookups; on sparse grids the
+//! lists come from two sweeps per row that keep each side's staircases as stacks (amortised
+//! O(1) per cell; both ways give the same squares, tested). Integer arithmetic throughout.
+//!
+//! A query is one cell lookup and a branch-free min over four slots (longer lists, rare,
+//! continue in a side table); obstacle cells hold themselves and give 0.
 //!
 //! Lists only hold squares within `exact_radius_m` of their cell. That keeps the structure
 //! local: an edit changes only cells within that radius, so [`DistanceField::update`] rebuilds a
