@@ -190,3 +190,35 @@ impl FileDialog {
         result
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_directories_then_map_files_and_resolves_relative_names() {
+        let dir = std::env::temp_dir().join(format!("dwa-dialog-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub")).expect("temp dir");
+        for name in ["b.ron", "a.yaml", "notes.txt", ".hidden.ron"] {
+            std::fs::write(dir.join(name), "").expect("temp file");
+        }
+        let mut dialog = FileDialog::new(Mode::Open, dir.clone(), String::new());
+        let names: Vec<&str> = dialog.entries.iter().map(|e| e.name.as_str()).collect();
+        assert_eq!(names, ["sub", "a.yaml", "b.ron"]);
+        assert!(
+            dialog.chosen_path().is_none(),
+            "an empty field chooses nothing"
+        );
+        dialog.path_text = "b.ron".into();
+        assert_eq!(dialog.chosen_path(), Some(dir.join("b.ron")));
+        dialog.path_text = "/elsewhere/x.ron".into();
+        assert_eq!(
+            dialog.chosen_path(),
+            Some(PathBuf::from("/elsewhere/x.ron"))
+        );
+        let missing = FileDialog::new(Mode::Open, dir.join("nope"), String::new());
+        assert!(missing.error.is_some(), "an unreadable directory says so");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -426,7 +426,7 @@ impl App {
             ui.add(
                 egui::DragValue::new(&mut editor.brush_size_cells)
                     .range(1..=64)
-                    .suffix(" cells"),
+                    .suffix(" cell(s)"),
             );
         });
         ui.checkbox(&mut editor.rectangle_clears, "rectangle clears");
