@@ -197,3 +197,63 @@ fn same_command_along_runs_on_map1() {
         }
     }
 }
+
+#[test]
+fn same_command_with_the_dense_window_on_map1() {
+    let map = dwa_planner::builtin_map1();
+    let field = DistanceField::new(&map.grid);
+    let start_goal = map.start.distance_to_point(map.goal);
+    let params = Params {
+        v_resolution_mps: 0.001,
+        omega_resolution_radps: 0.1f64.to_radians(),
+        ..Params::paper_improved()
+    };
+    let mut run = dwa_planner::Run::new(&map, params.clone(), FuzzySystem::paper()).expect("valid");
+    for cycle in 0..240 {
+        if cycle % 80 == 40 {
+            check_state(
+                &params,
+                &map.grid,
+                &field,
+                run.pose(),
+                run.twist(),
+                map.goal,
+                start_goal,
+            );
+        }
+        if run.step().is_some() {
+            break;
+        }
+    }
+}
+
+#[test]
+fn same_command_on_what_a_limited_sensor_has_seen() {
+    let map = dwa_planner::builtin_map1();
+    let start_goal = map.start.distance_to_point(map.goal);
+    let params = Params {
+        sensor_range_m: Some(1.5),
+        ..Params::paper_improved()
+    };
+    let mut run = dwa_planner::Run::new(&map, params.clone(), FuzzySystem::paper()).expect("valid");
+    let mut cycle = 0;
+    while run.outcome().is_none() && cycle < 400 {
+        run.step();
+        cycle += 1;
+        if cycle % 25 == 0 {
+            // The incrementally updated field must answer for the known grid exactly as
+            // the naive scan of that grid does.
+            let known = run.known_grid().clone();
+            let field = run.field().clone();
+            check_state(
+                &params,
+                &known,
+                &field,
+                run.pose(),
+                run.twist(),
+                map.goal,
+                start_goal,
+            );
+        }
+    }
+}
