@@ -157,6 +157,11 @@ fn painting_on_the_canvas_reaches_the_planner_and_undo_removes_it() {
         );
     }
     assert_eq!(run.steps(), 1, "editing cells keeps the live run going");
+    // The planner's distance field follows the edits exactly (as if built afresh).
+    let fresh = dwa_planner::DistanceField::new(run.known_grid());
+    for &(x, y) in &[(5.2, 6.1), (6.0, 6.3), (7.9, 5.5), (1.0, 1.0)] {
+        assert!((run.field().distance_m(x, y) - fresh.distance_m(x, y)).abs() < 1e-9);
+    }
 }
 
 #[test]

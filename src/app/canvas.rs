@@ -261,7 +261,9 @@ impl Canvas {
 
     fn distance_image(&mut self, state: &AppState) -> Arc<DistanceImage> {
         if let Some((rev, image)) = &self.distance_cache {
-            if *rev == state.grid_revision {
+            // During a stroke the overlay waits for the stroke to end: on a large map a
+            // rebuild per frame would make painting stutter.
+            if *rev == state.grid_revision || state.editor.is_active() {
                 return image.clone();
             }
         }

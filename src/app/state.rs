@@ -80,6 +80,20 @@ pub fn default_map() -> Map {
     dwa_planner::builtin_map1()
 }
 
+/// Runs of horizontally neighbouring cells of one value, from cells sorted by (row, column).
+fn row_runs(cells: &[(usize, usize, bool)]) -> Vec<(CellRect, bool)> {
+    let mut runs: Vec<(CellRect, bool)> = Vec::new();
+    for &(ix, iy, value) in cells {
+        match runs.last_mut() {
+            Some((rect, v)) if *v == value && rect.min_iy == iy && rect.max_ix == ix => {
+                rect.max_ix = ix + 1;
+            }
+            _ => runs.push((CellRect::cell(ix, iy), value)),
+        }
+    }
+    runs
+}
+
 impl AppState {
     /// The state on `map` with the paper's improved planner.
     pub fn new(map: Map, recovery: Option<Recovery>) -> Self {
@@ -198,22 +212,21 @@ impl AppState {
     /// Forwards one editor effect to the live run.
     pub fn apply_effect(&mut self, effect: EditEffect) {
         match effect {
-            EditEffect::Cells { bounds, cells } => {
-                // A stroke sets all its cells to one value; the run takes rectangles, so
-                // runs of cells of one value are sent as they are, and a mixed undo of a
-                // large area replaces the grid once instead.
+            EditEffect::Cells { bounds, mut cells } => {
+                // The run takes rectangles of one value. A full rectangle goes in one call;
+                // anything else as runs of neighbouring cells along each row, so that even a
+                // wide brush on a large map updates the distance field only where it changed.
                 let all_same = cells.windows(2).all(|w| w[0].2 == w[1].2);
                 let area = (bounds.max_ix - bounds.min_ix) * (bounds.max_iy - bounds.min_iy);
                 if all_same && area == cells.len() {
                     if let Some(&(_, _, value)) = cells.first() {
                         self.run.set_cells(bounds, value);
                     }
-                } else if cells.len() <= 256 {
-                    for (ix, iy, value) in cells {
-                        self.run.set_cells(CellRect::cell(ix, iy), value);
-                    }
                 } else {
-                    self.run.replace_grid(self.map.grid.clone());
+                    cells.sort_unstable_by_key(|&(ix, iy, _)| (iy, ix));
+                    for (rect, value) in row_runs(&cells) {
+                        self.run.set_cells(rect, value);
+                    }
                 }
                 self.grid_revision += 1;
             }
@@ -414,5 +427,36 @@ impl AppState {
                 self.notices.error(message);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn row_runs_merge_neighbours_of_one_value_only() {
+        let cells = [
+            (1, 0, true),
+            (2, 0, true),
+            (3, 0, false),
+            (5, 0, false),
+            (1, 1, true),
+            (2, 1, true),
+        ];
+        let runs = row_runs(&cells);
+        let rects: Vec<(usize, usize, usize, bool)> = runs
+            .iter()
+            .map(|(r, v)| (r.min_ix, r.max_ix, r.min_iy, *v))
+            .collect();
+        assert_eq!(
+            rects,
+            [
+                (1, 3, 0, true),
+                (3, 4, 0, false),
+                (5, 6, 0, false),
+                (1, 3, 1, true)
+            ]
+        );
     }
 }
