@@ -170,6 +170,24 @@ pub struct DistanceField {
 }
 
 impl DistanceField {
+    /// The squares in the list of `cell`, sorted (tests compare lists as sets: the two ways
+    /// of computing them may order them differently).
+    #[cfg(test)]
+    fn squares_of(&self, cell: usize) -> Vec<Square> {
+        let list = &self.lists[cell];
+        let used = if list.overflows() { SLOTS - 1 } else { SLOTS };
+        let mut squares: Vec<Square> = (0..used)
+            .filter(|_| list.a[0] != FAR)
+            .map(|k| [list.a[k] as i16, list.b[k] as i16])
+            .collect();
+        if let Some(rest) = self.overflow.get(&(cell as u32)) {
+            squares.extend_from_slice(rest);
+        }
+        squares.sort_unstable();
+        squares.dedup();
+        squares
+    }
+
     /// Builds the structure for `grid` with the default exact radius
     /// ([`DEFAULT_EXACT_RADIUS_M`]).
     ///
@@ -472,8 +490,6 @@ impl DistanceField {
             for j in region.min_iy..region.max_iy {
                 for i in region.min_ix..region.max_ix {
                     builder.cell_list(i as i32, j as i32, &mut list);
-                    // A canonical order, so that either way of computing gives equal lists.
-                    list.sort_unstable();
                     let cell = j * self.width + i;
                     let (packed, rest) = CellList::pack(&list);
                     if self.lists[cell].overflows() {
@@ -821,7 +837,6 @@ impl<'f> ListBuilder<'f> {
             self.gather(&scratch.lower, i, j, below, true, &mut u2, &mut list);
             self.gather(&scratch.upper, i, j, above, false, &mut u2, &mut list);
             keep_undominated(&mut list, i, j, u2, radius * radius);
-            list.sort_unstable();
             emit(i, &list);
             self.push_column(i, j, scratch);
         }
@@ -1077,11 +1092,11 @@ mod tests {
                 assert_eq!(field.padded, fresh.padded);
                 for cell in 0..w * h {
                     assert_eq!(
-                        field.lists[cell], fresh.lists[cell],
+                        field.squares_of(cell),
+                        fresh.squares_of(cell),
                         "cell {cell} of {w}x{h} after painting {rect:?}"
                     );
                 }
-                assert_eq!(field.overflow, fresh.overflow);
                 check_against_naive(&field, &grid, &mut rng, 100);
             }
         }
