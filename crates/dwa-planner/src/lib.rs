@@ -10,6 +10,7 @@ pub mod bench;
 pub mod cost;
 pub mod experiment;
 pub mod field;
+pub mod footprint;
 pub mod formats;
 pub mod fuzzy;
 pub mod grid;
@@ -24,6 +25,7 @@ pub mod window;
 pub use cost::Weights;
 pub use experiment::{experiment, try_experiment, ExperimentRow, PAPER_PAIRS};
 pub use field::DistanceField;
+pub use footprint::{Footprint, FootprintShape};
 pub use fuzzy::{
     FuzzyController, FuzzyError, FuzzyOutput, FuzzyRule, FuzzySet, FuzzySystem, FuzzyVariable,
     OutputId, VarId,

@@ -6,6 +6,7 @@
 //! pick the same command.
 
 use crate::cost::{self, Scale, Weights};
+use crate::footprint::naive_footprint_clearance_m;
 use crate::fuzzy::FuzzyController;
 use crate::grid::Grid;
 use crate::params::Params;
@@ -78,7 +79,13 @@ pub fn naive_plan(
     fuzzy: &FuzzyController,
 ) -> NaiveDecision {
     let radius = params.robot_radius_m;
-    let clearance_now = naive_obstacle_distance_m(grid, pose.x, pose.y) - radius;
+    // A non-disc footprint: the brute-force polygon clearance (the disc keeps its formula).
+    let shape = params.footprint.shape().ok().flatten();
+    let clearance_at = |p: Pose| match &shape {
+        None => naive_obstacle_distance_m(grid, p.x, p.y) - radius,
+        Some(shape) => naive_footprint_clearance_m(grid, shape, p),
+    };
+    let clearance_now = clearance_at(pose);
     let goal_now = ((goal[0] - pose.x).powi(2) + (goal[1] - pose.y).powi(2)).sqrt();
     let (beta, gamma, theta) = if params.improvements.fuzzy_weights {
         let system = fuzzy.system();
@@ -112,7 +119,7 @@ pub fn naive_plan(
         let poses = rollout(pose, twist, params);
         let clearance = poses
             .iter()
-            .map(|p| naive_obstacle_distance_m(grid, p.x, p.y) - radius)
+            .map(|&p| clearance_at(p))
             .fold(f64::INFINITY, f64::min);
         let ok = cost::admissible(clearance, twist.v_mps, twist.omega_radps, params);
         let end = poses[poses.len() - 1];

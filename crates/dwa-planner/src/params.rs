@@ -7,6 +7,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::footprint::Footprint;
+
 /// How the cost terms are scaled before weighting (SPEC section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -76,6 +78,9 @@ pub struct Params {
     pub predict_time_s: f64,
     /// Disc footprint radius (SPEC: 0.2 m; the paper gives none).
     pub robot_radius_m: f64,
+    /// The robot's shape (default: the disc of `robot_radius_m`, SPEC section 2). Older
+    /// files without it load as the disc.
+    pub footprint: Footprint,
     /// A run has reached the goal within this distance (SPEC: 0.25 m).
     pub goal_tolerance_m: f64,
     /// A run times out after this many cycles (SPEC: 3000).
@@ -151,6 +156,7 @@ impl Params {
             dt_s: 0.1,
             predict_time_s: 3.0,
             robot_radius_m: 0.2,
+            footprint: Footprint::Disc,
             goal_tolerance_m: 0.25,
             max_steps: 3000,
             sensor_range_m: None,
@@ -273,6 +279,9 @@ impl Params {
         }
         if self.robot_radius_m < 0.0 {
             return err("robot_radius_m", "must not be negative");
+        }
+        if let Err(message) = self.footprint.validate() {
+            return err("footprint", message);
         }
         if self.goal_tolerance_m <= 0.0 {
             return err("goal_tolerance_m", "must be positive");

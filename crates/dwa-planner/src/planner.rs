@@ -31,7 +31,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::cost::{self, Scale, Weights};
 use crate::field::DistanceField;
+use crate::footprint::{self, FootprintShape};
 use crate::fuzzy::{FuzzyController, FuzzySystem};
+use crate::grid::Grid;
 use crate::params::{ParamError, Params};
 use crate::robot::{Pose, Twist};
 use crate::window::{push_samples, Window};
@@ -178,6 +180,10 @@ pub struct Planner {
     fuzzy: FuzzyController,
     exact_clearance: bool,
     ws: Workspace,
+    /// The polygon of a non-disc footprint (`None`: the disc, which never uses it).
+    footprint: Option<FootprintShape>,
+    /// Placed footprint vertices, reused.
+    footprint_scratch: Vec<[f64; 2]>,
 }
 
 impl Planner {
@@ -189,6 +195,8 @@ impl Planner {
             message: e.to_string(),
         })?;
         let steps = params.predict_steps();
+        // Valid: `validate` checked it.
+        let footprint = params.footprint.shape().ok().flatten();
         let ws = Workspace {
             rule_strengths: vec![0.0; fuzzy.rule_count()],
             ..Workspace::default()
@@ -199,6 +207,8 @@ impl Planner {
             fuzzy,
             exact_clearance: false,
             ws,
+            footprint,
+            footprint_scratch: Vec::new(),
         })
     }
 
@@ -298,13 +308,38 @@ impl Planner {
         (d_o_m, d_g_m, weights)
     }
 
-    /// One planning cycle.
+    /// One planning cycle. A non-disc footprint needs the grid for its exact clearance
+    /// ([`plan_with_grid`](Self::plan_with_grid)); without it, this plans for the disc that
+    /// circumscribes the footprint (safe, more cautious).
+    #[inline]
     pub fn plan(&mut self, req: &PlanRequest<'_>) -> Decision {
+        self.plan_with_grid(req, None)
+    }
+
+    /// One planning cycle; `grid` (the grid of `req.field`) gives a non-disc footprint its
+    /// exact polygon clearance (see [`crate::footprint`]). The disc ignores it.
+    pub fn plan_with_grid(&mut self, req: &PlanRequest<'_>, grid: Option<&Grid>) -> Decision {
         let pose = req.pose;
-        let radius = self.params.robot_radius_m;
-        let clearance_m = req.field.distance_m(pose.x, pose.y) - radius;
+        let radius = match &self.footprint {
+            None => self.params.robot_radius_m,
+            Some(shape) => shape.circumradius_m(),
+        };
+        let clearance_m = match (&self.footprint, grid) {
+            (Some(shape), Some(grid)) => shape.clearance_capped_m(
+                grid,
+                req.field,
+                pose,
+                f64::INFINITY,
+                &mut self.footprint_scratch,
+            ),
+            _ => req.field.distance_m(pose.x, pose.y) - radius,
+        };
         let goal_distance_m = pose.distance_to_point(req.goal);
         let (d_o_m, d_g_m, weights) = self.weights(clearance_m, goal_distance_m);
+        let polygon = match (&self.footprint, grid) {
+            (Some(shape), Some(grid)) => Some((shape, grid)),
+            _ => None,
+        };
 
         let p = &self.params;
         let ws = &mut self.ws;
@@ -442,7 +477,9 @@ impl Planner {
                 req.field.distance_capped_m(x, y, distance_cap)
             }
         };
-        for iv in 0..nv {
+        // A polygon footprint takes its own (slower) rollouts below; the disc runs these.
+        let disc_rows = if polygon.is_some() { 0 } else { nv };
+        for iv in 0..disc_rows {
             let v = ws.v[iv];
             let vdt = v * dt;
             let own_step = vdt.abs() * WIDEN;
@@ -611,6 +648,29 @@ impl Planner {
             std::mem::swap(&mut ws.prev_lo, &mut ws.row_lo);
             std::mem::swap(&mut ws.prev_hi, &mut ws.row_hi);
             vdt_prev = vdt;
+        }
+        if let Some((shape, grid)) = polygon {
+            let rollouts = footprint::Rollouts {
+                shape,
+                grid,
+                field: req.field,
+                pose,
+                v: &ws.v,
+                omega: &ws.omega,
+                shape_x: &ws.shape_x,
+                shape_y: &ws.shape_y,
+                steps,
+                params: p,
+                capture,
+            };
+            let out = footprint::RolloutOut {
+                clearance: &mut ws.clearance,
+                end_x: &mut ws.end_x,
+                end_y: &mut ws.end_y,
+                colliding: &mut ws.colliding,
+                admissible: &mut ws.admissible,
+            };
+            (admissible_count, queries) = rollouts.evaluate(out, &mut self.footprint_scratch);
         }
         ws.queries = queries;
 

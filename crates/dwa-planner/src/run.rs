@@ -11,6 +11,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::field::DistanceField;
+use crate::footprint::FootprintShape;
 use crate::fuzzy::FuzzySystem;
 use crate::grid::{CellRect, Grid};
 use crate::map::Map;
@@ -96,6 +97,8 @@ struct Known {
 #[derive(Clone, Debug)]
 pub struct Run {
     params: Params,
+    /// The polygon of a non-disc footprint (`None`: the disc of `robot_radius_m`).
+    footprint: Option<FootprintShape>,
     fuzzy: FuzzySystem,
     planner: Planner,
     start: Pose,
@@ -155,13 +158,19 @@ impl Run {
             }
         }
         let world_field = DistanceField::new(&grid);
-        let min_clearance_m = world_field.distance_m(start.x, start.y) - params.robot_radius_m;
+        // Valid: the planner has checked the parameters.
+        let footprint = params.footprint.shape().ok().flatten();
+        let min_clearance_m = match &footprint {
+            None => world_field.distance_m(start.x, start.y) - params.robot_radius_m,
+            Some(shape) => shape.clearance_m(&grid, &world_field, start),
+        };
         let mut run = Run {
             start_goal_m: start.distance_to_point(goal),
             known: None,
             world: grid,
             world_field,
             planner,
+            footprint,
             fuzzy,
             start,
             goal,
@@ -280,11 +289,10 @@ impl Run {
         if self.outcome.is_some() {
             return self.outcome;
         }
-        let r = self.params.robot_radius_m;
         if self.steps == 0 {
             // The start pose counts as executed: a start inside an obstacle is a collision,
             // a start within tolerance of the goal is already there.
-            let c = self.world_field.distance_m(self.pose.x, self.pose.y) - r;
+            let c = self.clearance_at(self.pose);
             if self.end_if(c.is_nan() || c <= 0.0, Outcome::Collided)
                 || self.end_if(
                     self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
@@ -306,7 +314,11 @@ impl Run {
             start_goal_m: self.start_goal_m,
             field,
         };
-        let decision = self.planner.plan(&request);
+        let grid = match &self.known {
+            Some(known) => &known.grid,
+            None => &self.world,
+        };
+        let decision = self.planner.plan_with_grid(&request, Some(grid));
         let candidates = self.capture.then(|| self.planner.candidates());
         self.trace.push(CycleRecord {
             time_s: self.steps as f64 * self.params.dt_s,
@@ -348,7 +360,7 @@ impl Run {
         self.steps += 1;
         self.trail.push(next);
 
-        let clearance = self.world_field.distance_m(next.x, next.y) - r;
+        let clearance = self.clearance_at(next);
         self.min_clearance_m = self.min_clearance_m.min(clearance);
         let stuck = self.steps >= STUCK_CYCLES
             && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
@@ -360,6 +372,15 @@ impl Run {
             || self.end_if(stuck, Outcome::Stuck)
             || self.end_if(self.steps >= self.params.max_steps, Outcome::Timeout);
         self.outcome
+    }
+
+    /// The clearance of the robot at `pose` in the world (collisions and metrics): the disc's
+    /// distance less its radius, or the exact polygon clearance of another footprint.
+    pub fn clearance_at(&self, pose: Pose) -> f64 {
+        match &self.footprint {
+            None => self.world_field.distance_m(pose.x, pose.y) - self.params.robot_radius_m,
+            Some(shape) => shape.clearance_m(&self.world, &self.world_field, pose),
+        }
     }
 
     /// Steps until the run ends; returns the final metrics.

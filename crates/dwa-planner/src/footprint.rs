@@ -1,0 +1,595 @@
+//! Robot footprints beyond the disc: rectangles and convex polygons, with exact clearance.
+//!
+//! The disc (the SPEC default) keeps its own fast path in the planner and never comes here.
+//! For any other footprint, the clearance at a pose is the exact distance between the placed
+//! convex polygon and the nearest obstacle square or the map border (0 when they touch or
+//! overlap), in `f64`:
+//!
+//! - **Broad phase.** The [`DistanceField`] at the rotation centre gives the distance `D` to
+//!   the nearest obstacle boundary; every point of the polygon lies within its circumradius
+//!   `R` of the centre, so the clearance is at least `D − R`. When that already reaches the
+//!   cap the caller cares about, nothing else is computed.
+//! - **Upper bound.** The field at each vertex is an actual distance from a point of the
+//!   polygon to an obstacle, so their minimum `U` bounds the clearance from above; only
+//!   squares closer than `U` to the polygon's bounding box can be nearer.
+//! - **Narrow phase.** Convex polygon against axis-aligned square: 0 when they intersect
+//!   (separating-axis test), else the minimum over vertex-to-edge distances both ways. The map
+//!   border: the map is a rectangle, so the polygon point nearest its outside is a vertex.
+//!
+//! [`naive_footprint_clearance_m`] is the brute force over every obstacle square that the
+//! tests hold the fast query to.
+
+use serde::{Deserialize, Serialize};
+
+use crate::cost;
+use crate::field::DistanceField;
+use crate::grid::Grid;
+use crate::naive::{distance_point_square, distance_to_border};
+use crate::params::Params;
+use crate::robot::Pose;
+
+/// The robot's shape in its own frame: x forward, y to the left, the origin at the rotation
+/// centre (the point that the unicycle model moves).
+///
+/// RON: `Disc`, `Rectangle(length_m: 0.5, width_m: 0.3, center_offset_m: 0.0)`,
+/// `Polygon(vertices_m: [(0.3, 0.0), (-0.2, 0.2), (-0.2, -0.2)])`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Footprint {
+    /// A disc of radius [`Params::robot_radius_m`](crate::Params::robot_radius_m) about the
+    /// rotation centre (SPEC section 2; the default, unchanged behaviour and figures).
+    #[default]
+    Disc,
+    /// A rectangle along the robot's x axis. The rotation centre lies `center_offset_m`
+    /// ahead of the rectangle's centre along x (negative: behind it).
+    Rectangle {
+        length_m: f64,
+        width_m: f64,
+        center_offset_m: f64,
+    },
+    /// A convex polygon in the robot frame, in either winding.
+    Polygon { vertices_m: Vec<[f64; 2]> },
+}
+
+impl Footprint {
+    /// Checks the footprint; the message says what is wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        self.shape().map(|_| ())
+    }
+
+    /// The polygon of a non-disc footprint (`Ok(None)` for the disc), or why it is invalid.
+    pub fn shape(&self) -> Result<Option<FootprintShape>, String> {
+        match self {
+            Footprint::Disc => Ok(None),
+            Footprint::Rectangle {
+                length_m,
+                width_m,
+                center_offset_m,
+            } => {
+                let (l, w, off) = (*length_m, *width_m, *center_offset_m);
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(format!("rectangle length_m must be positive, got {l}"));
+                }
+                if !(w.is_finite() && w > 0.0) {
+                    return Err(format!("rectangle width_m must be positive, got {w}"));
+                }
+                if !off.is_finite() {
+                    return Err(format!(
+                        "rectangle center_offset_m must be finite, got {off}"
+                    ));
+                }
+                // The rectangle's centre sits at x = −offset in the robot frame.
+                let (cx, hl, hw) = (-off, 0.5 * l, 0.5 * w);
+                FootprintShape::new(vec![
+                    [cx - hl, -hw],
+                    [cx + hl, -hw],
+                    [cx + hl, hw],
+                    [cx - hl, hw],
+                ])
+                .map(Some)
+            }
+            Footprint::Polygon { vertices_m } => FootprintShape::new(vertices_m.clone()).map(Some),
+        }
+    }
+
+    /// A short human-readable name (for the UI and reports).
+    pub fn label(&self) -> String {
+        match self {
+            Footprint::Disc => "disc".to_string(),
+            Footprint::Rectangle {
+                length_m, width_m, ..
+            } => format!("rectangle {length_m} × {width_m} m"),
+            Footprint::Polygon { vertices_m } => format!("polygon ({} vertices)", vertices_m.len()),
+        }
+    }
+}
+
+/// A validated convex polygon about the rotation centre, counter-clockwise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FootprintShape {
+    vertices: Vec<[f64; 2]>,
+    circumradius_m: f64,
+}
+
+impl FootprintShape {
+    /// Validates `vertices` (≥ 3, finite, convex, positive area, no repeated or collinear
+    /// consecutive vertices) and orders them counter-clockwise.
+    pub fn new(mut vertices: Vec<[f64; 2]>) -> Result<Self, String> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(format!("a polygon needs at least 3 vertices, got {n}"));
+        }
+        if let Some(i) = vertices
+            .iter()
+            .position(|v| !(v[0].is_finite() && v[1].is_finite()))
+        {
+            return Err(format!(
+                "polygon vertex {i} is not finite: {:?}",
+                vertices[i]
+            ));
+        }
+        let area2: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum();
+        let scale = vertices
+            .iter()
+            .map(|v| v[0].abs().max(v[1].abs()))
+            .fold(0.0, f64::max);
+        if area2.abs() <= 1e-12 * scale * scale || scale == 0.0 {
+            return Err("the polygon is degenerate (zero area)".to_string());
+        }
+        if area2 < 0.0 {
+            vertices.reverse();
+        }
+        // Every turn strictly to the left, and the turns add up to one full circle (a
+        // self-intersecting star also turns left everywhere, but twice round).
+        let mut turning = 0.0;
+        for i in 0..n {
+            let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
+            let e1 = [b[0] - a[0], b[1] - a[1]];
+            let e2 = [c[0] - b[0], c[1] - b[1]];
+            if e1 == [0.0, 0.0] || e2 == [0.0, 0.0] {
+                return Err(format!(
+                    "polygon vertex {} repeats its neighbour",
+                    (i + 1) % n
+                ));
+            }
+            let cross = e1[0] * e2[1] - e1[1] * e2[0];
+            let dot = e1[0] * e2[0] + e1[1] * e2[1];
+            if cross <= 1e-12 * (e1[0].hypot(e1[1]) * e2[0].hypot(e2[1])) {
+                return Err(format!(
+                    "the polygon is not convex (or has collinear vertices) at vertex {}",
+                    (i + 1) % n
+                ));
+            }
+            turning += cross.atan2(dot);
+        }
+        if (turning - std::f64::consts::TAU).abs() > 1e-6 {
+            return Err("the polygon is not convex (its edges cross)".to_string());
+        }
+        let circumradius_m = vertices
+            .iter()
+            .map(|v| v[0].hypot(v[1]))
+            .fold(0.0, f64::max);
+        Ok(Self {
+            vertices,
+            circumradius_m,
+        })
+    }
+
+    /// The vertices in the robot frame, counter-clockwise.
+    pub fn vertices_m(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// The largest distance of a vertex from the rotation centre: every point of the
+    /// footprint lies within it, whatever the heading.
+    pub fn circumradius_m(&self) -> f64 {
+        self.circumradius_m
+    }
+
+    /// The vertices in the world frame at `pose`, counter-clockwise (into `out`, cleared).
+    pub fn place_into(&self, pose: Pose, out: &mut Vec<[f64; 2]>) {
+        let (s, c) = pose.heading_rad.sin_cos();
+        out.clear();
+        out.extend(
+            self.vertices
+                .iter()
+                .map(|v| [pose.x + c * v[0] - s * v[1], pose.y + s * v[0] + c * v[1]]),
+        );
+    }
+
+    /// The vertices in the world frame at `pose` (allocates; for drawing and tests).
+    pub fn placed(&self, pose: Pose) -> Vec<[f64; 2]> {
+        let mut out = Vec::with_capacity(self.vertices.len());
+        self.place_into(pose, &mut out);
+        out
+    }
+
+    /// The exact clearance at `pose`: distance from the placed polygon to the nearest obstacle
+    /// square of `grid` or its border, 0 when they touch or overlap (and for a non-finite
+    /// pose). `field` must be the distance field of `grid`.
+    pub fn clearance_m(&self, grid: &Grid, field: &DistanceField, pose: Pose) -> f64 {
+        self.clearance_capped_m(grid, field, pose, f64::INFINITY, &mut Vec::new())
+    }
+
+    /// `min(clearance_m(pose), cap_m)`, stopping early when the broad phase shows the
+    /// clearance reaches the cap. `scratch` holds the placed vertices (reused, no
+    /// allocation once grown).
+    pub fn clearance_capped_m(
+        &self,
+        grid: &Grid,
+        field: &DistanceField,
+        pose: Pose,
+        cap_m: f64,
+        scratch: &mut Vec<[f64; 2]>,
+    ) -> f64 {
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
+            return 0.0f64.min(cap_m);
+        }
+        let r = self.circumradius_m;
+        let query = |x: f64, y: f64, cap: f64| {
+            if cap.is_finite() {
+                field.distance_capped_m(x, y, cap)
+            } else {
+                field.distance_m(x, y)
+            }
+        };
+        // Broad phase: clearance ≥ D − R.
+        let centre = query(pose.x, pose.y, cap_m + r);
+        if centre - r >= cap_m {
+            return cap_m;
+        }
+        self.place_into(pose, scratch);
+        // Upper bound: the distance from each vertex (a point of the polygon) to the nearest
+        // obstacle; the field includes the border.
+        let mut best = cap_m;
+        let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
+        let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for v in scratch.iter() {
+            best = best.min(query(v[0], v[1], best));
+            lo_x = lo_x.min(v[0]);
+            lo_y = lo_y.min(v[1]);
+            hi_x = hi_x.max(v[0]);
+            hi_y = hi_y.max(v[1]);
+        }
+        if best <= 0.0 {
+            // A vertex in an obstacle or outside the map.
+            return best.min(0.0);
+        }
+        best = best.min(border_distance(grid, scratch));
+        // Narrow phase over the obstacle squares that reach within `best` of the bounding
+        // box: any nearer square must.
+        let res = grid.resolution_m();
+        let [ox, oy] = grid.origin_m();
+        let span = |lo: f64, hi: f64, origin: f64, n: usize| -> (usize, usize) {
+            let a = ((lo - origin) / res).floor();
+            let b = ((hi - origin) / res).floor();
+            let a = if a > 0.0 { (a as usize).min(n) } else { 0 };
+            let b = if b >= 0.0 {
+                ((b as usize).saturating_add(1)).min(n)
+            } else {
+                0
+            };
+            (a, b)
+        };
+        let (ix0, ix1) = span(lo_x - best, hi_x + best, ox, grid.width());
+        let (iy0, iy1) = span(lo_y - best, hi_y + best, oy, grid.height());
+        let (w, cells) = (grid.width(), grid.cells());
+        for iy in iy0..iy1 {
+            let row = &cells[iy * w + ix0..iy * w + ix1];
+            for (ix, &occupied) in (ix0..ix1).zip(row) {
+                if !occupied {
+                    continue;
+                }
+                let [sx, sy] = grid.cell_min_corner_m(ix, iy);
+                // The gap between the square and the bounding box bounds the polygon's.
+                let gx = (sx - hi_x).max(lo_x - (sx + res)).max(0.0);
+                let gy = (sy - hi_y).max(lo_y - (sy + res)).max(0.0);
+                if gx * gx + gy * gy >= best * best {
+                    continue;
+                }
+                best = best.min(polygon_square_distance(scratch, sx, sy, res));
+                if best <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Distance from the convex polygon (world frame) to the outside of the map rectangle: the
+/// smallest border distance of a vertex (0 when a vertex is outside).
+pub fn border_distance(grid: &Grid, polygon: &[[f64; 2]]) -> f64 {
+    polygon
+        .iter()
+        .map(|v| distance_to_border(grid, v[0], v[1]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Distance from point `p` to segment `a b`.
+fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    let (px, py) = (p[0] - a[0], p[1] - a[1]);
+    let len2 = ex * ex + ey * ey;
+    let t = if len2 > 0.0 {
+        ((px * ex + py * ey) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (dx, dy) = (px - t * ex, py - t * ey);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Exact distance between a convex counter-clockwise polygon and the axis-aligned square
+/// `[x0, x0+side] × [y0, y0+side]`; 0 when they touch or overlap.
+pub fn polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {
+    let corners = [
+        [x0, y0],
+        [x0 + side, y0],
+        [x0 + side, y0 + side],
+        [x0, y0 + side],
+    ];
+    if convex_overlap(polygon, &corners) {
+        return 0.0;
+    }
+    // Disjoint convex shapes: the nearest pair involves a vertex of one and an edge of the
+    // other.
+    let mut best = f64::INFINITY;
+    for v in polygon {
+        best = best.min(distance_point_square(v[0], v[1], x0, y0, side));
+    }
+    let n = polygon.len();
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        for &c in &corners {
+            best = best.min(point_segment_distance(c, a, b));
+        }
+    }
+    best
+}
+
+/// Separating-axis test for a convex CCW polygon and a square given by its CCW corners:
+/// whether they intersect (touching counts).
+fn convex_overlap(polygon: &[[f64; 2]], square: &[[f64; 2]; 4]) -> bool {
+    // The square's axes: the polygon's bounding box against the square.
+    let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
+    let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for v in polygon {
+        lo_x = lo_x.min(v[0]);
+        lo_y = lo_y.min(v[1]);
+        hi_x = hi_x.max(v[0]);
+        hi_y = hi_y.max(v[1]);
+    }
+    if hi_x < square[0][0] || lo_x > square[2][0] || hi_y < square[0][1] || lo_y > square[2][1] {
+        return false;
+    }
+    // The polygon's edge normals: the square entirely on the outer side of an edge.
+    let n = polygon.len();
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        // Outward normal of a CCW edge: (ey, −ex).
+        let outside = square
+            .iter()
+            .all(|c| (c[0] - a[0]) * ey - (c[1] - a[1]) * ex > 0.0);
+        if outside {
+            return false;
+        }
+    }
+    true
+}
+
+/// The brute-force clearance: the placed polygon against every obstacle square of `grid`
+/// and its border, exactly; 0 when touching or overlapping, and for a non-finite pose.
+pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Pose) -> f64 {
+    if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
+        return 0.0;
+    }
+    let polygon = shape.placed(pose);
+    let res = grid.resolution_m();
+    let mut best = border_distance(grid, &polygon);
+    for iy in 0..grid.height() {
+        for ix in 0..grid.width() {
+            if grid.is_obstacle(ix, iy) {
+                let [sx, sy] = grid.cell_min_corner_m(ix, iy);
+                best = best.min(polygon_square_distance(&polygon, sx, sy, res));
+            }
+        }
+    }
+    best
+}
+
+/// What the planner's footprint rollouts of one cycle need: the lattice, the shared path
+/// shapes (`shape_x[k * nw + iw]` is S_k of ω sample `iw`, pose k = p0 + v·dt·S_k) and the
+/// world.
+pub(crate) struct Rollouts<'a> {
+    pub shape: &'a FootprintShape,
+    pub grid: &'a Grid,
+    pub field: &'a DistanceField,
+    pub pose: Pose,
+    pub v: &'a [f64],
+    pub omega: &'a [f64],
+    pub shape_x: &'a [f64],
+    pub shape_y: &'a [f64],
+    pub steps: usize,
+    pub params: &'a Params,
+    /// Exact clearances for every candidate (capture), else only what can matter.
+    pub capture: bool,
+}
+
+/// Per-candidate results of [`Rollouts::evaluate`], lattice order.
+pub(crate) struct RolloutOut<'a> {
+    pub clearance: &'a mut [f64],
+    pub end_x: &'a mut [f64],
+    pub end_y: &'a mut [f64],
+    pub colliding: &'a mut [bool],
+    pub admissible: &'a mut [bool],
+}
+
+impl Rollouts<'_> {
+    /// Clearance, endpoint, collision and admissibility of every candidate; returns the
+    /// number of admissible candidates and of clearance queries.
+    ///
+    /// Along one rollout no point of the footprint moves more than `|v|·dt + R·|ω|·dt`
+    /// between consecutive poses (R the circumradius), so a known clearance bounds the next
+    /// poses' from below and a pose is queried only when that bound reaches below the
+    /// clearance that can still matter: the minimum below it is exact.
+    pub(crate) fn evaluate(
+        &self,
+        out: RolloutOut<'_>,
+        scratch: &mut Vec<[f64; 2]>,
+    ) -> (usize, usize) {
+        let p = self.params;
+        let dt = p.dt_s;
+        let nw = self.omega.len();
+        let steps = self.steps;
+        let r = self.shape.circumradius_m();
+        let mut admissible_count = 0;
+        let mut queries = 0;
+        for (iv, &v) in self.v.iter().enumerate() {
+            let vdt = v * dt;
+            for (iw, &omega) in self.omega.iter().enumerate() {
+                let i = iv * nw + iw;
+                let (need, too_fast_below) = if self.capture {
+                    (f64::INFINITY, f64::NEG_INFINITY)
+                } else {
+                    (
+                        cost::clearance_that_matters_m(v, omega, p),
+                        cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9,
+                    )
+                };
+                let step = (vdt.abs() + r * (omega * dt).abs()) * (1.0 + 1e-12);
+                let mut bound = need;
+                let mut min_c = f64::INFINITY;
+                let mut own_lo = f64::NEG_INFINITY;
+                let mut collided = false;
+                let mut too_fast = false;
+                let mut heading = self.pose.heading_rad;
+                for k in 0..steps {
+                    // Pose k carries the heading after k + 1 steps, summed as step_pose does.
+                    heading += omega * dt;
+                    if own_lo - 1e-9 > bound {
+                        own_lo -= step;
+                        continue;
+                    }
+                    let at = Pose::new(
+                        self.pose.x + vdt * self.shape_x[k * nw + iw],
+                        self.pose.y + vdt * self.shape_y[k * nw + iw],
+                        heading,
+                    );
+                    queries += 1;
+                    // min(exact, bound): exact wherever it is below what can matter.
+                    let c = self
+                        .shape
+                        .clearance_capped_m(self.grid, self.field, at, bound, scratch);
+                    min_c = min_c.min(c);
+                    bound = bound.min(c);
+                    if c <= 0.0 {
+                        collided = true;
+                        break;
+                    }
+                    if c < too_fast_below {
+                        too_fast = true;
+                        break;
+                    }
+                    own_lo = c - step;
+                }
+                let clearance = min_c.min(need);
+                out.clearance[i] = clearance;
+                out.end_x[i] = self.pose.x + vdt * self.shape_x[(steps - 1) * nw + iw];
+                out.end_y[i] = self.pose.y + vdt * self.shape_y[(steps - 1) * nw + iw];
+                out.colliding[i] = collided;
+                let ok = !too_fast && !collided && cost::admissible(clearance, v, omega, p);
+                out.admissible[i] = ok;
+                admissible_count += ok as usize;
+            }
+        }
+        (admissible_count, queries)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangle_vertices_follow_the_offset() {
+        let fp = Footprint::Rectangle {
+            length_m: 0.5,
+            width_m: 0.3,
+            center_offset_m: 0.1,
+        };
+        let shape = fp.shape().unwrap().unwrap();
+        let xs: Vec<f64> = shape.vertices_m().iter().map(|v| v[0]).collect();
+        assert!((xs.iter().cloned().fold(f64::INFINITY, f64::min) + 0.35).abs() < 1e-12);
+        assert!((xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - 0.15).abs() < 1e-12);
+        assert!((shape.circumradius_m() - 0.35f64.hypot(0.15)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_polygons_are_refused_with_reasons() {
+        let poly = |v: Vec<[f64; 2]>| Footprint::Polygon { vertices_m: v }.validate();
+        assert!(poly(vec![[0.0, 0.0], [1.0, 0.0]])
+            .unwrap_err()
+            .contains("at least 3"));
+        assert!(poly(vec![[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0]])
+            .unwrap_err()
+            .contains("finite"));
+        assert!(poly(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+            .unwrap_err()
+            .contains("degenerate"));
+        // A dart (concave).
+        assert!(poly(vec![[0.0, 0.0], [1.0, 0.5], [0.0, 1.0], [0.3, 0.5]])
+            .unwrap_err()
+            .contains("convex"));
+        // A pentagram: left turns only, but twice round.
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|i| {
+                let a = (i * 2) as f64 * std::f64::consts::TAU / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert!(poly(star).is_err());
+        // Clockwise is fine.
+        assert!(poly(vec![[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]]).is_ok());
+        let rect = Footprint::Rectangle {
+            length_m: 0.0,
+            width_m: 0.3,
+            center_offset_m: 0.0,
+        };
+        assert!(rect.validate().unwrap_err().contains("length_m"));
+    }
+
+    #[test]
+    fn polygon_square_distance_cases() {
+        let tri = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        // Overlapping.
+        assert_eq!(polygon_square_distance(&tri, 0.2, 0.2, 0.1), 0.0);
+        // Beyond the hypotenuse: the square's corner (0.6, 0.6) is nearest to the edge.
+        let d = polygon_square_distance(&tri, 0.6, 0.6, 1.0);
+        assert!((d - 0.2 / 2f64.sqrt()).abs() < 1e-12, "{d}");
+        // Inside the bounding box but outside the triangle: SAT must separate.
+        assert!(polygon_square_distance(&tri, 0.8, 0.8, 0.1) > 0.0);
+        // Left of the triangle: a vertex nearest.
+        assert!((polygon_square_distance(&tri, -2.0, 0.0, 1.0) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn footprint_ron_form() {
+        let fp = Footprint::Rectangle {
+            length_m: 0.5,
+            width_m: 0.3,
+            center_offset_m: 0.0,
+        };
+        let text = ron::to_string(&fp).unwrap();
+        assert_eq!(ron::from_str::<Footprint>(&text).unwrap(), fp);
+        let poly: Footprint =
+            ron::from_str("Polygon(vertices_m: [(0.3, 0.0), (-0.2, 0.2), (-0.2, -0.2)])").unwrap();
+        assert!(poly.validate().is_ok());
+        assert_eq!(ron::from_str::<Footprint>("Disc").unwrap(), Footprint::Disc);
+    }
+}
