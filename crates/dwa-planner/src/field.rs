@@ -623,6 +623,35 @@ impl<'f> ListBuilder<'f> {
         }
         let radius = self.radius;
         let radius2 = radius * radius;
+        let (left, right) = (self.obstacle(i - 1, j), self.obstacle(i + 1, j));
+        let (down, up) = (self.obstacle(i, j - 1), self.obstacle(i, j + 1));
+        if left || right || down || up {
+            // An obstacle beside the cell makes U = 1: only squares touching the cell can be
+            // kept, namely the obstacles beside it and the diagonal ones whose two neighbours
+            // beside the cell are free (otherwise those neighbours dominate them).
+            for (a, b, here) in [
+                (i - 1, j, left),
+                (i + 1, j, right),
+                (i, j - 1, down),
+                (i, j + 1, up),
+            ] {
+                if here {
+                    out.push([a as i16, b as i16]);
+                }
+            }
+            for (a, b, side, column) in [
+                (i - 1, j - 1, left, down),
+                (i + 1, j - 1, right, down),
+                (i - 1, j + 1, left, up),
+                (i + 1, j + 1, right, up),
+            ] {
+                if !side && !column && self.obstacle(a, b) {
+                    out.push([a as i16, b as i16]);
+                }
+            }
+            keep_undominated(out, i, j, 1, radius2);
+            return;
+        }
         let (below, above) = (self.below(i, j), self.above(i, j));
         let mut u2 = far2(i, below, i, j).min(far2(i, above, i, j));
         out.push([i as i16, below as i16]);
