@@ -22,7 +22,7 @@ pub struct ExperimentArgs {
     pub map: MapArgs,
 
     /// Maximum control cycles per run (default 3000).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000), allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
 
     /// Print a JSON list of run objects (as `run --json`) instead of the table.

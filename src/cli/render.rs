@@ -33,15 +33,15 @@ pub struct RenderArgs {
     pub out: PathBuf,
 
     /// Control cycles to run before drawing (0: the map, start and goal only).
-    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=10_000_000), allow_hyphen_values = true)]
     pub steps: u64,
 
     /// Image width, pixels.
-    #[arg(long, value_name = "W", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)))]
+    #[arg(long, value_name = "W", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)), allow_hyphen_values = true)]
     pub width: u32,
 
     /// Image height, pixels.
-    #[arg(long, value_name = "H", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)))]
+    #[arg(long, value_name = "H", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE_PX)), allow_hyphen_values = true)]
     pub height: u32,
 
     /// Render the whole app window (panels, gauges, plots) instead of the canvas alone.

@@ -56,7 +56,7 @@ pub struct PlannerArgs {
     pub theta: Option<f64>,
 
     /// Maximum control cycles before the run ends as `timeout` (default 3000).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000), allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
 
     /// Sensor range in metres: the planner knows only obstacles seen within it so far.

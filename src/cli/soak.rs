@@ -31,15 +31,15 @@ use super::{print_stdout, CliError};
 #[derive(Clone, Debug, Args)]
 pub struct SoakArgs {
     /// Number of random maps (each is run by both planners).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000), allow_hyphen_values = true)]
     pub maps: u64,
 
     /// Seed of the map generator: the same seed gives the same maps and results.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub seed: u64,
 
     /// Maximum control cycles per run (default: the planner's, 3000).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000), allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
 
     /// Print the RON text of the map of each failing run.
