@@ -903,11 +903,19 @@ impl EndGaps2 {
 /// Keeps in `list` the squares within the radius whose gap to cell (i, j) is below `U`
 /// (`u2 = U²`) and, when more than fit the inline slots, only those that no other kept
 /// square dominates over the cell.
+#[inline]
 fn keep_undominated(list: &mut Vec<Square>, i: i32, j: i32, u2: i32, radius2: i32) {
-    list.retain(|sq| {
-        let g2 = gap2(i32::from(sq[0]), i32::from(sq[1]), i, j);
-        g2 < u2 && g2 <= radius2
-    });
+    // Plain in-place compaction (cheaper here than `retain`).
+    let limit = u2.min(radius2 + 1);
+    let mut kept = 0;
+    for k in 0..list.len() {
+        let sq = list[k];
+        if gap2(i32::from(sq[0]), i32::from(sq[1]), i, j) < limit {
+            list[kept] = sq;
+            kept += 1;
+        }
+    }
+    list.truncate(kept);
     // The query always evaluates all inline slots, so pruning a list that fits them buys
     // nothing at query time; only longer lists are pruned to what can be nearest.
     if list.len() <= SLOTS {
