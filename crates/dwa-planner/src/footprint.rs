@@ -430,28 +430,63 @@ pub(crate) struct RolloutOut<'a> {
     pub admissible: &'a mut [bool],
 }
 
+/// Reused buffers of the footprint rollouts (no allocation once grown).
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    /// Placed vertices of the pose being queried.
+    pub(crate) vertices: Vec<[f64; 2]>,
+    /// Clearance brackets of every pose of the current and the previous v row
+    /// (`iw * steps + k`).
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    prev_lo: Vec<f64>,
+    prev_hi: Vec<f64>,
+    /// The neighbours' widened brackets of the candidate being evaluated.
+    near_lo: Vec<f64>,
+    near_hi: Vec<f64>,
+}
+
+/// A pose is skipped only if its lower bracket is above the bound by this much (metres).
+const BRACKET_MARGIN_M: f64 = 1e-9;
+/// Relative widening, so that rounding can only loosen the brackets.
+const WIDEN: f64 = 1.0 + 1e-12;
+
 impl Rollouts<'_> {
     /// Clearance, endpoint, collision and admissibility of every candidate; returns the
     /// number of admissible candidates and of clearance queries.
     ///
-    /// Along one rollout no point of the footprint moves more than `|v|·dt + R·|ω|·dt`
-    /// between consecutive poses (R the circumradius), so a known clearance bounds the next
-    /// poses' from below and a pose is queried only when that bound reaches below the
-    /// clearance that can still matter: the minimum below it is exact.
-    pub(crate) fn evaluate(
-        &self,
-        out: RolloutOut<'_>,
-        scratch: &mut Vec<[f64; 2]>,
-    ) -> (usize, usize) {
+    /// Every pose carries a bracket `[lo, hi]` of its clearance. The clearance of a set is
+    /// 1-Lipschitz in how far its points move, and no point of the footprint moves more than:
+    /// - from pose k to pose k + 1 of one rollout: `|v|·dt + R·|ω|·dt` (R the circumradius);
+    /// - from pose k of the previous v (same ω, same headings): `|Δv|·dt·(k+1)`;
+    /// - from pose k of the previous ω (same v): `|v|·dt·|Δω|·dt·k(k+1)/2` for the centre plus
+    ///   `R·(k+1)·|Δω|·dt` for the turn.
+    ///
+    /// A pose is queried only when its lower bracket reaches below the clearance that can
+    /// still matter, so the minimum below it is exact, as if every pose were queried.
+    pub(crate) fn evaluate(&self, out: RolloutOut<'_>, scratch: &mut Scratch) -> (usize, usize) {
         let p = self.params;
         let dt = p.dt_s;
         let nw = self.omega.len();
         let steps = self.steps;
         let r = self.shape.circumradius_m();
+        let m = nw * steps;
+        for buffer in [
+            &mut scratch.lo,
+            &mut scratch.hi,
+            &mut scratch.prev_lo,
+            &mut scratch.prev_hi,
+        ] {
+            buffer.resize(m, 0.0);
+        }
+        scratch.near_lo.resize(steps, 0.0);
+        scratch.near_hi.resize(steps, 0.0);
         let mut admissible_count = 0;
         let mut queries = 0;
+        let mut vdt_prev = 0.0f64;
         for (iv, &v) in self.v.iter().enumerate() {
             let vdt = v * dt;
+            let dv = (vdt - vdt_prev).abs() * WIDEN;
             for (iw, &omega) in self.omega.iter().enumerate() {
                 let i = iv * nw + iw;
                 let (need, too_fast_below) = if self.capture {
@@ -462,18 +497,85 @@ impl Rollouts<'_> {
                         cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9,
                     )
                 };
-                let step = (vdt.abs() + r * (omega * dt).abs()) * (1.0 + 1e-12);
-                let mut bound = need;
+                // The neighbours' brackets, widened by how far their poses can be.
+                let dw = if iw > 0 {
+                    (omega - self.omega[iw - 1]).abs() * dt * WIDEN
+                } else {
+                    0.0
+                };
+                let base = iw * steps;
+                let mut best_hi = f64::INFINITY;
+                for k in 0..steps {
+                    let kf = (k + 1) as f64;
+                    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+                    if iv > 0 {
+                        let spread = dv * kf;
+                        lo = scratch.prev_lo[base + k] - spread;
+                        hi = scratch.prev_hi[base + k] + spread;
+                    }
+                    if iw > 0 {
+                        let spread = (vdt.abs() * dw * kf * (kf - 1.0) * 0.5 + r * kf * dw) * WIDEN;
+                        lo = lo.max(scratch.lo[base - steps + k] - spread);
+                        hi = hi.min(scratch.hi[base - steps + k] + spread);
+                    }
+                    scratch.near_lo[k] = lo;
+                    scratch.near_hi[k] = hi;
+                    best_hi = best_hi.min(hi);
+                }
+                let step = (vdt.abs() + r * (omega * dt).abs()) * WIDEN;
+                let mut bound = need.min(best_hi);
                 let mut min_c = f64::INFINITY;
                 let mut own_lo = f64::NEG_INFINITY;
-                let mut collided = false;
-                let mut too_fast = false;
+                // An upper bracket at or below 0 is a certain collision; one below what Va
+                // needs, a certain refusal: nothing to query either way.
+                let mut collided = best_hi <= 0.0;
+                let mut too_fast = best_hi < too_fast_below;
+                // The pose with the lowest upper bracket first: most likely the minimum, its
+                // value lets most others be skipped.
+                if best_hi.is_finite() && !collided && !too_fast {
+                    if let Some(k) = scratch.near_hi.iter().position(|&h| h == best_hi) {
+                        let mut heading = self.pose.heading_rad;
+                        for _ in 0..=k {
+                            heading += omega * dt;
+                        }
+                        let at = Pose::new(
+                            self.pose.x + vdt * self.shape_x[k * nw + iw],
+                            self.pose.y + vdt * self.shape_y[k * nw + iw],
+                            heading,
+                        );
+                        queries += 1;
+                        let c = self.shape.clearance_capped_m(
+                            self.grid,
+                            self.field,
+                            at,
+                            bound,
+                            &mut scratch.vertices,
+                        );
+                        if c < bound {
+                            // Exact: the pass below finds the bracket closed.
+                            scratch.near_lo[k] = c;
+                            scratch.near_hi[k] = c;
+                        } else {
+                            scratch.near_lo[k] = scratch.near_lo[k].max(c);
+                        }
+                        min_c = min_c.min(c);
+                        bound = bound.min(c);
+                        collided = c <= 0.0;
+                        too_fast = c < too_fast_below;
+                    }
+                }
                 let mut heading = self.pose.heading_rad;
-                for k in 0..steps {
+                let mut k = 0;
+                while k < steps && !collided && !too_fast {
                     // Pose k carries the heading after k + 1 steps, summed as step_pose does.
                     heading += omega * dt;
-                    if own_lo - 1e-9 > bound {
+                    let lo = scratch.near_lo[k].max(own_lo);
+                    let hi = scratch.near_hi[k];
+                    if lo - BRACKET_MARGIN_M > bound || lo == hi {
+                        scratch.lo[base + k] = lo;
+                        scratch.hi[base + k] = hi;
                         own_lo -= step;
+                        k += 1;
                         continue;
                     }
                     let at = Pose::new(
@@ -483,22 +585,34 @@ impl Rollouts<'_> {
                     );
                     queries += 1;
                     // min(exact, bound): exact wherever it is below what can matter.
-                    let c = self
-                        .shape
-                        .clearance_capped_m(self.grid, self.field, at, bound, scratch);
+                    let c = self.shape.clearance_capped_m(
+                        self.grid,
+                        self.field,
+                        at,
+                        bound,
+                        &mut scratch.vertices,
+                    );
+                    if c < bound {
+                        scratch.lo[base + k] = c;
+                        scratch.hi[base + k] = c;
+                    } else {
+                        // Capped: only a lower bound.
+                        scratch.lo[base + k] = lo.max(c);
+                        scratch.hi[base + k] = hi;
+                    }
                     min_c = min_c.min(c);
                     bound = bound.min(c);
-                    if c <= 0.0 {
-                        collided = true;
-                        break;
-                    }
-                    if c < too_fast_below {
-                        too_fast = true;
-                        break;
-                    }
+                    collided = c <= 0.0;
+                    too_fast = c < too_fast_below;
                     own_lo = c - step;
+                    k += 1;
                 }
-                let clearance = min_c.min(need);
+                // Poses not reached keep their neighbours' brackets.
+                for k in k..steps {
+                    scratch.lo[base + k] = scratch.near_lo[k];
+                    scratch.hi[base + k] = scratch.near_hi[k];
+                }
+                let clearance = min_c.min(best_hi).min(need);
                 out.clearance[i] = clearance;
                 out.end_x[i] = self.pose.x + vdt * self.shape_x[(steps - 1) * nw + iw];
                 out.end_y[i] = self.pose.y + vdt * self.shape_y[(steps - 1) * nw + iw];
@@ -507,6 +621,9 @@ impl Rollouts<'_> {
                 out.admissible[i] = ok;
                 admissible_count += ok as usize;
             }
+            std::mem::swap(&mut scratch.lo, &mut scratch.prev_lo);
+            std::mem::swap(&mut scratch.hi, &mut scratch.prev_hi);
+            vdt_prev = vdt;
         }
         (admissible_count, queries)
     }

@@ -183,7 +183,7 @@ pub struct Planner {
     /// The polygon of a non-disc footprint (`None`: the disc, which never uses it).
     footprint: Option<FootprintShape>,
     /// Placed footprint vertices, reused.
-    footprint_scratch: Vec<[f64; 2]>,
+    footprint_scratch: footprint::Scratch,
 }
 
 impl Planner {
@@ -208,7 +208,7 @@ impl Planner {
             exact_clearance: false,
             ws,
             footprint,
-            footprint_scratch: Vec::new(),
+            footprint_scratch: footprint::Scratch::default(),
         })
     }
 
@@ -330,7 +330,7 @@ impl Planner {
                 req.field,
                 pose,
                 f64::INFINITY,
-                &mut self.footprint_scratch,
+                &mut self.footprint_scratch.vertices,
             ),
             _ => req.field.distance_m(pose.x, pose.y) - radius,
         };
