@@ -182,8 +182,49 @@ impl Canvas {
         }
     }
 
+    /// Compare mode's legend in the canvas's top-left corner (Map 1's start and goal sit in
+    /// the other corners): which colour is which planner.
+    fn legend_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect) {
+        if state.compare.run.is_none() {
+            return;
+        }
+        let entries = [
+            (
+                robot_color(0),
+                super::compare::main_label(state.run.params()),
+            ),
+            (robot_color(1), state.compare.label()),
+        ];
+        egui::Area::new(egui::Id::unique("dwa-compare-legend"))
+            .order(egui::Order::Foreground)
+            .interactable(false)
+            // Drawn fully from its first frame (offscreen renders take only a few frames).
+            .fade_in(false)
+            .fixed_pos(rect.left_top() + egui::vec2(8.0, 8.0))
+            .show(ui.ctx(), |ui| {
+                egui::Frame::popup(ui.style())
+                    .inner_margin(egui::Margin::symmetric(8, 4))
+                    .show(ui, |ui| {
+                        for (color, label) in entries {
+                            ui.horizontal(|ui| {
+                                let (dot, _) =
+                                    ui.allocate_exact_size(egui::vec2(12.0, 12.0), Sense::hover());
+                                let [r, g, b, a] = color;
+                                ui.painter().circle_filled(
+                                    dot.center(),
+                                    5.0,
+                                    egui::Color32::from_rgba_unmultiplied(r, g, b, a),
+                                );
+                                ui.label(label);
+                            });
+                        }
+                    });
+            });
+    }
+
     /// Editor previews and the brush outline, drawn with egui's painter over the GPU canvas.
     fn overlay_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect) {
+        self.legend_ui(ui, state, rect);
         let painter = ui.painter_at(rect);
         let size = [rect.width(), rect.height()];
         let to_screen = |w: [f64; 2]| {
@@ -316,6 +357,11 @@ impl Canvas {
             color: robot_color(0),
             sensor_range_m: run.params().sensor_range_m.map(|r| r as f32),
         });
+        if let Some(other) = &state.compare.run {
+            // Compare mode: the original planner's robot and trail in the second colour, at
+            // the same cycle (lockstep); its candidates stay hidden to keep the map readable.
+            add_compare_robot(&mut scene, other, state.selected_cycle.and(shown));
+        }
         scene.start = Some(StartMarker {
             position_m: [state.map.start.x as f32, state.map.start.y as f32],
             heading_rad: state.map.start.heading_rad as f32,
@@ -326,4 +372,30 @@ impl Canvas {
         });
         scene
     }
+}
+
+/// Adds compare mode's second robot and its trail to `scene`: at cycle `shown` when the
+/// timeline is scrubbed (clamped to its last cycle when it ended earlier), else now.
+fn add_compare_robot(scene: &mut Scene, run: &dwa_planner::Run, shown: Option<usize>) {
+    let trace = run.trace();
+    let index = shown.and_then(|i| trace.len().checked_sub(1).map(|last| i.min(last)));
+    let (pose, trail_end) = match index {
+        Some(i) => (trace[i].pose, (i + 1).min(run.trail().len())),
+        None => (run.pose(), run.trail().len()),
+    };
+    let color = robot_color(1);
+    scene.trails.push(Trail {
+        points_m: run.trail()[..trail_end]
+            .iter()
+            .map(|p| [p.x as f32, p.y as f32])
+            .collect(),
+        color,
+    });
+    scene.robots.push(RobotMarker {
+        position_m: [pose.x as f32, pose.y as f32],
+        heading_rad: pose.heading_rad as f32,
+        radius_m: run.params().robot_radius_m as f32,
+        color,
+        sensor_range_m: None,
+    });
 }

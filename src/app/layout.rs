@@ -257,7 +257,7 @@ impl App {
     }
 
     fn toggle_play(&mut self) {
-        if self.state.run.outcome().is_some() && !self.state.playback.playing {
+        if self.state.finished() && !self.state.playback.playing {
             // Play on a finished run starts it over.
             self.state.reset_run();
         }
@@ -328,10 +328,7 @@ impl App {
                 self.toggle_play();
             }
             if ui
-                .add_enabled(
-                    self.state.run.outcome().is_none(),
-                    egui::Button::new("Step"),
-                )
+                .add_enabled(!self.state.finished(), egui::Button::new("Step"))
                 .on_hover_text("one cycle (Right arrow)")
                 .clicked()
             {
@@ -349,6 +346,15 @@ impl App {
                         ui.selectable_value(&mut self.state.playback.speed_index, i, s.label());
                     }
                 });
+            ui.separator();
+            let mut compare = self.state.compare.enabled;
+            if ui
+                .checkbox(&mut compare, "Compare")
+                .on_hover_text(super::compare::HELP)
+                .changed()
+            {
+                self.state.set_compare(compare);
+            }
             ui.separator();
             if ui
                 .add_enabled(self.state.history.can_undo(), egui::Button::new("Undo"))
@@ -493,7 +499,25 @@ impl App {
     fn planner_ui(&mut self, ui: &mut egui::Ui) {
         let record = self.shown_record().cloned();
         ui.heading("Run");
-        crate::ui::metrics_ui(ui, &self.state.run.metrics());
+        match &self.state.compare.run {
+            Some(other) => {
+                // Compare mode: both planners side by side, like the paper's Table 5.
+                let main = super::compare::main_label(self.state.run.params());
+                let other_label = self.state.compare.label();
+                crate::ui::metrics_table_ui(
+                    ui,
+                    "compare",
+                    &[
+                        (main.as_str(), &self.state.run.metrics()),
+                        (other_label.as_str(), &other.metrics()),
+                    ],
+                );
+            }
+            None => crate::ui::metrics_ui(ui, &self.state.run.metrics()),
+        }
+        if self.state.compare.enabled {
+            self.compare_settings_ui(ui);
+        }
         ui.separator();
         ui.heading("Fuzzy weights");
         crate::ui::fuzzy_gauges_ui(
@@ -532,6 +556,57 @@ impl App {
         egui::CollapsingHeader::new("Edit the fuzzy system")
             .default_open(false)
             .show(ui, |ui| self.fuzzy_editor_ui(ui));
+    }
+
+    /// The original planner's fixed β and γ (compare mode), with the paper's pairs.
+    fn compare_settings_ui(&mut self, ui: &mut egui::Ui) {
+        use super::compare::{PAPER_PAIRS, WEIGHT_RANGE};
+        ui.add_space(4.0);
+        ui.label("Original DWA (Eq. 6), fixed weights")
+            .on_hover_text(super::compare::HELP);
+        let (mut beta, mut gamma) = (self.state.compare.beta, self.state.compare.gamma);
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            let label = ui.label("compare β");
+            changed |= ui
+                .add(
+                    egui::DragValue::new(&mut beta)
+                        .range(WEIGHT_RANGE)
+                        .speed(0.01)
+                        .fixed_decimals(2),
+                )
+                .labelled_by(label.id)
+                .on_hover_text(crate::ui::help::BETA_FIXED)
+                .changed();
+            let label = ui.label("compare γ");
+            changed |= ui
+                .add(
+                    egui::DragValue::new(&mut gamma)
+                        .range(WEIGHT_RANGE)
+                        .speed(0.01)
+                        .fixed_decimals(2),
+                )
+                .labelled_by(label.id)
+                .on_hover_text(crate::ui::help::GAMMA_FIXED)
+                .changed();
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.weak("paper:");
+            for (b, g) in PAPER_PAIRS {
+                let current = b == beta && g == gamma;
+                if ui
+                    .selectable_label(current, format!("{b}, {g}"))
+                    .on_hover_text(format!("β = {b}, γ = {g} (Figure 5, Tables 5 and 6)"))
+                    .clicked()
+                {
+                    (beta, gamma) = (b, g);
+                    changed = true;
+                }
+            }
+        });
+        if changed {
+            self.state.set_compare_weights(beta, gamma);
+        }
     }
 
     fn velocity_space_ui(&mut self, ui: &mut egui::Ui, record: Option<&dwa_planner::CycleRecord>) {
@@ -598,7 +673,30 @@ impl App {
         let count = self.state.run.trace().len();
         let dt_s = self.state.run.params().dt_s;
         crate::ui::timeline_ui(ui, &mut self.state.selected_cycle, count, dt_s);
-        if let Some(clicked) =
+        if let Some(other) = &self.state.compare.run {
+            // Compare mode: both runs overlaid; the timeline follows the main run.
+            let trace = self.state.run.trace();
+            let main = super::compare::main_label(self.state.run.params());
+            let other_label = self.state.compare.label();
+            let selected_time_s = self
+                .state
+                .selected_cycle
+                .and_then(|i| trace.get(i))
+                .map(|r| r.time_s);
+            let clicked = crate::ui::compare_plots_ui(
+                ui,
+                &[
+                    (main.as_str(), trace),
+                    (other_label.as_str(), other.trace()),
+                ],
+                selected_time_s,
+            );
+            if let Some(t) = clicked {
+                if let Some(i) = crate::ui::plots::nearest_cycle(trace, t) {
+                    self.state.selected_cycle = Some(i);
+                }
+            }
+        } else if let Some(clicked) =
             crate::ui::plots_ui(ui, self.state.run.trace(), self.state.selected_cycle)
         {
             self.state.selected_cycle = Some(clicked);

@@ -6,6 +6,7 @@
 //! touches the window and the surface.
 
 pub mod canvas;
+pub mod compare;
 pub mod export;
 pub mod file_dialog;
 pub mod layout;

@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use dwa_planner::{CellRect, FuzzySystem, Params, Run};
 
+use super::compare::{original_params, Compare};
 use super::playback::{FrameSteps, Playback, MAX_SPEED_BUDGET_S};
 use super::recovery::Recovery;
 use crate::editor::history::{Edit, EditEffect, History};
@@ -59,6 +60,8 @@ pub struct AppState {
     pub map_revision: u64,
     /// Where unsaved edits are autosaved (`None` in tests: no autosave).
     pub recovery: Option<Recovery>,
+    /// Compare mode: the original planner's run beside `run` (issue 7).
+    pub compare: Compare,
 }
 
 /// A run on `map` with `params` and `fuzzy`, candidates captured for drawing.
@@ -129,6 +132,68 @@ impl AppState {
             grid_revision: 0,
             map_revision: 0,
             recovery,
+            compare: Compare::default(),
+        }
+    }
+
+    /// Turns compare mode on (a second run of the original planner starts from the start
+    /// with the main run) or off.
+    pub fn set_compare(&mut self, enabled: bool) {
+        self.compare.enabled = enabled;
+        // Both runs start together, so that they stay in lockstep.
+        self.reset_run();
+    }
+
+    /// Sets the original planner's fixed β and γ; in compare mode both runs restart.
+    pub fn set_compare_weights(&mut self, beta: f64, gamma: f64) {
+        self.compare.beta = beta;
+        self.compare.gamma = gamma;
+        if self.compare.enabled {
+            self.reset_run();
+        }
+    }
+
+    /// The original planner's run on the current map, when compare mode is on. A failure
+    /// turns compare mode off with a notice.
+    fn rebuild_compare(&mut self) {
+        self.compare.run = None;
+        if !self.compare.enabled {
+            return;
+        }
+        let params = original_params(&self.params, self.compare.beta, self.compare.gamma);
+        match params
+            .validate()
+            .map_err(|e| e.to_string())
+            .and_then(|()| new_run(&self.map, &params, &self.fuzzy))
+        {
+            Ok(run) => self.compare.run = Some(run),
+            Err(message) => {
+                self.compare.enabled = false;
+                self.notices
+                    .error(format!("cannot start the compare run: {message}"));
+            }
+        }
+    }
+
+    /// Whether every live run (the main one and, in compare mode, the original one) ended.
+    pub fn finished(&self) -> bool {
+        self.run.outcome().is_some()
+            && self
+                .compare
+                .run
+                .as_ref()
+                .is_none_or(|r| r.outcome().is_some())
+    }
+
+    /// One cycle of every run that has not ended (lockstep: cycle i of both runs is time i·dt).
+    fn step_all(&mut self) {
+        if self.run.outcome().is_none() {
+            self.run.step();
+        }
+        if let Some(run) = &mut self.compare.run {
+            if run.outcome().is_none() {
+                run.step();
+            }
         }
     }
 
@@ -151,6 +216,7 @@ impl AppState {
                 self.run = run;
                 self.selected_cycle = None;
                 self.grid_revision += 1;
+                self.rebuild_compare();
             }
             Err(message) => self
                 .notices
@@ -159,12 +225,13 @@ impl AppState {
         self.playback.stop();
     }
 
-    /// Runs exactly one planning cycle (Step). Returns whether the run advanced.
+    /// Runs exactly one planning cycle (Step) of each run that has not ended (both runs in
+    /// compare mode). Returns whether any run advanced.
     pub fn step_once(&mut self) -> bool {
-        if self.run.outcome().is_some() {
+        if self.finished() {
             return false;
         }
-        self.run.step();
+        self.step_all();
         self.after_steps();
         true
     }
@@ -176,19 +243,17 @@ impl AppState {
         match self.playback.steps_for_frame(frame_s, dt_s) {
             FrameSteps::Cycles(n) => {
                 for _ in 0..n {
-                    if self.run.outcome().is_some() {
+                    if self.finished() {
                         break;
                     }
-                    self.run.step();
+                    self.step_all();
                     cycles += 1;
                 }
             }
             FrameSteps::UntilBudget => {
                 let started = Instant::now();
-                while self.run.outcome().is_none()
-                    && started.elapsed().as_secs_f64() < MAX_SPEED_BUDGET_S
-                {
-                    self.run.step();
+                while !self.finished() && started.elapsed().as_secs_f64() < MAX_SPEED_BUDGET_S {
+                    self.step_all();
                     cycles += 1;
                 }
             }
@@ -200,7 +265,7 @@ impl AppState {
     }
 
     fn after_steps(&mut self) {
-        if self.run.outcome().is_some() {
+        if self.finished() {
             self.playback.stop();
         }
         if self.params.sensor_range_m.is_some() {
@@ -221,11 +286,18 @@ impl AppState {
                 if all_same && area == cells.len() {
                     if let Some(&(_, _, value)) = cells.first() {
                         self.run.set_cells(bounds, value);
+                        if let Some(run) = &mut self.compare.run {
+                            run.set_cells(bounds, value);
+                        }
                     }
                 } else {
                     cells.sort_unstable_by_key(|&(ix, iy, _)| (iy, ix));
                     for (rect, value) in row_runs(&cells) {
                         self.run.set_cells(rect, value);
+                        // Compare mode: the original planner sees the same world.
+                        if let Some(run) = &mut self.compare.run {
+                            run.set_cells(rect, value);
+                        }
                     }
                 }
                 self.grid_revision += 1;
@@ -363,6 +435,7 @@ impl AppState {
                 self.playback.stop();
                 self.grid_revision += 1;
                 self.map_revision += 1;
+                self.rebuild_compare();
             }
             Err(message) => self
                 .notices
