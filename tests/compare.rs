@@ -276,3 +276,74 @@ fn compare_window_snapshot() {
     h.run();
     h.snapshot("compare_window");
 }
+
+#[test]
+fn a_new_map_restarts_both_runs_on_it() {
+    let mut h = harness(map1_app());
+    h.run();
+    toggle_compare(&mut h);
+    for _ in 0..5 {
+        h.state_mut().state.step_once();
+    }
+    h.get_by_label("Clear obstacles").click();
+    h.run();
+    let state = &h.state().state;
+    let other = state.compare.run.as_ref().expect("compare run");
+    assert_eq!((state.run.steps(), other.steps()), (0, 0));
+    assert_eq!(other.known_grid().obstacle_count(), 0, "the cleared map");
+    assert_eq!(other.params(), &Params::paper_original(1.2, 1.3));
+}
+
+#[test]
+fn the_timeline_scrubs_both_runs_to_the_end_of_the_longer_one() {
+    let mut h = harness(empty_app());
+    h.run();
+    toggle_compare(&mut h);
+    let mut cycles = 0;
+    while !h.state().state.finished() && cycles < 3000 {
+        h.state_mut().state.step_once();
+        cycles += 1;
+    }
+    h.run();
+    let (main_len, other_len) = {
+        let s = &h.state().state;
+        let other = s.compare.run.as_ref().expect("compare run");
+        assert!(s.run.outcome().is_some() && other.outcome().is_some());
+        (s.run.trace().len(), other.trace().len())
+    };
+    assert_ne!(main_len, other_len, "the planners take different times");
+    let longer = main_len.max(other_len);
+    // Leaving Live selects the newest cycle of the longer run.
+    h.get_by_label("Live").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cycle, Some(longer - 1));
+    let robots = |h: &mut Harness<'_, App>| {
+        let app = h.state_mut();
+        let scene = app.canvas.scene(&app.state);
+        assert_eq!(scene.robots.len(), 2, "two robots");
+        assert_eq!(scene.trails.len(), 2, "two trails");
+        [scene.robots[0].position_m, scene.robots[1].position_m]
+    };
+    let at = |pose: dwa_planner::Pose| [pose.x as f32, pose.y as f32];
+    let [a, b] = robots(&mut h);
+    {
+        let s = &h.state().state;
+        let other = s.compare.run.as_ref().expect("compare run");
+        let shorter_last = main_len.min(other_len) - 1;
+        let (main_i, other_i) = if main_len > other_len {
+            (longer - 1, shorter_last)
+        } else {
+            (shorter_last, longer - 1)
+        };
+        assert_eq!(a, at(s.run.trace()[main_i].pose));
+        assert_eq!(b, at(other.trace()[other_i].pose));
+    }
+    // The first cycle: both robots at the start.
+    h.get_by_label("«").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cycle, Some(0));
+    let [a, b] = robots(&mut h);
+    let start = h.state().state.map.start;
+    assert_eq!(a, at(start));
+    assert_eq!(b, at(start));
+}

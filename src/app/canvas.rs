@@ -360,7 +360,7 @@ impl Canvas {
         if let Some(other) = &state.compare.run {
             // Compare mode: the original planner's robot and trail in the second colour, at
             // the same cycle (lockstep); its candidates stay hidden to keep the map readable.
-            add_compare_robot(&mut scene, other, state.selected_cycle.and(shown));
+            add_compare_robot(&mut scene, other, state.selected_cycle);
         }
         scene.start = Some(StartMarker {
             position_m: [state.map.start.x as f32, state.map.start.y as f32],

@@ -670,18 +670,31 @@ impl App {
     }
 
     fn plots_ui(&mut self, ui: &mut egui::Ui) {
-        let count = self.state.run.trace().len();
+        // Compare mode: the timeline spans the longer run (the runs are in lockstep, so
+        // cycle i is the same time in both), so the one still driving can be scrubbed too.
+        let count = self.state.run.trace().len().max(
+            self.state
+                .compare
+                .run
+                .as_ref()
+                .map_or(0, |r| r.trace().len()),
+        );
         let dt_s = self.state.run.params().dt_s;
         crate::ui::timeline_ui(ui, &mut self.state.selected_cycle, count, dt_s);
         if let Some(other) = &self.state.compare.run {
-            // Compare mode: both runs overlaid; the timeline follows the main run.
+            // Both runs overlaid, one line style each.
             let trace = self.state.run.trace();
+            let longer = if other.trace().len() > trace.len() {
+                other.trace()
+            } else {
+                trace
+            };
             let main = super::compare::main_label(self.state.run.params());
             let other_label = self.state.compare.label();
             let selected_time_s = self
                 .state
                 .selected_cycle
-                .and_then(|i| trace.get(i))
+                .and_then(|i| longer.get(i))
                 .map(|r| r.time_s);
             let clicked = crate::ui::compare_plots_ui(
                 ui,
@@ -692,7 +705,7 @@ impl App {
                 selected_time_s,
             );
             if let Some(t) = clicked {
-                if let Some(i) = crate::ui::plots::nearest_cycle(trace, t) {
+                if let Some(i) = crate::ui::plots::nearest_cycle(longer, t) {
                     self.state.selected_cycle = Some(i);
                 }
             }
@@ -721,14 +734,31 @@ impl App {
                 }
             }
             ui.separator();
-            let outcome = match self.state.run.outcome() {
+            let playing = self.state.playback.playing;
+            let describe = |outcome: Option<dwa_planner::Outcome>| match outcome {
                 Some(o) => format!("outcome: {o}"),
-                None if self.state.playback.playing => "running".to_string(),
+                None if playing => "running".to_string(),
                 None => "paused".to_string(),
             };
-            ui.label(outcome);
+            let mut cycles = self.state.run.steps();
+            match &self.state.compare.run {
+                Some(other) => {
+                    // Compare mode: each planner's own state (one may end before the other).
+                    cycles = cycles.max(other.steps());
+                    ui.label(format!(
+                        "{}: {} · {}: {}",
+                        super::compare::main_label(self.state.run.params()),
+                        describe(self.state.run.outcome()),
+                        self.state.compare.label(),
+                        describe(other.outcome())
+                    ));
+                }
+                None => {
+                    ui.label(describe(self.state.run.outcome()));
+                }
+            }
             ui.separator();
-            ui.label(format!("cycle {}", self.state.run.steps()));
+            ui.label(format!("cycle {cycles}"));
             ui.separator();
             ui.label(format!("tool: {}", self.state.editor.tool.label()));
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
