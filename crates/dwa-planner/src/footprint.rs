@@ -107,6 +107,8 @@ impl Footprint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FootprintShape {
     vertices: Vec<[f64; 2]>,
+    /// Unit outward normal of edge i (from vertex i to i + 1), robot frame.
+    normals: Vec<[f64; 2]>,
     circumradius_m: f64,
 }
 
@@ -173,8 +175,17 @@ impl FootprintShape {
             .iter()
             .map(|v| v[0].hypot(v[1]))
             .fold(0.0, f64::max);
+        let normals = (0..n)
+            .map(|i| {
+                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                let len = ex.hypot(ey);
+                [ey / len, -ex / len]
+            })
+            .collect();
         Ok(Self {
             vertices,
+            normals,
             circumradius_m,
         })
     }
@@ -243,12 +254,20 @@ impl FootprintShape {
             return cap_m;
         }
         self.place_into(pose, scratch);
+        let n = self.vertices.len();
+        let (s, c) = pose.heading_rad.sin_cos();
+        scratch.extend(
+            self.normals
+                .iter()
+                .map(|m| [c * m[0] - s * m[1], s * m[0] + c * m[1]]),
+        );
+        let (polygon, normals) = scratch.split_at(n);
         // Upper bound: the distance from each vertex (a point of the polygon) to the nearest
         // obstacle; the field includes the border.
         let mut best = cap_m;
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for v in scratch.iter() {
+        for v in polygon {
             best = best.min(query(v[0], v[1], best));
             lo_x = lo_x.min(v[0]);
             lo_y = lo_y.min(v[1]);
@@ -259,7 +278,7 @@ impl FootprintShape {
             // A vertex in an obstacle or outside the map.
             return best.min(0.0);
         }
-        best = best.min(border_distance(grid, scratch));
+        best = best.min(border_distance(grid, polygon));
         // Narrow phase over the obstacle squares that reach within `best` of the bounding
         // box: any nearer square must.
         let res = grid.resolution_m();
@@ -286,15 +305,28 @@ impl FootprintShape {
                 }
                 let [sx, sy] = grid.cell_min_corner_m(ix, iy);
                 // The gap between the square and the bounding box bounds the polygon's.
-                let gx = (sx - hi_x).max(lo_x - (sx + res)).max(0.0);
-                let gy = (sy - hi_y).max(lo_y - (sy + res)).max(0.0);
-                if gx * gx + gy * gy >= best * best {
+                let gx = (sx - hi_x).max(lo_x - (sx + res));
+                let gy = (sy - hi_y).max(lo_y - (sy + res));
+                let (gx0, gy0) = (gx.max(0.0), gy.max(0.0));
+                if gx0 * gx0 + gy0 * gy0 >= best * best {
                     continue;
                 }
-                best = best.min(polygon_square_distance(scratch, sx, sy, res));
-                if best <= 0.0 {
+                // Separating axes: the gap along each edge normal also bounds the distance
+                // from below; none positive means the two intersect.
+                let mut sep = gx.max(gy);
+                for (a, m) in polygon.iter().zip(normals) {
+                    let (px, py) = (sx - a[0], sy - a[1]);
+                    // The square's corner that reaches farthest against the normal.
+                    let reach = px * m[0] + py * m[1] + res * (m[0].min(0.0) + m[1].min(0.0));
+                    sep = sep.max(reach);
+                }
+                if sep >= best {
+                    continue;
+                }
+                if sep <= 0.0 {
                     return 0.0;
                 }
+                best = best.min(disjoint_polygon_square_distance(polygon, sx, sy, res));
             }
         }
         best
@@ -336,6 +368,17 @@ pub fn polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64
     if convex_overlap(polygon, &corners) {
         return 0.0;
     }
+    disjoint_polygon_square_distance(polygon, x0, y0, side)
+}
+
+/// [`polygon_square_distance`] for a polygon and square known not to intersect.
+fn disjoint_polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {
+    let corners = [
+        [x0, y0],
+        [x0 + side, y0],
+        [x0 + side, y0 + side],
+        [x0, y0 + side],
+    ];
     // Disjoint convex shapes: the nearest pair involves a vertex of one and an edge of the
     // other.
     let mut best = f64::INFINITY;
@@ -481,6 +524,25 @@ impl Rollouts<'_> {
         }
         scratch.near_lo.resize(steps, 0.0);
         scratch.near_hi.resize(steps, 0.0);
+        // One cap for every query of the cycle, above what any candidate needs (with
+        // headroom): a capped pose's lower bracket then still clears its neighbours' bounds.
+        let query_cap = match (
+            self.v.first(),
+            self.v.last(),
+            self.omega.first(),
+            self.omega.last(),
+        ) {
+            (Some(&v0), Some(&v1), Some(&w0), Some(&w1)) if !self.capture => {
+                let mut cap = 0.0f64;
+                for v in [v0, v1] {
+                    for w in [w0, w1] {
+                        cap = cap.max(cost::clearance_that_matters_m(v, w, p));
+                    }
+                }
+                cap + 0.25
+            }
+            _ => f64::INFINITY,
+        };
         let mut admissible_count = 0;
         let mut queries = 0;
         let mut vdt_prev = 0.0f64;
@@ -548,10 +610,10 @@ impl Rollouts<'_> {
                             self.grid,
                             self.field,
                             at,
-                            bound,
+                            query_cap,
                             &mut scratch.vertices,
                         );
-                        if c < bound {
+                        if c < query_cap {
                             // Exact: the pass below finds the bracket closed.
                             scratch.near_lo[k] = c;
                             scratch.near_hi[k] = c;
@@ -584,15 +646,15 @@ impl Rollouts<'_> {
                         heading,
                     );
                     queries += 1;
-                    // min(exact, bound): exact wherever it is below what can matter.
+                    // min(exact, cap): exact wherever it is below what can matter.
                     let c = self.shape.clearance_capped_m(
                         self.grid,
                         self.field,
                         at,
-                        bound,
+                        query_cap,
                         &mut scratch.vertices,
                     );
-                    if c < bound {
+                    if c < query_cap {
                         scratch.lo[base + k] = c;
                         scratch.hi[base + k] = c;
                     } else {
