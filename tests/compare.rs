@@ -7,7 +7,7 @@ use dwa_studio::app::{build_app, App, AppOptions};
 use dwa_studio::editor::generate;
 use dwa_studio::ui::widgets::fmt_num;
 use egui::{Event, Key, Modifiers, PointerButton, Pos2};
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 
 /// The app on Map 1 (the default), without autosave, with timings hidden.
@@ -346,4 +346,20 @@ fn the_timeline_scrubs_both_runs_to_the_end_of_the_longer_one() {
     let start = h.state().state.map.start;
     assert_eq!(a, at(start));
     assert_eq!(b, at(start));
+}
+
+#[test]
+fn the_compare_toggle_explains_the_mode_in_the_papers_terms() {
+    let mut h = harness(map1_app());
+    h.run();
+    h.get_by_label("Compare").hover();
+    // Tooltips wait for the pointer to rest.
+    h.run_steps(60);
+    let tip = h.get_by_label_contains("original DWA (Eq. 6");
+    // A label's text is its accesskit value.
+    let node = tip.accesskit_node();
+    let text = node.value().or(node.label()).unwrap_or_default();
+    for term in ["fixed β, γ", "Eq. 9", "fuzzy β, γ, θ", "Table 5"] {
+        assert!(text.contains(term), "the tooltip names {term}: {text}");
+    }
 }
