@@ -588,3 +588,91 @@ fn ci_runs_a_short_soak() {
     assert!((1..=200).contains(&maps), "a short soak: {line}");
     assert!(line.contains("--seed"), "{line}");
 }
+
+// ---------------------------------------------------------------------------------------
+// The app's state: bad files leave a notice and keep the map; autosave failures are quiet
+// ---------------------------------------------------------------------------------------
+
+/// Opening each bad file in the app leaves one dismissable error notice that names the file
+/// (with line and column where there is one) and keeps the current map and its run.
+#[test]
+fn the_app_keeps_its_map_and_shows_one_notice_for_each_bad_file() {
+    use dwa_studio::app::notices::Level;
+    use dwa_studio::app::AppState;
+
+    let dir = test_dir("app-open");
+    let mut state = AppState::new(dwa_planner::builtin_map1(), None);
+    let before = state.map.clone();
+    for (case, name, bytes, place, _) in bad_maps() {
+        let path = dir.join(name);
+        fs::write(&path, &bytes).expect("write case");
+        state.open_path(&path);
+        assert_eq!(state.map, before, "{case}: the map is kept");
+        assert_eq!(state.run.start(), before.start, "{case}: the run is kept");
+        assert!(!state.dirty, "{case}");
+        let notices = state.notices.items();
+        assert_eq!(notices.len(), 1, "{case}: one notice: {notices:?}");
+        assert_eq!(notices[0].level, Level::Error, "{case}");
+        let text = &notices[0].text;
+        assert!(!text.contains('\n'), "{case}: {text:?}");
+        if !name.ends_with(".yaml") {
+            assert!(text.contains(name), "{case}: {text}");
+        }
+        if let Some((line, _)) = place {
+            let file = path.display().to_string();
+            assert!(text.contains(&format!("{file}:{line}:")), "{case}: {text}");
+        }
+        state.notices.dismiss(0);
+        assert!(state.notices.items().is_empty(), "{case}: dismissed");
+    }
+    // A good file after all that opens.
+    let good = dir.join("good.ron");
+    fs::write(&good, GOOD).expect("write");
+    state.open_path(&good);
+    assert_eq!(state.map.grid.width(), 4);
+    assert!(!state.notices.has_error());
+}
+
+/// Autosave into a folder that cannot be written reports once (then stays quiet, not a
+/// notice every five seconds), and starts working again when the folder does.
+#[test]
+fn autosave_failures_are_reported_once_and_recover() {
+    use dwa_studio::app::recovery::Recovery;
+
+    let dir = test_dir("autosave");
+    let recovery_dir = dir.join("config");
+    fs::create_dir_all(&recovery_dir).expect("mkdir");
+    let mut recovery = Recovery::in_dir(recovery_dir.clone());
+    let map = dwa_planner::builtin_map1();
+    make_read_only(&recovery_dir);
+    let first = recovery.write(&map, None);
+    let second = recovery.write(&map, None);
+    make_writable(&recovery_dir);
+    let message = first.expect_err("the first failure is reported");
+    assert!(message.contains("autosave failed"), "{message}");
+    assert!(message.contains("recovery"), "names the file: {message}");
+    assert_eq!(second, Ok(()), "later failures are quiet");
+    assert!(
+        recovery.find().is_none(),
+        "nothing half-written was left to offer"
+    );
+    assert_eq!(
+        names(&recovery_dir),
+        Vec::<String>::new(),
+        "no temporary left"
+    );
+    // The folder is writable again: the next autosave works and can be restored.
+    let origin = dir.join("mine.ron");
+    recovery
+        .write(&map, Some(&origin))
+        .expect("autosave works again");
+    let found = recovery.find().expect("offered");
+    assert_eq!(found.origin.as_deref(), Some(origin.as_path()));
+    assert_eq!(recovery.load().expect("restores").grid, map.grid);
+    // A recovery file damaged by something else is refused with its name, not a panic.
+    fs::write(recovery.map_path(), b"(\0garbage").expect("damage");
+    let error = recovery.load().expect_err("damaged");
+    assert!(error.contains("recovery.ron"), "{error}");
+    recovery.remove();
+    assert!(recovery.find().is_none());
+}
