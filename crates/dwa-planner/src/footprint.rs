@@ -237,8 +237,25 @@ impl FootprintShape {
         cap_m: f64,
         scratch: &mut Vec<[f64; 2]>,
     ) -> f64 {
+        self.clearance_bracket_m(grid, field, pose, cap_m, f64::INFINITY, scratch)
+            .0
+    }
+
+    /// A bracket `[lo, hi]` of the clearance at `pose`: exact (`lo == hi`) when it is below
+    /// `cap_m`, `[cap_m, ∞]` when it is not; and, when the broad phase already shows it above
+    /// `enough_m`, the broad phase's bracket without the exact narrow phase.
+    pub(crate) fn clearance_bracket_m(
+        &self,
+        grid: &Grid,
+        field: &DistanceField,
+        pose: Pose,
+        cap_m: f64,
+        enough_m: f64,
+        scratch: &mut Vec<[f64; 2]>,
+    ) -> (f64, f64) {
         if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
-            return 0.0f64.min(cap_m);
+            let c = 0.0f64.min(cap_m);
+            return (c, c);
         }
         let r = self.circumradius_m;
         let query = |x: f64, y: f64, cap: f64| {
@@ -251,7 +268,7 @@ impl FootprintShape {
         // Broad phase: clearance ≥ D − R.
         let centre = query(pose.x, pose.y, cap_m + r);
         if centre - r >= cap_m {
-            return cap_m;
+            return (cap_m, f64::INFINITY);
         }
         self.place_into(pose, scratch);
         let n = self.vertices.len();
@@ -276,9 +293,14 @@ impl FootprintShape {
         }
         if best <= 0.0 {
             // A vertex in an obstacle or outside the map.
-            return best.min(0.0);
+            let c = best.min(0.0);
+            return (c, c);
         }
         best = best.min(border_distance(grid, polygon));
+        let upper = if best < cap_m { best } else { f64::INFINITY };
+        if centre - r > enough_m {
+            return (centre - r, upper);
+        }
         // Narrow phase over the obstacle squares that reach within `best` of the bounding
         // box: any nearer square must.
         let res = grid.resolution_m();
@@ -324,12 +346,16 @@ impl FootprintShape {
                     continue;
                 }
                 if sep <= 0.0 {
-                    return 0.0;
+                    return (0.0, 0.0);
                 }
                 best = best.min(disjoint_polygon_square_distance(polygon, sx, sy, res));
             }
         }
-        best
+        if best < cap_m {
+            (best, best)
+        } else {
+            (cap_m, f64::INFINITY)
+        }
     }
 }
 
@@ -606,24 +632,24 @@ impl Rollouts<'_> {
                             heading,
                         );
                         queries += 1;
-                        let c = self.shape.clearance_capped_m(
+                        let (lo_q, hi_q) = self.shape.clearance_bracket_m(
                             self.grid,
                             self.field,
                             at,
                             query_cap,
+                            bound,
                             &mut scratch.vertices,
                         );
-                        if c < query_cap {
-                            // Exact: the pass below finds the bracket closed.
-                            scratch.near_lo[k] = c;
-                            scratch.near_hi[k] = c;
-                        } else {
-                            scratch.near_lo[k] = scratch.near_lo[k].max(c);
+                        // The pass below finds an exact bracket closed.
+                        scratch.near_lo[k] = scratch.near_lo[k].max(lo_q);
+                        scratch.near_hi[k] = scratch.near_hi[k].min(hi_q);
+                        if lo_q == hi_q {
+                            let c = lo_q;
+                            min_c = min_c.min(c);
+                            bound = bound.min(c);
+                            collided = c <= 0.0;
+                            too_fast = c < too_fast_below;
                         }
-                        min_c = min_c.min(c);
-                        bound = bound.min(c);
-                        collided = c <= 0.0;
-                        too_fast = c < too_fast_below;
                     }
                 }
                 let mut heading = self.pose.heading_rad;
@@ -647,26 +673,24 @@ impl Rollouts<'_> {
                     );
                     queries += 1;
                     // min(exact, cap): exact wherever it is below what can matter.
-                    let c = self.shape.clearance_capped_m(
+                    let (lo_q, hi_q) = self.shape.clearance_bracket_m(
                         self.grid,
                         self.field,
                         at,
                         query_cap,
+                        bound,
                         &mut scratch.vertices,
                     );
-                    if c < query_cap {
-                        scratch.lo[base + k] = c;
-                        scratch.hi[base + k] = c;
-                    } else {
-                        // Capped: only a lower bound.
-                        scratch.lo[base + k] = lo.max(c);
-                        scratch.hi[base + k] = hi;
+                    scratch.lo[base + k] = lo.max(lo_q);
+                    scratch.hi[base + k] = hi.min(hi_q);
+                    if lo_q == hi_q {
+                        let c = lo_q;
+                        min_c = min_c.min(c);
+                        bound = bound.min(c);
+                        collided = c <= 0.0;
+                        too_fast = c < too_fast_below;
                     }
-                    min_c = min_c.min(c);
-                    bound = bound.min(c);
-                    collided = c <= 0.0;
-                    too_fast = c < too_fast_below;
-                    own_lo = c - step;
+                    own_lo = lo_q - step;
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets.
