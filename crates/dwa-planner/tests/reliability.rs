@@ -873,8 +873,9 @@ fn overwriting_and_failed_saves_leave_no_temporary_files() {
 
 /// The child side of the write-limit tests: saves `big_map()` over the file named by
 /// `DWA_REL_SAVE_TARGET` and prints the result. Run by the tests below in a child process
-/// whose file size is limited; a no-op in a normal test run.
+/// whose file size is limited (with `--ignored`); never run on its own.
 #[test]
+#[ignore = "the child side of the write-limit tests, run by them with --ignored"]
 fn child_save_under_a_write_limit() {
     let Some(target) = std::env::var_os("DWA_REL_SAVE_TARGET") else {
         return;
@@ -891,7 +892,7 @@ fn child_save_under_a_write_limit() {
 fn save_in_limited_child(target: &Path, ignore_signal: bool) -> std::process::Output {
     let exe = std::env::current_exe().expect("test binary");
     let trap = if ignore_signal { "trap '' XFSZ; " } else { "" };
-    let script = format!("{trap}ulimit -f 4; exec \"$0\" \"$@\"");
+    let script = format!("{trap}ulimit -c 0; ulimit -f 4; exec \"$0\" \"$@\"");
     Command::new("bash")
         .arg("-c")
         .arg(script)
@@ -899,6 +900,7 @@ fn save_in_limited_child(target: &Path, ignore_signal: bool) -> std::process::Ou
         .args([
             "--exact",
             "child_save_under_a_write_limit",
+            "--ignored",
             "--nocapture",
             "--test-threads=1",
         ])
@@ -1276,5 +1278,25 @@ fn odd_starts_and_headings_end_cleanly() {
             FuzzySystem::paper(),
         );
         assert!(refused.is_err(), "{start:?} {goal:?}");
+    }
+}
+
+/// `Run::from_parts` takes any grid (the map loader validates files, but a program can build
+/// a grid itself): an empty grid, a resolution that is zero, negative or NaN, or an infinite
+/// origin ends the run at once as a collision (the robot is not on the map), not a panic.
+#[test]
+fn unvalidated_grids_end_at_once_without_a_panic() {
+    for (label, grid) in [
+        ("0 x 0", Grid::new(0, 0, 0.5, [0.0, 0.0])),
+        ("0 x 5", Grid::new(0, 5, 0.5, [0.0, 0.0])),
+        ("resolution 0", Grid::new(4, 4, 0.0, [0.0, 0.0])),
+        ("resolution NaN", Grid::new(4, 4, f64::NAN, [0.0, 0.0])),
+        ("resolution -1", Grid::new(4, 4, -1.0, [0.0, 0.0])),
+        ("origin inf", Grid::new(4, 4, 0.5, [f64::INFINITY, 0.0])),
+    ] {
+        let run = run_on(grid, Pose::new(1.0, 1.0, 0.0), [1.5, 1.5], improved(20));
+        let checked = drive(label, run);
+        assert_eq!(checked.outcome, Outcome::Collided, "{label}");
+        assert_eq!(checked.metrics.steps, 0, "{label}");
     }
 }
