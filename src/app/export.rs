@@ -12,7 +12,7 @@
 
 use std::path::Path;
 
-use dwa_planner::{CycleRecord, ExperimentRow, FuzzySystem, Metrics};
+use dwa_planner::{CycleRecord, ExperimentRow, FuzzySystem, Improvements, Metrics, Params};
 
 use crate::cli::experiment::IMPROVED_LABEL;
 use crate::cli::trace_csv::write_trace_csv;
@@ -39,6 +39,27 @@ pub fn trace_csv_string(trace: &[CycleRecord]) -> String {
 /// Saves the trace (all of it, or the slice the timeline selects) as CSV.
 pub fn save_trace_csv(path: &Path, trace: &[CycleRecord]) -> Result<(), String> {
     write_file(path, trace_csv_string(trace).as_bytes())
+}
+
+/// A table row for a run of the app (the main run, or compare mode's second run) from its
+/// label, parameters and metrics: planner "improved" when every improvement is on,
+/// "original" when none is, "mixed" otherwise; β and γ where they are fixed (no fuzzy weights).
+pub fn table_row(label: &str, params: &Params, metrics: Metrics) -> ExperimentRow {
+    let planner = if params.improvements == Improvements::ALL {
+        "improved"
+    } else if params.improvements == Improvements::NONE {
+        "original"
+    } else {
+        "mixed"
+    };
+    let fixed = !params.improvements.fuzzy_weights;
+    ExperimentRow {
+        label: label.to_string(),
+        planner: planner.to_string(),
+        beta: fixed.then_some(params.beta),
+        gamma: fixed.then_some(params.gamma),
+        metrics,
+    }
 }
 
 /// The row's name in the table: the fixed weights, or the paper's "dynamic weight".
@@ -257,7 +278,7 @@ pub fn save_window_png(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dwa_planner::{builtin_map1, Outcome, Params, Run};
+    use dwa_planner::{builtin_map1, Outcome, Run};
     use std::path::PathBuf;
 
     /// A fresh temp folder for one test.
@@ -396,6 +417,30 @@ mod tests {
             cells(collided),
             cells(lines[2]),
             "as many cells as the header"
+        );
+    }
+
+    #[test]
+    fn table_rows_of_app_runs_name_the_planner_and_fixed_weights() {
+        let improved = table_row(
+            "improved",
+            &Params::paper_improved(),
+            metrics(Outcome::Reached, 9),
+        );
+        assert_eq!(improved.planner, "improved");
+        assert_eq!((improved.beta, improved.gamma), (None, None));
+        let original = table_row(
+            "orig",
+            &Params::paper_original(1.2, 1.3),
+            metrics(Outcome::Stuck, 9),
+        );
+        assert_eq!(original.planner, "original");
+        assert_eq!((original.beta, original.gamma), (Some(1.2), Some(1.3)));
+        let mut params = Params::paper_original(0.5, 0.3);
+        params.improvements.goal_term = true;
+        assert_eq!(
+            table_row("m", &params, metrics(Outcome::Timeout, 1)).planner,
+            "mixed"
         );
     }
 
