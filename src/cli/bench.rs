@@ -52,6 +52,7 @@ mod tests {
     fn report() -> BenchReport {
         BenchReport {
             cycle_paper_us: 1.0,
+            cycle_paper_rect_us: 13.0,
             cycle_dense_us: 2.0,
             cycle_paper_naive_us: 3.0,
             speedup_vs_naive: 4.0,
@@ -77,6 +78,7 @@ mod tests {
         keys.sort_unstable();
         let mut expected = vec![
             "cycle_paper_us",
+            "cycle_paper_rect_us",
             "cycle_dense_us",
             "cycle_paper_naive_us",
             "speedup_vs_naive",

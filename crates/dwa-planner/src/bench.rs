@@ -33,6 +33,9 @@ use crate::run::Run;
 pub struct BenchReport {
     /// One improved-planner cycle, paper window (≈95 candidates × 30 poses), Map 1 mid-run.
     pub cycle_paper_us: f64,
+    /// The same kind of cycle for a 0.5 × 0.3 m rectangle footprint (exact polygon
+    /// clearance, [`crate::footprint`]), Map 1 mid-run of the rectangle's own run.
+    pub cycle_paper_rect_us: f64,
     /// The same state with v resolution 0.001 m/s and ω resolution 0.1 °/s (≈3 700 candidates).
     pub cycle_dense_us: f64,
     /// The same cycle as `cycle_paper_us` by the naive reference ([`crate::naive::naive_plan`]).
@@ -73,8 +76,9 @@ pub enum GoalKind {
 }
 
 /// The goals of issue 5, by JSON key (figures without a goal are not listed).
-pub const GOALS: [(&str, GoalKind, f64); 9] = [
+pub const GOALS: [(&str, GoalKind, f64); 10] = [
     ("cycle_paper_us", GoalKind::AtMost, 10.0),
+    ("cycle_paper_rect_us", GoalKind::AtMost, 40.0),
     ("cycle_dense_us", GoalKind::AtMost, 400.0),
     ("speedup_vs_naive", GoalKind::AtLeast, 50.0),
     ("cycle_many_obstacles_ratio", GoalKind::AtMost, 1.5),
@@ -87,9 +91,10 @@ pub const GOALS: [(&str, GoalKind, f64); 9] = [
 
 impl BenchReport {
     /// Every figure as (JSON key, value), in the order of SPEC section 9.
-    pub fn figures(&self) -> [(&'static str, f64); 12] {
+    pub fn figures(&self) -> [(&'static str, f64); 13] {
         [
             ("cycle_paper_us", self.cycle_paper_us),
+            ("cycle_paper_rect_us", self.cycle_paper_rect_us),
             ("cycle_dense_us", self.cycle_dense_us),
             ("cycle_paper_naive_us", self.cycle_paper_naive_us),
             ("speedup_vs_naive", self.speedup_vs_naive),
@@ -408,7 +413,10 @@ impl CycleState {
 
     /// One cycle of the fast planner (allocates the planner; for checks, not for timing).
     pub fn plan_once(&self) -> Result<Decision, String> {
-        Ok(self.planner()?.plan(&self.request()))
+        // The grid gives a non-disc footprint its exact clearance; the disc ignores it.
+        Ok(self
+            .planner()?
+            .plan_with_grid(&self.request(), Some(&self.grid)))
     }
 }
 
@@ -456,6 +464,24 @@ pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleSta
 /// [`mid_run_state`] on Map 1 with the paper's improved parameters.
 pub fn paper_state() -> Result<CycleState, String> {
     mid_run_state(&map1(), &Params::paper_improved(), "paper cycle")
+}
+
+/// The paper's improved parameters with a 0.5 × 0.3 m rectangle footprint (rotation centre
+/// at its middle).
+pub fn rect_params() -> Params {
+    Params {
+        footprint: crate::footprint::Footprint::Rectangle {
+            length_m: 0.5,
+            width_m: 0.3,
+            center_offset_m: 0.0,
+        },
+        ..Params::paper_improved()
+    }
+}
+
+/// [`mid_run_state`] on Map 1 with [`rect_params`].
+pub fn rect_state() -> Result<CycleState, String> {
+    mid_run_state(&map1(), &rect_params(), "paper rectangle cycle")
 }
 
 /// The paper parameters with the dense window: v every 0.001 m/s, ω every 0.1 °/s.
@@ -539,7 +565,7 @@ fn time_cycle_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> R
     let mut planner = state.planner()?;
     let request = state.request();
     Ok(rec.figure(key, 1e6, || {
-        black_box(planner.plan(black_box(&request)));
+        black_box(planner.plan_with_grid(black_box(&request), Some(&state.grid)));
     }))
 }
 
@@ -623,6 +649,14 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         "{} ({} candidates); naive check: same command",
         paper.label,
         paper.planner()?.plan(&paper.request()).candidate_count
+    ));
+
+    let rect = rect_state()?;
+    naive_check(&rect)?;
+    let cycle_paper_rect_us = time_cycle_us(&mut rec, "cycle_paper_rect_us", &rect)?;
+    notes.push(format!(
+        "{} (0.5 x 0.3 m rectangle); naive check: same command",
+        rect.label
     ));
 
     let dense = dense_state()?;
@@ -723,6 +757,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     Ok(BenchReport {
         cpu: rec.cpu,
         cycle_paper_us,
+        cycle_paper_rect_us,
         cycle_dense_us,
         cycle_paper_naive_us,
         speedup_vs_naive: cycle_paper_naive_us / cycle_paper_us,
