@@ -11,12 +11,23 @@ use super::state::AppState;
 use crate::editor::{Preview, Tool};
 use crate::render::scene::robot_color;
 use crate::render::{
-    egui_bridge, scene_from_run, Camera, DistanceImage, GoalMarker, GridImage, RobotMarker, Scene,
-    StartMarker, Trail,
+    egui_bridge, scene_from_run, Camera, CandidatePath, DistanceImage, GoalMarker, GridImage,
+    RobotMarker, Scene, StartMarker, Trail,
 };
 
 /// Free space around the map when it is fitted to the canvas, in points.
 const FIT_MARGIN_PT: f32 = 16.0;
+
+/// How near the cursor a candidate trajectory must pass to be picked, in points.
+pub const PICK_RADIUS_PT: f32 = 8.0;
+/// Trajectories this much farther from the cursor than the nearest one still count as under
+/// it, in points: all of them start at the robot and straight ones run through each other's
+/// ends, so among those the one whose endpoint is nearest wins (pointing at a tip picks it).
+pub const PICK_TIE_PT: f32 = 2.0;
+
+/// Hint of the Inspect tool (tool list and tooltip).
+pub const INSPECT_HINT: &str = "hover a candidate trajectory to highlight it, click to \
+     inspect its terms, weights and score (or hold Alt with any tool)";
 
 /// What the canvas shows besides the map.
 #[derive(Clone, Copy, Debug)]
@@ -50,6 +61,15 @@ pub struct Canvas {
     fitted_size: Option<[f32; 2]>,
     grid_cache: Option<(u64, Arc<GridImage>)>,
     distance_cache: Option<(u64, Arc<DistanceImage>)>,
+    /// The shown cycle's candidate paths, keyed by (`AppState::run_generation`, cycle index):
+    /// a cycle's record never changes, so its 30-pose rollouts are computed once, not every
+    /// frame (3 700 of them in the dense window).
+    candidate_cache: Option<((u64, usize), Arc<Vec<CandidatePath>>)>,
+    /// The Inspect tool is active: the pointer picks candidates instead of editing.
+    pub inspect: bool,
+    /// The candidate (index into the shown cycle's candidates) under the cursor while
+    /// inspecting.
+    pub hovered_candidate: Option<usize>,
 }
 
 impl Canvas {
@@ -76,8 +96,9 @@ impl Canvas {
         ))
     }
 
-    /// Shows the canvas in all of `ui`'s remaining space.
-    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+    /// Shows the canvas in all of `ui`'s remaining space. `inspected` is the candidate shown
+    /// in the inspector: it is drawn highlighted, and a click while inspecting sets it.
+    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState, inspected: &mut Option<usize>) {
         let rect = ui.available_rect_before_wrap();
         // A fixed id: panels that come and go (notices) must not change the canvas's id in
         // the middle of a drag, or egui would forget the drag.
@@ -103,7 +124,14 @@ impl Canvas {
             self.fitted_size = Some(size);
         }
 
-        self.handle_input(ui, &response, state);
+        let inspecting = self.inspecting(ui) && !state.editor.is_active();
+        if inspecting {
+            self.handle_camera_input(ui, &response, state);
+            self.handle_pick(&response, state, inspected);
+        } else {
+            self.hovered_candidate = None;
+            self.handle_input(ui, &response, state);
+        }
 
         let scene = self.scene(state);
         ui.painter().add(egui_bridge::canvas_callback(
@@ -111,10 +139,68 @@ impl Canvas {
             Arc::new(scene),
             self.camera,
         ));
-        self.overlay_ui(ui, state, rect);
+        self.overlay_ui(ui, state, rect, inspecting);
+        self.highlight_ui(ui, state, rect, *inspected);
     }
 
-    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, state: &mut AppState) {
+    /// Whether the pointer picks candidates this frame: the Inspect tool, or Alt held.
+    fn inspecting(&self, ui: &egui::Ui) -> bool {
+        self.inspect || ui.input(|i| i.modifiers.alt)
+    }
+
+    /// The shown cycle's candidate paths as the renderer draws them (cached per cycle).
+    pub fn candidate_paths(&mut self, state: &AppState) -> Option<Arc<Vec<CandidatePath>>> {
+        let trace = state.run.trace();
+        let shown = crate::ui::shown_cycle(state.selected_cycle, trace.len())?;
+        let record = trace.get(shown)?;
+        let key = (state.run_generation, shown);
+        if let Some((k, paths)) = &self.candidate_cache {
+            if *k == key {
+                return Some(paths.clone());
+            }
+        }
+        let paths = Arc::new(scene_from_run::candidate_paths(record, state.run.params()));
+        self.candidate_cache = Some((key, paths.clone()));
+        Some(paths)
+    }
+
+    /// Inspecting: hover highlights the candidate under the cursor, a click puts it into the
+    /// inspector (a click on no candidate clears it).
+    fn handle_pick(
+        &mut self,
+        response: &egui::Response,
+        state: &AppState,
+        inspected: &mut Option<usize>,
+    ) {
+        let paths = if self.view.candidates {
+            self.candidate_paths(state)
+        } else {
+            None
+        };
+        let at = response.hover_pos().and_then(|p| self.world_from_screen(p));
+        // Point distances in world metres: the camera's scale turns the radius into metres.
+        let per_pt = 1.0 / self.camera.pixels_per_m.max(f64::MIN_POSITIVE);
+        self.hovered_candidate = match (&paths, at) {
+            (Some(paths), Some(at)) => pick_candidate(
+                paths,
+                at,
+                f64::from(PICK_RADIUS_PT) * per_pt,
+                f64::from(PICK_TIE_PT) * per_pt,
+            ),
+            _ => None,
+        };
+        if response.clicked_by(PointerButton::Primary) {
+            *inspected = self.hovered_candidate;
+        }
+    }
+
+    /// Zoom and pan, and the cursor position for the status bar.
+    fn handle_camera_input(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        state: &mut AppState,
+    ) {
         let rect = response.rect;
         let size = [rect.width(), rect.height()];
         let local = |p: Pos2| [p.x - rect.min.x, p.y - rect.min.y];
@@ -142,6 +228,67 @@ impl Canvas {
             self.camera.pan_by([d.x, d.y]);
             self.fitted_size = None;
         }
+    }
+
+    /// The inspected candidate (red) and the one under the cursor (white on dark), drawn over
+    /// the GPU canvas with the camera's conversion.
+    fn highlight_ui(
+        &mut self,
+        ui: &egui::Ui,
+        state: &AppState,
+        rect: Rect,
+        inspected: Option<usize>,
+    ) {
+        if !self.view.candidates || (inspected.is_none() && self.hovered_candidate.is_none()) {
+            return;
+        }
+        let Some(paths) = self.candidate_paths(state) else {
+            return;
+        };
+        let painter = ui.painter_at(rect);
+        let size = [rect.width(), rect.height()];
+        let line = |index: usize| -> Vec<Pos2> {
+            paths.get(index).map_or_else(Vec::new, |path| {
+                path.points_m
+                    .iter()
+                    .map(|&[x, y]| {
+                        let [sx, sy] = self
+                            .camera
+                            .screen_from_world([f64::from(x), f64::from(y)], size);
+                        Pos2::new(rect.min.x + sx, rect.min.y + sy)
+                    })
+                    .collect()
+            })
+        };
+        if let Some(i) = inspected {
+            let points = line(i);
+            painter.add(egui::Shape::line(
+                points.clone(),
+                Stroke::new(5.0, egui::Color32::WHITE),
+            ));
+            painter.add(egui::Shape::line(
+                points,
+                Stroke::new(3.0, egui::Color32::from_rgb(220, 30, 30)),
+            ));
+        }
+        if let Some(i) = self.hovered_candidate.filter(|&i| Some(i) != inspected) {
+            let points = line(i);
+            painter.add(egui::Shape::line(
+                points.clone(),
+                Stroke::new(4.0, egui::Color32::from_black_alpha(200)),
+            ));
+            painter.add(egui::Shape::line(
+                points,
+                Stroke::new(2.0, egui::Color32::WHITE),
+            ));
+        }
+    }
+
+    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, state: &mut AppState) {
+        self.handle_camera_input(ui, response, state);
+        let rect = response.rect;
+        let size = [rect.width(), rect.height()];
+        let local = |p: Pos2| [p.x - rect.min.x, p.y - rect.min.y];
 
         // Tools: the primary button.
         let world_at = |p: Pos2| self.camera.world_from_screen(local(p), size);
@@ -223,7 +370,7 @@ impl Canvas {
     }
 
     /// Editor previews and the brush outline, drawn with egui's painter over the GPU canvas.
-    fn overlay_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect) {
+    fn overlay_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect, inspecting: bool) {
         self.legend_ui(ui, state, rect);
         let painter = ui.painter_at(rect);
         let size = [rect.width(), rect.height()];
@@ -256,7 +403,7 @@ impl Canvas {
             None => {}
         }
         // The brush square under the cursor, so the user sees what a click paints.
-        if matches!(state.editor.tool, Tool::Paint | Tool::Erase) {
+        if matches!(state.editor.tool, Tool::Paint | Tool::Erase) && !inspecting {
             if let Some(at) = state.cursor_world {
                 let cells = crate::editor::paint::brush_cells(
                     &state.map,
@@ -331,8 +478,8 @@ impl Canvas {
             scene.distance = Some(self.distance_image(state));
         }
         if self.view.candidates {
-            if let Some(record) = record {
-                scene.candidates = scene_from_run::candidate_paths(record, run.params());
+            if let Some(paths) = self.candidate_paths(state) {
+                scene.candidates = paths.as_ref().clone();
             }
         }
         let trail_end = match (state.selected_cycle, shown) {
@@ -398,4 +545,110 @@ fn add_compare_robot(scene: &mut Scene, run: &dwa_planner::Run, shown: Option<us
         color,
         sensor_range_m: None,
     });
+}
+
+/// The candidate path nearest `at_m` (world metres) within `radius_m`. Paths within `tie_m` of
+/// the nearest count as equally near; among those the one whose endpoint is nearest `at_m`
+/// wins, then the lowest index (deterministic).
+pub fn pick_candidate(
+    paths: &[CandidatePath],
+    at_m: [f64; 2],
+    radius_m: f64,
+    tie_m: f64,
+) -> Option<usize> {
+    let distances: Vec<Option<f64>> = paths
+        .iter()
+        .map(|p| path_distance_m(&p.points_m, at_m, radius_m))
+        .collect();
+    let nearest = distances.iter().flatten().copied().reduce(f64::min)?;
+    let end_distance = |p: &CandidatePath| {
+        p.points_m.last().map_or(f64::INFINITY, |&[x, y]| {
+            (f64::from(x) - at_m[0]).hypot(f64::from(y) - at_m[1])
+        })
+    };
+    let mut best: Option<(usize, f64)> = None;
+    for (i, d) in distances.iter().enumerate() {
+        if d.is_some_and(|d| d <= nearest + tie_m) {
+            let e = end_distance(&paths[i]);
+            if best.is_none_or(|(_, b)| e < b) {
+                best = Some((i, e));
+            }
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+/// The distance from `at_m` to the polyline `points_m`, if it is at most `radius_m` (a
+/// bounding-box test skips paths that are far away, most of them).
+fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Option<f64> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for &[x, y] in points_m {
+        lo = [lo[0].min(f64::from(x)), lo[1].min(f64::from(y))];
+        hi = [hi[0].max(f64::from(x)), hi[1].max(f64::from(y))];
+    }
+    if at_m[0] < lo[0] - radius_m
+        || at_m[0] > hi[0] + radius_m
+        || at_m[1] < lo[1] - radius_m
+        || at_m[1] > hi[1] + radius_m
+    {
+        return None;
+    }
+    let point = |p: [f32; 2]| [f64::from(p[0]), f64::from(p[1])];
+    let mut best = match points_m.first() {
+        Some(&p) => {
+            let p = point(p);
+            (p[0] - at_m[0]).hypot(p[1] - at_m[1])
+        }
+        None => return None,
+    };
+    for pair in points_m.windows(2) {
+        let (a, b) = (point(pair[0]), point(pair[1]));
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((at_m[0] - a[0]) * dx + (at_m[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = (a[0] + t * dx - at_m[0]).hypot(a[1] + t * dy - at_m[1]);
+        best = best.min(d);
+    }
+    (best <= radius_m).then_some(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::CandidateKind;
+
+    fn path(points_m: Vec<[f32; 2]>) -> CandidatePath {
+        CandidatePath {
+            points_m,
+            kind: CandidateKind::Admissible,
+            score: 0.5,
+        }
+    }
+
+    #[test]
+    fn picks_the_nearest_path_within_the_radius_only() {
+        let paths = vec![
+            path(vec![[0.0, 0.0], [1.0, 0.0]]),
+            path(vec![[0.0, 1.0], [1.0, 1.0]]),
+        ];
+        assert_eq!(pick_candidate(&paths, [0.5, 0.8], 0.3, 0.0), Some(1));
+        assert_eq!(pick_candidate(&paths, [0.5, 0.1], 0.3, 0.0), Some(0));
+        assert_eq!(pick_candidate(&paths, [0.5, 0.5], 0.3, 0.0), None);
+        assert_eq!(pick_candidate(&paths, [3.0, 0.0], 0.3, 0.0), None);
+    }
+
+    #[test]
+    fn at_a_tip_the_path_that_ends_there_wins_over_one_running_through() {
+        // A short and a long straight path: the short one's end lies on the long one.
+        let paths = vec![
+            path(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+            path(vec![[0.0, 0.0], [1.0, 0.0]]),
+        ];
+        assert_eq!(pick_candidate(&paths, [1.0, 0.01], 0.2, 0.05), Some(1));
+        assert_eq!(pick_candidate(&paths, [1.9, 0.0], 0.2, 0.05), Some(0));
+    }
 }

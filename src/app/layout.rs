@@ -103,6 +103,18 @@ impl App {
         format!("DWA Studio — {}{dirty}", self.state.display_name())
     }
 
+    /// The candidate shown in the inspector (an index into the shown cycle's candidates),
+    /// picked on the canvas or in velocity space.
+    pub fn inspected(&self) -> Option<usize> {
+        self.inspected
+    }
+
+    /// The app's own work in the last `App::ui` (planner steps, ui build, scene building);
+    /// the status bar shows it as "app … ms".
+    pub fn app_work(&self) -> Option<Duration> {
+        self.app_work
+    }
+
     /// Builds the whole frame.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let started = Instant::now();
@@ -142,7 +154,9 @@ impl App {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.planner_ui(ui));
             });
-        egui::CentralPanel::no_frame().show(ui, |ui| self.canvas.ui(ui, &mut self.state));
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            self.canvas.ui(ui, &mut self.state, &mut self.inspected);
+        });
 
         // Notices float over the top of the canvas instead of taking a panel, so that one
         // appearing (an autosave error in the middle of a stroke) does not move the map.
@@ -423,8 +437,22 @@ impl App {
         ui.heading("Tools");
         let editor = &mut self.state.editor;
         for tool in Tool::ALL {
-            ui.selectable_value(&mut editor.tool, tool, tool.label())
-                .on_hover_text(tool.hint());
+            let selected = !self.canvas.inspect && editor.tool == tool;
+            if ui
+                .selectable_label(selected, tool.label())
+                .on_hover_text(tool.hint())
+                .clicked()
+            {
+                editor.tool = tool;
+                self.canvas.inspect = false;
+            }
+        }
+        if ui
+            .selectable_label(self.canvas.inspect, "Inspect")
+            .on_hover_text(super::canvas::INSPECT_HINT)
+            .clicked()
+        {
+            self.canvas.inspect = true;
         }
         ui.add_space(4.0);
         ui.horizontal(|ui| {
@@ -436,7 +464,11 @@ impl App {
             );
         });
         ui.checkbox(&mut editor.rectangle_clears, "rectangle clears");
-        ui.weak(editor.tool.hint());
+        if self.canvas.inspect {
+            ui.weak(super::canvas::INSPECT_HINT);
+        } else {
+            ui.weak(editor.tool.hint());
+        }
 
         ui.separator();
         ui.heading("Map");
@@ -543,9 +575,34 @@ impl App {
                     self.state.selected_cycle,
                 );
             });
+        let count = record
+            .as_ref()
+            .and_then(|r| r.candidates.as_ref())
+            .map_or(0, Vec::len);
+        if self.inspected.is_some_and(|i| i >= count) {
+            self.inspected = None;
+        }
         egui::CollapsingHeader::new("Velocity space (this cycle's candidates)")
             .default_open(false)
             .show(ui, |ui| self.velocity_space_ui(ui, record.as_ref()));
+        // The inspector stands on its own, so a candidate picked on the canvas is explained
+        // without opening velocity space.
+        if let (Some(record), Some(index)) = (record.as_ref(), self.inspected) {
+            ui.separator();
+            ui.horizontal(|ui| {
+                ui.heading("Candidate inspector");
+                if ui.small_button("Clear").clicked() {
+                    self.inspected = None;
+                }
+            });
+            // Its own scroll area, so that a wide breakdown does not widen the panel (the
+            // canvas would shrink and refit under the cursor that just picked).
+            egui::ScrollArea::horizontal()
+                .id_salt("candidate inspector")
+                .show(ui, |ui| {
+                    crate::ui::candidate_inspector_ui(ui, record, index, self.state.run.params());
+                });
+        }
         ui.separator();
         ui.heading("Planner");
         let mut params = self.state.params.clone();
@@ -618,12 +675,6 @@ impl App {
             .and_then(|i| trace.get(i))
             .map(|r| r.twist)
             .unwrap_or_default();
-        let count = record
-            .and_then(|r| r.candidates.as_ref())
-            .map_or(0, Vec::len);
-        if self.inspected.is_some_and(|i| i >= count) {
-            self.inspected = None;
-        }
         let response = crate::ui::velocity_space_ui(
             ui,
             record,
@@ -633,9 +684,6 @@ impl App {
         );
         if let Some(clicked) = response.clicked {
             self.inspected = Some(clicked);
-        }
-        if let (Some(record), Some(index)) = (record, self.inspected) {
-            crate::ui::candidate_inspector_ui(ui, record, index, self.state.run.params());
         }
     }
 
@@ -760,7 +808,12 @@ impl App {
             ui.separator();
             ui.label(format!("cycle {cycles}"));
             ui.separator();
-            ui.label(format!("tool: {}", self.state.editor.tool.label()));
+            let tool = if self.canvas.inspect {
+                "Inspect"
+            } else {
+                self.state.editor.tool.label()
+            };
+            ui.label(format!("tool: {tool}"));
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if self.deterministic {
                     ui.monospace("frame — ms");

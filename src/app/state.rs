@@ -62,6 +62,9 @@ pub struct AppState {
     pub recovery: Option<Recovery>,
     /// Compare mode: the original planner's run beside `run` (issue 7).
     pub compare: Compare,
+    /// Bumped whenever `run` is replaced (reset, new map), so caches of its cycles (the
+    /// canvas's candidate paths) know that cycle `i` is another cycle now.
+    pub run_generation: u64,
 }
 
 /// A run on `map` with `params` and `fuzzy`, candidates captured for drawing.
@@ -133,6 +136,7 @@ impl AppState {
             map_revision: 0,
             recovery,
             compare: Compare::default(),
+            run_generation: 0,
         }
     }
 
@@ -214,6 +218,7 @@ impl AppState {
         match new_run(&self.map, &self.params, &self.fuzzy) {
             Ok(run) => {
                 self.run = run;
+                self.run_generation += 1;
                 self.selected_cycle = None;
                 self.grid_revision += 1;
                 self.rebuild_compare();
@@ -427,6 +432,7 @@ impl AppState {
             Ok(run) => {
                 self.map = map;
                 self.run = run;
+                self.run_generation += 1;
                 self.file = file;
                 self.dirty = false;
                 self.history.clear();
