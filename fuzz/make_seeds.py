@@ -3,7 +3,10 @@
 
 map_ron: each shipped map, plus a few small maps that use the optional fields and comments.
 map_formats: one byte picking the reader (0 MovingAI, 1 ROS YAML, 2 PNG, 3 PGM), then a small
-sample in that format made from the shipped maps. Deterministic; rerun after maps change.
+sample in that format made from the shipped maps.
+planner_run: byte strings that fuzz_targets/planner_run.rs decodes into a grid, a start and
+goal, and parameters (an open map, a dense one, a zero-size window).
+Deterministic; rerun after maps change.
 """
 import pathlib
 import re
@@ -14,6 +17,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 MAPS = HERE.parent / "maps"
 RON = HERE / "corpus" / "map_ron"
 FORMATS = HERE / "corpus" / "map_formats"
+PLANNER = HERE / "corpus" / "planner_run"
 
 
 def rows_of(text):
@@ -73,6 +77,19 @@ def main():
         b"# a comment\n")
     (FORMATS / "pgm-p2-tiny").write_bytes(b"\x03P2\n# tiny\n3 2\n15\n0 15 7\n15 15 15\n")
     (FORMATS / "pgm-p5-16bit").write_bytes(b"\x03P5 2 1 65535\n\xff\xff\x00\x00")
+
+    # planner_run: width, height, resolution, origin and density choices, the cells (when
+    # density > 0), then start, goal and the parameter choices (see planner_run.rs).
+    PLANNER.mkdir(parents=True, exist_ok=True)
+    tail = [0] * 17
+    (PLANNER / "open").write_bytes(bytes([20, 20, 4, 0, 0, 128, 128, 0, 200, 200, 0, 100] + tail))
+    dense_cells = [i * 37 % 256 for i in range(16 * 12)]
+    (PLANNER / "dense").write_bytes(bytes(
+        [16, 12, 4, 0, 3] + dense_cells
+        + [40, 40, 10, 220, 220, 1, 2, 1, 60, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0]))
+    (PLANNER / "zero-window").write_bytes(bytes(
+        [10, 10, 5, 0, 1] + [0] * 100
+        + [60, 60, 0, 200, 60, 0, 80, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0]))
 
 
 if __name__ == "__main__":
