@@ -270,6 +270,11 @@ impl FootprintShape {
         if centre - r >= cap_m {
             return (cap_m, f64::INFINITY);
         }
+        if centre - r > enough_m {
+            // Every point of the polygon is within R of the centre, whose distance is exact
+            // here (below the query's cap): the clearance is within D ± R.
+            return (centre - r, centre + r);
+        }
         self.place_into(pose, scratch);
         let n = self.vertices.len();
         let (s, c) = pose.heading_rad.sin_cos();
@@ -297,10 +302,6 @@ impl FootprintShape {
             return (c, c);
         }
         best = best.min(border_distance(grid, polygon));
-        let upper = if best < cap_m { best } else { f64::INFINITY };
-        if centre - r > enough_m {
-            return (centre - r, upper);
-        }
         // Narrow phase over the obstacle squares that reach within `best` of the bounding
         // box: any nearer square must.
         let res = grid.resolution_m();
@@ -331,6 +332,13 @@ impl FootprintShape {
                 let gy = (sy - hi_y).max(lo_y - (sy + res));
                 let (gx0, gy0) = (gx.max(0.0), gy.max(0.0));
                 if gx0 * gx0 + gy0 * gy0 >= best * best {
+                    continue;
+                }
+                // Every point of the polygon is within R of the centre.
+                let cx = (sx - pose.x).max(0.0).max(pose.x - (sx + res));
+                let cy = (sy - pose.y).max(0.0).max(pose.y - (sy + res));
+                let reach = best + r;
+                if cx * cx + cy * cy >= reach * reach {
                     continue;
                 }
                 // Separating axes: the gap along each edge normal also bounds the distance
@@ -368,20 +376,6 @@ pub fn border_distance(grid: &Grid, polygon: &[[f64; 2]]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Distance from point `p` to segment `a b`.
-fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-    let (px, py) = (p[0] - a[0], p[1] - a[1]);
-    let len2 = ex * ex + ey * ey;
-    let t = if len2 > 0.0 {
-        ((px * ex + py * ey) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (dx, dy) = (px - t * ex, py - t * ey);
-    (dx * dx + dy * dy).sqrt()
-}
-
 /// Exact distance between a convex counter-clockwise polygon and the axis-aligned square
 /// `[x0, x0+side] × [y0, y0+side]`; 0 when they touch or overlap.
 pub fn polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {
@@ -407,18 +401,27 @@ fn disjoint_polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side
     ];
     // Disjoint convex shapes: the nearest pair involves a vertex of one and an edge of the
     // other.
-    let mut best = f64::INFINITY;
+    // Squared distances, one square root at the end (the root is monotonic and correctly
+    // rounded, so this is the minimum of the distances).
+    let mut best2 = f64::INFINITY;
     for v in polygon {
-        best = best.min(distance_point_square(v[0], v[1], x0, y0, side));
+        let dx = (x0 - v[0]).max(0.0).max(v[0] - (x0 + side));
+        let dy = (y0 - v[1]).max(0.0).max(v[1] - (y0 + side));
+        best2 = best2.min(dx * dx + dy * dy);
     }
     let n = polygon.len();
     for i in 0..n {
         let (a, b) = (polygon[i], polygon[(i + 1) % n]);
-        for &c in &corners {
-            best = best.min(point_segment_distance(c, a, b));
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = ex * ex + ey * ey;
+        for c in &corners {
+            let (px, py) = (c[0] - a[0], c[1] - a[1]);
+            let t = ((px * ex + py * ey) / len2).clamp(0.0, 1.0);
+            let (dx, dy) = (px - t * ex, py - t * ey);
+            best2 = best2.min(dx * dx + dy * dy);
         }
     }
-    best
+    best2.sqrt()
 }
 
 /// Separating-axis test for a convex CCW polygon and a square given by its CCW corners:
