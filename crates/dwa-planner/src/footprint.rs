@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 use crate::cost;
 use crate::field::DistanceField;
 use crate::grid::Grid;
-use crate::naive::{distance_point_square, distance_to_border};
+use crate::naive::distance_to_border;
 use crate::params::Params;
 use crate::robot::Pose;
 
