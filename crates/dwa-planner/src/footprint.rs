@@ -640,7 +640,7 @@ impl Rollouts<'_> {
                             self.field,
                             at,
                             query_cap,
-                            bound,
+                            f64::INFINITY,
                             &mut scratch.vertices,
                         );
                         // The pass below finds an exact bracket closed.
