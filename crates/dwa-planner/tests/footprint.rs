@@ -361,3 +361,54 @@ fn params_without_a_footprint_load_as_the_disc_and_bad_ones_are_refused() {
     assert_eq!(err.parameter, "footprint");
     assert!(err.message.contains("3 vertices"), "{}", err.message);
 }
+
+#[test]
+fn footprint_runs_on_map1_agree_with_the_naive_reference() {
+    let map = builtin_map1();
+    let fuzzy_system = FuzzySystem::paper();
+    let fuzzy = FuzzyController::new(&fuzzy_system).expect("paper fuzzy system");
+    for params in [
+        Params {
+            footprint: rect(0.5, 0.3, 0.0),
+            ..Params::paper_improved()
+        },
+        Params {
+            footprint: Footprint::Polygon {
+                vertices_m: vec![[0.3, 0.0], [-0.2, 0.2], [-0.2, -0.2]],
+            },
+            ..Params::paper_original(0.8, 0.3)
+        },
+    ] {
+        let shape = shape_of(&params.footprint);
+        let mut run = Run::new(&map, params.clone(), fuzzy_system.clone()).expect("valid");
+        let metrics = run.run_to_end();
+        assert!(metrics.outcome.is_some());
+        let start_goal_m = map.start.distance_to_point(map.goal);
+        let mut min_clearance = f64::INFINITY;
+        for (i, record) in run.trace().iter().enumerate() {
+            let naive_now = naive_footprint_clearance_m(&map.grid, &shape, record.pose);
+            assert!((record.clearance_m - naive_now).abs() < 1e-9, "cycle {i}");
+            min_clearance = min_clearance.min(naive_now);
+            if i % 10 == 0 {
+                let previous = if i == 0 {
+                    Twist::default()
+                } else {
+                    run.trace()[i - 1].twist
+                };
+                let naive = naive_plan(
+                    &map.grid,
+                    record.pose,
+                    previous,
+                    map.goal,
+                    start_goal_m,
+                    &params,
+                    &fuzzy,
+                );
+                assert_eq!(naive.twist, record.twist, "cycle {i}");
+            }
+        }
+        let last = *run.trail().last().expect("trail");
+        min_clearance = min_clearance.min(naive_footprint_clearance_m(&map.grid, &shape, last));
+        assert!((metrics.min_clearance_m - min_clearance).abs() < 1e-9);
+    }
+}
