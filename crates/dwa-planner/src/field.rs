@@ -236,7 +236,8 @@ impl DistanceField {
             height_f: height as f64,
             radius_cells,
             radius2_cells: f64::from(radius_cells) * f64::from(radius_cells),
-            lists: vec![CellList::EMPTY; cells],
+            // Filled in order by the build below.
+            lists: Vec::with_capacity(cells),
             overflow: BTreeMap::new(),
             below: vec![0; cells],
             above: vec![0; cells],
@@ -473,7 +474,8 @@ impl DistanceField {
     }
 
     /// Recomputes the lists of the cells in `region` (`padded`, `below` and `above` must be
-    /// current).
+    /// current). A full build starts with `lists` empty and pushes the cells in order (one
+    /// pass over the largest array instead of filling it first and then overwriting it).
     fn rebuild_region(&mut self, region: CellRect) {
         let builder = ListBuilder {
             padded: &self.padded,
@@ -483,41 +485,32 @@ impl DistanceField {
             height: self.height as i32,
             radius: self.radius_cells,
         };
-        let mut scratch = RowScratch::default();
-        let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
-        if self.scan_cells {
-            let mut list = Vec::new();
-            for j in region.min_iy..region.max_iy {
-                for i in region.min_ix..region.max_ix {
-                    builder.cell_list(i as i32, j as i32, &mut list);
-                    let cell = j * self.width + i;
-                    let (packed, rest) = CellList::pack(&list);
-                    if self.lists[cell].overflows() {
-                        self.overflow.remove(&(cell as u32));
-                    }
-                    self.lists[cell] = packed;
-                    if let Some(rest) = rest {
-                        self.overflow.insert(cell as u32, rest);
-                    }
-                }
-            }
-            return;
-        }
-        for j in region.min_iy..region.max_iy {
-            let lists = &mut self.lists;
-            let overflow = &mut self.overflow;
-            let row = j * self.width;
-            builder.row_lists(j as i32, x0, x1, &mut scratch, |i, list| {
-                let cell = row + i as usize;
-                let (packed, rest) = CellList::pack(list);
+        let lists = &mut self.lists;
+        let overflow = &mut self.overflow;
+        let mut store = |cell: usize, list: &[Square]| {
+            let (packed, rest) = CellList::pack(list);
+            if cell == lists.len() {
+                lists.push(packed);
+            } else {
                 if lists[cell].overflows() {
                     overflow.remove(&(cell as u32));
                 }
                 lists[cell] = packed;
-                if let Some(rest) = rest {
-                    overflow.insert(cell as u32, rest);
-                }
-            });
+            }
+            if let Some(rest) = rest {
+                overflow.insert(cell as u32, rest);
+            }
+        };
+        let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
+        let mut scratch = RowScratch::default();
+        for j in region.min_iy..region.max_iy {
+            let row = j * self.width;
+            let emit = |i: i32, list: &[Square]| store(row + i as usize, list);
+            if self.scan_cells {
+                builder.row_scan(j as i32, x0, x1, &mut scratch.list, emit);
+            } else {
+                builder.row_lists(j as i32, x0, x1, &mut scratch, emit);
+            }
         }
     }
 }
@@ -603,8 +596,8 @@ impl<'f> ListBuilder<'f> {
     }
 
     /// Puts into `out` the squares that can be nearest to some point of cell (i, j) at a
-    /// distance within the radius. (Cheapest where obstacles are near everywhere; on sparse
-    /// grids [`row_lists`](Self::row_lists) gives the same squares faster.)
+    /// distance within the radius: the reference the tests hold
+    /// [`row_scan`](Self::row_scan) and [`row_lists`](Self::row_lists) to.
     ///
     /// Candidates: the blockers (nearest obstacle left, right, below and above in the cell's
     /// row and column) and, per diagonal quadrant, its Pareto staircase: scanning columns
@@ -615,6 +608,7 @@ impl<'f> ListBuilder<'f> {
     /// reaches `U` or the radius. Kept are candidates within the radius with a gap below `U`
     /// (one at `U` or beyond can at best tie with the one giving `U`) that no other
     /// candidate dominates over the cell.
+    #[cfg(test)]
     fn cell_list(&self, i: i32, j: i32, out: &mut Vec<Square>) {
         out.clear();
         if self.obstacle(i, j) {
@@ -699,6 +693,156 @@ impl<'f> ListBuilder<'f> {
             }
         }
         keep_undominated(out, i, j, u2, radius2);
+    }
+}
+
+impl<'f> ListBuilder<'f> {
+    /// The lists of the cells `[x0, x1)` of row `j` by the per-cell outward scan of
+    /// [`cell_list`](Self::cell_list) (the same squares), handed to `emit(i, list)` in order.
+    /// Cheapest where obstacles are near everywhere: the lookups go to the row's slices, and
+    /// cells with an obstacle beside them skip the filter (all their squares touch the cell).
+    fn row_scan(
+        &self,
+        j: i32,
+        x0: i32,
+        x1: i32,
+        out: &mut Vec<Square>,
+        mut emit: impl FnMut(i32, &[Square]),
+    ) {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let stride = w + 2;
+        let jr = j as usize;
+        // Padded rows j − 1, j, j + 1: square (a, ·) at index a + 1.
+        let base = (jr + 1) * stride;
+        let row = &self.padded[base..base + stride];
+        let row_down = &self.padded[base - stride..base];
+        let row_up = &self.padded[base + stride..base + 2 * stride];
+        let below_here = &self.below[jr * w..jr * w + w];
+        let above_here = &self.above[jr * w..jr * w + w];
+        // The column arrays of the rows beside (empty at the map's edge, never read there).
+        let below_down: &[u16] = if jr > 0 {
+            &self.below[(jr - 1) * w..jr * w]
+        } else {
+            &[]
+        };
+        let above_up: &[u16] = if jr + 1 < h {
+            &self.above[(jr + 1) * w..(jr + 2) * w]
+        } else {
+            &[]
+        };
+        let (has_lower, has_upper) = (jr > 0, jr + 1 < h);
+        let radius = self.radius;
+        let radius2 = radius * radius;
+        let (jj, ji) = (j as i16, j);
+        for i in x0..x1 {
+            out.clear();
+            let p = (i + 1) as usize;
+            let ii = i as i16;
+            if row[p] {
+                out.push([ii, jj]);
+                emit(i, out);
+                continue;
+            }
+            let (left, right, down, up) = (row[p - 1], row[p + 1], row_down[p], row_up[p]);
+            if left | right | down | up {
+                // U = 1: only squares touching the cell are kept (at most three, so no
+                // pruning): the obstacles beside it and the diagonal ones whose two
+                // neighbours beside the cell are free (otherwise those dominate them).
+                if left {
+                    out.push([ii - 1, jj]);
+                }
+                if right {
+                    out.push([ii + 1, jj]);
+                }
+                if down {
+                    out.push([ii, jj - 1]);
+                }
+                if up {
+                    out.push([ii, jj + 1]);
+                }
+                if !down {
+                    if !left && row_down[p - 1] {
+                        out.push([ii - 1, jj - 1]);
+                    }
+                    if !right && row_down[p + 1] {
+                        out.push([ii + 1, jj - 1]);
+                    }
+                }
+                if !up {
+                    if !left && row_up[p - 1] {
+                        out.push([ii - 1, jj + 1]);
+                    }
+                    if !right && row_up[p + 1] {
+                        out.push([ii + 1, jj + 1]);
+                    }
+                }
+                emit(i, out);
+                continue;
+            }
+            let iu = i as usize;
+            let below = i32::from(below_here[iu]) - 1;
+            let above = i32::from(above_here[iu]);
+            let (db, da) = (ji - below, above - ji);
+            let mut u2 = (db * db).min(da * da);
+            // A square whose gap is not below the current U can never be kept (U only
+            // shrinks), so it is not even collected.
+            if (db - 1) * (db - 1) < u2 {
+                out.push([ii, below as i16]);
+            }
+            if (da - 1) * (da - 1) < u2 {
+                out.push([ii, above as i16]);
+            }
+            // Both sides outward in step, so that U shrinks early. Per side: still
+            // scanning; the staircases' nearest rows so far (the column blockers dominate
+            // what is not nearer).
+            let mut alive = [true, true];
+            let mut lower = [below, below];
+            let mut upper = [above, above];
+            for d in 1.. {
+                let gap_x = d - 1;
+                if gap_x > radius || gap_x * gap_x >= u2 || alive == [false, false] {
+                    break;
+                }
+                for (side, a) in [(0, i - d), (1, i + d)] {
+                    if !alive[side] {
+                        continue;
+                    }
+                    if row[(a + 1) as usize] {
+                        // The row blocker (the ring, at the latest).
+                        out.push([a as i16, jj]);
+                        u2 = u2.min(d * d);
+                        alive[side] = false;
+                        continue;
+                    }
+                    // Not the ring, so a column of the grid.
+                    let au = a as usize;
+                    if has_lower {
+                        let b = i32::from(below_down[au]) - 1;
+                        if b > lower[side] {
+                            lower[side] = b;
+                            let gy = ji - b - 1;
+                            if gap_x * gap_x + gy * gy < u2 {
+                                out.push([a as i16, b as i16]);
+                                u2 = u2.min(d * d + (gy + 1) * (gy + 1));
+                            }
+                        }
+                    }
+                    if has_upper {
+                        let t = i32::from(above_up[au]);
+                        if t < upper[side] {
+                            upper[side] = t;
+                            let gy = t - ji - 1;
+                            if gap_x * gap_x + gy * gy < u2 {
+                                out.push([a as i16, t as i16]);
+                                u2 = u2.min(d * d + (gy + 1) * (gy + 1));
+                            }
+                        }
+                    }
+                }
+            }
+            keep_undominated(out, i, ji, u2, radius2);
+            emit(i, out);
+        }
     }
 }
 
@@ -1139,7 +1283,8 @@ mod tests {
         }
     }
 
-    /// The row sweeps give, cell by cell, the same squares as the direct per-cell scan.
+    /// The row sweeps and the row scan give, cell by cell, the same squares as the direct
+    /// per-cell reference scan.
     #[test]
     fn row_sweeps_match_the_per_cell_reference() {
         let mut rng = Rng(33);
@@ -1160,6 +1305,7 @@ mod tests {
             let (x0, x1) = (rng.below(w), w - rng.below(w / 2 + 1));
             let mut scratch = RowScratch::default();
             let mut reference = Vec::new();
+            let mut list = Vec::new();
             for j in 0..h as i32 {
                 builder.row_lists(j, x0 as i32, x1.max(x0) as i32, &mut scratch, |i, list| {
                     builder.cell_list(i, j, &mut reference);
@@ -1168,6 +1314,20 @@ mod tests {
                     reference.sort_unstable();
                     assert_eq!(got, reference, "cell ({i}, {j}) of {w}x{h}, case {case}");
                 });
+                let mut visited = x0 as i32;
+                builder.row_scan(j, x0 as i32, x1.max(x0) as i32, &mut list, |i, got| {
+                    assert_eq!(i, visited, "row_scan hands the cells in order");
+                    visited += 1;
+                    builder.cell_list(i, j, &mut reference);
+                    let mut got = got.to_vec();
+                    got.sort_unstable();
+                    reference.sort_unstable();
+                    assert_eq!(
+                        got, reference,
+                        "scan of cell ({i}, {j}), {w}x{h}, case {case}"
+                    );
+                });
+                assert_eq!(visited, x1.max(x0) as i32);
             }
         }
     }
