@@ -781,3 +781,47 @@ fn fuzzy_editor_applies_valid_edits_only_and_restores_the_paper() {
     harness.fit_contents();
     harness.snapshot("fuzzy_editor");
 }
+
+#[test]
+fn choosing_rectangle_sets_a_valid_rectangle_footprint() {
+    use dwa_planner::Footprint;
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    assert_eq!(harness.state().params.footprint, Footprint::Disc);
+    harness.get_by_label("Rectangle").click();
+    harness.run();
+    let params = &harness.state().params;
+    assert!(
+        matches!(params.footprint, Footprint::Rectangle { .. }),
+        "{:?}",
+        params.footprint
+    );
+    assert_eq!(params.footprint.validate(), Ok(()));
+    assert_eq!(params.validate(), Ok(()));
+    assert_eq!(
+        harness.state().changes,
+        1,
+        "the choice is reported as a change"
+    );
+    // Its drag values cannot make it invalid, whatever is typed.
+    for extreme in [1e12, -1e12, 0.0] {
+        for label in ["footprint length", "footprint width", "centre offset"] {
+            harness.get_by_label(label).set_value_accesskit(extreme);
+            harness.run();
+            let params = &harness.state().params;
+            assert_eq!(params.validate(), Ok(()), "{label} = {extreme}");
+        }
+    }
+    harness.get_by_label("Polygon").click();
+    harness.run();
+    harness.get_by_label("pentagon").click();
+    harness.run();
+    let params = &harness.state().params;
+    assert!(
+        matches!(&params.footprint, Footprint::Polygon { vertices_m } if vertices_m.len() == 5)
+    );
+    assert_eq!(params.validate(), Ok(()));
+    harness.get_by_label("Disc").click();
+    harness.run();
+    assert_eq!(harness.state().params.footprint, Footprint::Disc);
+}

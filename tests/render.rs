@@ -744,3 +744,68 @@ fn egui_bridge_without_install_draws_nothing_and_does_not_panic() {
     let centre = img.get_pixel(100, 80).0;
     assert!(!close(centre, palette::ROBOT_A, 10), "{centre:?}");
 }
+
+/// A rectangle footprint at a known pose: its outline passes through the rotated corners'
+/// screen positions (through the camera), edge midpoints are drawn, the inside stays free; the
+/// disc footprint adds no outline (its drawing is the robot marker, unchanged).
+#[test]
+fn rectangle_footprint_outline_is_drawn_at_its_rotated_corners() {
+    use dwa_planner::{Footprint, Params, Pose};
+    use dwa_studio::render::scene_from_run::{add_footprints, footprint_outline};
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut params = Params::paper_improved();
+    assert!(footprint_outline(&params, Pose::new(4.0, 3.0, 0.0), palette::ROBOT_A, 3.0).is_none());
+    let mut disc_scene = Scene::default();
+    add_footprints(
+        &mut disc_scene,
+        &params,
+        Pose::new(4.0, 3.0, 0.0),
+        palette::ROBOT_A,
+        None,
+        None,
+    );
+    assert!(disc_scene.outlines.is_empty(), "a disc adds no outline");
+
+    params.footprint = Footprint::Rectangle {
+        length_m: 3.0,
+        width_m: 1.6,
+        center_offset_m: 0.5,
+    };
+    let pose = Pose::new(4.0, 3.0, 30f64.to_radians());
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = false;
+    let outline = footprint_outline(&params, pose, palette::ROBOT_A, 3.0).expect("a rectangle");
+    scene.outlines.push(outline);
+    let img = off.render(&scene, &cam, W, H).expect("render");
+
+    // The corners by hand: the rectangle's centre lies 0.5 m behind the rotation centre.
+    let (c, s) = (pose.heading_rad.cos(), pose.heading_rad.sin());
+    let corners: Vec<[f64; 2]> = [[-2.0, -0.8], [1.0, -0.8], [1.0, 0.8], [-2.0, 0.8]]
+        .iter()
+        .map(|[x, y]| [pose.x + c * x - s * y, pose.y + s * x + c * y])
+        .collect();
+    for (i, corner) in corners.iter().enumerate() {
+        let got = pixel_at(&img, *corner, &cam);
+        assert!(
+            close(got, palette::ROBOT_A, 3),
+            "corner {i} {corner:?}: {got:?}"
+        );
+        let next = corners[(i + 1) % 4];
+        let mid = [0.5 * (corner[0] + next[0]), 0.5 * (corner[1] + next[1])];
+        let got = pixel_at(&img, mid, &cam);
+        assert!(close(got, palette::ROBOT_A, 3), "edge {i} middle: {got:?}");
+    }
+    // Only the outline: the rotation centre and the rectangle's centre stay free.
+    assert_eq!(pixel_at(&img, [pose.x, pose.y], &cam), palette::FREE);
+    let centre = [pose.x - 0.5 * c, pose.y - 0.5 * s];
+    assert_eq!(pixel_at(&img, centre, &cam), palette::FREE);
+    // An unrotated corner (heading 0) is not drawn.
+    assert_eq!(
+        pixel_at(&img, [pose.x + 1.0, pose.y - 0.8], &cam),
+        palette::FREE
+    );
+    if let Some(path) = std::env::var_os("DWA_RENDER_FOOTPRINT") {
+        save_png(&img, std::path::Path::new(&path)).expect("save");
+    }
+}

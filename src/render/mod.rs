@@ -41,7 +41,7 @@ pub use offscreen::{
 pub use palette::score_color;
 pub use renderer::{PrepareStats, Renderer};
 pub use scene::{
-    CandidateKind, CandidatePath, DistanceImage, GoalMarker, GridImage, LineStyle, RobotMarker,
-    Scene, StartMarker, Trail,
+    CandidateKind, CandidatePath, DistanceImage, GoalMarker, GridImage, LineStyle, Outline,
+    RobotMarker, Scene, StartMarker, Trail,
 };
 pub use scene_from_run::{scene_from_run, SceneOptions};

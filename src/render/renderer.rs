@@ -8,7 +8,7 @@ use super::grid_lines::GridLinesLayer;
 use super::lines::LinePipeline;
 use super::markers::MarkerLayer;
 use super::scene::Scene;
-use super::trail::TrailLayer;
+use super::trail::{OutlineLayer, TrailLayer};
 use super::trajectories::TrajectoryLayer;
 
 /// What the last [`Renderer::prepare`] did, for tests and the status bar.
@@ -48,6 +48,7 @@ pub struct Renderer {
     trajectories: TrajectoryLayer,
     trail: TrailLayer,
     markers: MarkerLayer,
+    outlines: OutlineLayer,
     stats: PrepareStats,
 }
 
@@ -83,6 +84,7 @@ impl Renderer {
             trajectories: TrajectoryLayer::new(),
             trail: TrailLayer::new(),
             markers: MarkerLayer::new(device, &view_layout, target),
+            outlines: OutlineLayer::new(),
             view_buffer,
             view_bind_group,
             stats: PrepareStats::default(),
@@ -117,6 +119,7 @@ impl Renderer {
         self.trail
             .prepare(device, queue, &scene.trails, &scene.style);
         self.markers.prepare(device, queue, scene);
+        self.outlines.prepare(device, queue, &scene.outlines);
         self.stats = PrepareStats {
             grid_upload: self.grid.last_upload(),
             candidate_segments: self.trajectories.segment_count(),
@@ -134,6 +137,7 @@ impl Renderer {
         self.trajectories.paint(pass, &self.line_pipeline);
         self.trail.paint(pass, &self.line_pipeline);
         self.markers.paint(pass);
+        self.outlines.paint(pass, &self.line_pipeline);
     }
 
     /// What the last `prepare` uploaded.

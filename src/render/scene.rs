@@ -202,6 +202,17 @@ pub struct RobotMarker {
     pub sensor_range_m: Option<f32>,
 }
 
+/// A closed outline (a robot footprint that is not a disc), drawn over the markers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    /// Vertices in world metres; the last joins the first.
+    pub points_m: Vec<[f32; 2]>,
+    /// Line colour.
+    pub color: Rgba8,
+    /// Line width, points.
+    pub width_pt: f32,
+}
+
 /// The start pose marker.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StartMarker {
@@ -245,7 +256,7 @@ impl Default for LineStyle {
 }
 
 /// Everything one canvas frame shows. Layers are drawn in field order, bottom to top: grid,
-/// grid lines, distance overlay, candidates, trails, markers.
+/// grid lines, distance overlay, candidates, trails, markers, outlines.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The occupancy grid; `None` draws only the background.
@@ -260,6 +271,8 @@ pub struct Scene {
     pub trails: Vec<Trail>,
     /// Robot discs.
     pub robots: Vec<RobotMarker>,
+    /// Closed outlines (non-disc footprints), drawn last.
+    pub outlines: Vec<Outline>,
     /// The start marker.
     pub start: Option<StartMarker>,
     /// The goal marker.
@@ -277,6 +290,7 @@ impl Default for Scene {
             candidates: Vec::new(),
             trails: Vec::new(),
             robots: Vec::new(),
+            outlines: Vec::new(),
             start: None,
             goal: None,
             style: LineStyle::default(),
@@ -315,6 +329,9 @@ impl Scene {
         }
         for r in &self.robots {
             add(r.position_m, r.radius_m);
+        }
+        for o in &self.outlines {
+            o.points_m.iter().for_each(|&p| add(p, 0.0));
         }
         if let Some(s) = self.start {
             add(s.position_m, 0.0);

@@ -8,12 +8,12 @@
 use std::sync::Arc;
 
 use dwa_planner::robot::rollout;
-use dwa_planner::{CycleRecord, DistanceField, Grid, Params, Pose, Run};
+use dwa_planner::{CycleRecord, DistanceField, Footprint, Grid, Params, Pose, Run};
 
-use super::palette::Rgba8;
+use super::palette::{self, Rgba8};
 use super::scene::{
     cell, next_revision, robot_color, CandidateKind, CandidatePath, DistanceImage, GoalMarker,
-    GridImage, RobotMarker, Scene, StartMarker, Trail,
+    GridImage, Outline, RobotMarker, Scene, StartMarker, Trail,
 };
 
 /// What [`scene_from_run`] includes.
@@ -199,7 +199,7 @@ pub fn robot_marker(run: &Run, color: Rgba8, sensor_circle: bool) -> RobotMarker
     RobotMarker {
         position_m: point(&pose),
         heading_rad: pose.heading_rad as f32,
-        radius_m: run.params().robot_radius_m as f32,
+        radius_m: marker_radius_m(run.params()),
         color,
         sensor_range_m: run
             .params()
@@ -233,6 +233,14 @@ pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
         tolerance_m: run.params().goal_tolerance_m as f32,
     });
     add_robot(&mut scene, run, robot_color(0), options.sensor_circle);
+    add_footprints(
+        &mut scene,
+        run.params(),
+        run.pose(),
+        robot_color(0),
+        run.trace().last(),
+        Some(start),
+    );
     scene
 }
 
@@ -240,4 +248,86 @@ pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
 pub fn add_robot(scene: &mut Scene, run: &Run, color: Rgba8, sensor_circle: bool) {
     scene.trails.push(trail(run, color));
     scene.robots.push(robot_marker(run, color, sensor_circle));
+}
+
+/// Line width of the robot's footprint outline, points.
+pub const FOOTPRINT_WIDTH_PT: f32 = 2.0;
+/// Line width of the faint footprints along the chosen trajectory and at the start, points.
+pub const FOOTPRINT_FAINT_WIDTH_PT: f32 = 1.25;
+/// Every this many predicted poses of the chosen trajectory gets a faint footprint.
+pub const FOOTPRINT_EVERY: usize = 5;
+/// Alpha of the faint footprints.
+const FOOTPRINT_FAINT_ALPHA: u8 = 110;
+
+/// The radius of the robot marker: the disc itself for the disc footprint; 0 (the marker's
+/// minimum on-screen size, a dot with its heading) for a polygon, whose outline shows the body.
+pub fn marker_radius_m(params: &Params) -> f32 {
+    match params.footprint {
+        Footprint::Disc => params.robot_radius_m as f32,
+        _ => 0.0,
+    }
+}
+
+/// The closed outline of the robot's footprint at `pose`; `None` for the disc (drawn as the
+/// robot marker) and for an invalid footprint (which `Params::validate` refuses anyway).
+pub fn footprint_outline(
+    params: &Params,
+    pose: Pose,
+    color: Rgba8,
+    width_pt: f32,
+) -> Option<Outline> {
+    let shape = params.footprint.shape().ok().flatten()?;
+    Some(Outline {
+        points_m: shape
+            .placed(pose)
+            .iter()
+            .map(|v| [v[0] as f32, v[1] as f32])
+            .collect(),
+        color,
+        width_pt,
+    })
+}
+
+/// Adds the footprint outlines of a non-disc robot: at `robot` (solid, `color`), at every
+/// [`FOOTPRINT_EVERY`]th predicted pose of the command `record` chose (faint), and at `start`
+/// (faint, the start marker's colour). Adds nothing for the disc, so its drawing is unchanged.
+pub fn add_footprints(
+    scene: &mut Scene,
+    params: &Params,
+    robot: Pose,
+    color: Rgba8,
+    record: Option<&CycleRecord>,
+    start: Option<Pose>,
+) {
+    if matches!(params.footprint, Footprint::Disc) {
+        return;
+    }
+    if let Some(start) = start {
+        let faint = palette::with_alpha(palette::START, FOOTPRINT_FAINT_ALPHA + 40);
+        scene.outlines.extend(footprint_outline(
+            params,
+            start,
+            faint,
+            FOOTPRINT_FAINT_WIDTH_PT,
+        ));
+    }
+    if let Some(record) = record.filter(|r| r.chosen_index.is_some()) {
+        let faint = palette::with_alpha(color, FOOTPRINT_FAINT_ALPHA);
+        let poses = rollout(record.pose, record.twist, params);
+        for pose in poses
+            .iter()
+            .skip(FOOTPRINT_EVERY - 1)
+            .step_by(FOOTPRINT_EVERY)
+        {
+            scene.outlines.extend(footprint_outline(
+                params,
+                *pose,
+                faint,
+                FOOTPRINT_FAINT_WIDTH_PT,
+            ));
+        }
+    }
+    scene
+        .outlines
+        .extend(footprint_outline(params, robot, color, FOOTPRINT_WIDTH_PT));
 }

@@ -2,7 +2,7 @@
 //! colour, drawn over the candidates.
 
 use super::lines::{push_polyline, LineBatch, LineInstance, LinePipeline, Stroke};
-use super::scene::{LineStyle, Trail};
+use super::scene::{LineStyle, Outline, Trail};
 
 /// GPU state of the trail layer.
 pub(crate) struct TrailLayer {
@@ -33,6 +33,52 @@ impl TrailLayer {
                 dash_pt: 0.0,
             };
             push_polyline(&mut self.scratch, &trail.points_m, stroke);
+        }
+        self.batch.upload(device, queue, &self.scratch);
+    }
+
+    pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {
+        self.batch.paint(pass, pipeline);
+    }
+}
+
+/// GPU state of the outline layer: closed polylines (non-disc footprints) over the markers,
+/// through the same line pipeline as the trails.
+pub(crate) struct OutlineLayer {
+    batch: LineBatch,
+    scratch: Vec<LineInstance>,
+    closed: Vec<[f32; 2]>,
+}
+
+impl OutlineLayer {
+    pub(crate) fn new() -> Self {
+        Self {
+            batch: LineBatch::new("outline segments"),
+            scratch: Vec::new(),
+            closed: Vec::new(),
+        }
+    }
+
+    pub(crate) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        outlines: &[Outline],
+    ) {
+        self.scratch.clear();
+        for outline in outlines {
+            let Some(&first) = outline.points_m.first() else {
+                continue;
+            };
+            self.closed.clear();
+            self.closed.extend_from_slice(&outline.points_m);
+            self.closed.push(first);
+            let stroke = Stroke {
+                color: outline.color,
+                width_pt: outline.width_pt,
+                dash_pt: 0.0,
+            };
+            push_polyline(&mut self.scratch, &self.closed, stroke);
         }
         self.batch.upload(device, queue, &self.scratch);
     }

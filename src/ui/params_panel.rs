@@ -9,7 +9,7 @@
 use std::ops::RangeInclusive;
 
 use dwa_planner::window::sample_count;
-use dwa_planner::{Improvements, Normalization, Params};
+use dwa_planner::{Footprint, Improvements, Normalization, Params};
 use egui::{CollapsingHeader, DragValue, Grid, RichText, Ui};
 
 use super::help;
@@ -55,6 +55,9 @@ pub fn params_ui(ui: &mut Ui, params: &mut Params) -> bool {
     CollapsingHeader::new("Robot (Table 2)")
         .default_open(true)
         .show(ui, |ui| robot_ui(ui, params));
+    CollapsingHeader::new("Footprint")
+        .default_open(true)
+        .show(ui, |ui| footprint_ui(ui, params));
     CollapsingHeader::new("Sampling (Table 3)")
         .default_open(true)
         .show(ui, |ui| sampling_ui(ui, params));
@@ -282,6 +285,139 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
                 true,
             );
         });
+}
+
+/// Hover text of the footprint choice.
+const FOOTPRINT_HINT: &str = "The robot's shape for clearance and collisions. Disc: the robot \
+radius. Rectangle and polygons: the exact distance from the placed shape to the nearest obstacle \
+square or the map border, about the rotation centre (robot frame: x ahead, y left).";
+/// Hover text of the rectangle's centre offset.
+const OFFSET_HINT: &str = "How far the rotation centre lies ahead of the rectangle's centre \
+(negative: behind it), at most half the length either way.";
+/// The rectangle chosen when switching from another footprint (the bench's 0.5 × 0.3 m).
+const DEFAULT_RECTANGLE: Footprint = Footprint::Rectangle {
+    length_m: 0.5,
+    width_m: 0.3,
+    center_offset_m: 0.0,
+};
+
+/// A triangle pointing ahead, robot frame, metres.
+pub fn triangle_preset() -> Footprint {
+    Footprint::Polygon {
+        vertices_m: vec![[0.35, 0.0], [-0.2, 0.2], [-0.2, -0.2]],
+    }
+}
+
+/// A regular pentagon of circumradius 0.25 m with a vertex straight ahead, robot frame.
+pub fn pentagon_preset() -> Footprint {
+    let vertices_m = (0..5)
+        .map(|i| {
+            let angle = f64::from(i) * std::f64::consts::TAU / 5.0;
+            [0.25 * angle.cos(), 0.25 * angle.sin()]
+        })
+        .collect();
+    Footprint::Polygon { vertices_m }
+}
+
+fn footprint_ui(ui: &mut Ui, params: &mut Params) {
+    let footprint = &mut params.footprint;
+    ui.horizontal(|ui| {
+        let is_disc = matches!(footprint, Footprint::Disc);
+        let is_rect = matches!(footprint, Footprint::Rectangle { .. });
+        let is_polygon = matches!(footprint, Footprint::Polygon { .. });
+        if ui
+            .selectable_label(is_disc, "Disc")
+            .on_hover_text(FOOTPRINT_HINT)
+            .clicked()
+        {
+            *footprint = Footprint::Disc;
+        }
+        if ui
+            .selectable_label(is_rect, "Rectangle")
+            .on_hover_text(FOOTPRINT_HINT)
+            .clicked()
+            && !is_rect
+        {
+            *footprint = DEFAULT_RECTANGLE;
+        }
+        if ui
+            .selectable_label(is_polygon, "Polygon")
+            .on_hover_text(FOOTPRINT_HINT)
+            .clicked()
+            && !is_polygon
+        {
+            *footprint = triangle_preset();
+        }
+    });
+    match footprint {
+        Footprint::Disc => {
+            ui.weak("a disc of the robot radius (Robot section)");
+        }
+        Footprint::Rectangle {
+            length_m,
+            width_m,
+            center_offset_m,
+        } => {
+            Grid::new("params_footprint")
+                .num_columns(2)
+                .striped(true)
+                .show(ui, |ui| {
+                    number_row(
+                        ui,
+                        ("footprint length", FOOTPRINT_HINT),
+                        length_m,
+                        0.05..=2.0,
+                        0.005,
+                        " m",
+                        true,
+                    );
+                    number_row(
+                        ui,
+                        ("footprint width", FOOTPRINT_HINT),
+                        width_m,
+                        0.05..=2.0,
+                        0.005,
+                        " m",
+                        true,
+                    );
+                    let half = 0.5 * *length_m;
+                    // A shorter length may leave the old offset outside the new range.
+                    *center_offset_m = center_offset_m.clamp(-half, half);
+                    number_row(
+                        ui,
+                        ("centre offset", OFFSET_HINT),
+                        center_offset_m,
+                        -half..=half,
+                        0.005,
+                        " m",
+                        true,
+                    );
+                });
+        }
+        Footprint::Polygon { vertices_m } => {
+            let text = vertices_m
+                .iter()
+                .map(|v| format!("({:.2}, {:.2})", v[0], v[1]))
+                .collect::<Vec<_>>()
+                .join(" ");
+            ui.weak(format!("vertices (m, robot frame): {text}"));
+        }
+    }
+    if matches!(footprint, Footprint::Polygon { .. }) {
+        ui.horizontal(|ui| {
+            ui.label("preset");
+            if ui.button("triangle").clicked() {
+                *footprint = triangle_preset();
+            }
+            if ui.button("pentagon").clicked() {
+                *footprint = pentagon_preset();
+            }
+        });
+    }
+    if let Err(message) = footprint.validate() {
+        // Only a footprint loaded from a file can get here: the controls keep it valid.
+        ui.colored_label(palette::BAD, message);
+    }
 }
 
 fn sampling_ui(ui: &mut Ui, params: &mut Params) {
