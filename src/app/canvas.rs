@@ -399,6 +399,11 @@ impl Canvas {
                 ]);
                 painter.circle_stroke(p, 6.0, accent);
                 painter.arrow(p, tip - p, accent);
+                // A non-disc footprint previews its outline at the pose being placed.
+                if let Ok(Some(shape)) = state.run.params().footprint.shape() {
+                    let outline = shape.placed(pose).into_iter().map(to_screen).collect();
+                    painter.add(egui::Shape::closed_line(outline, accent));
+                }
             }
             None => {}
         }
@@ -500,10 +505,19 @@ impl Canvas {
         scene.robots.push(RobotMarker {
             position_m: [pose.x as f32, pose.y as f32],
             heading_rad: pose.heading_rad as f32,
-            radius_m: run.params().robot_radius_m as f32,
+            radius_m: scene_from_run::marker_radius_m(run.params()),
             color: robot_color(0),
             sensor_range_m: run.params().sensor_range_m.map(|r| r as f32),
         });
+        // Non-disc footprints: outlines at the robot, along the chosen path and at the start.
+        scene_from_run::add_footprints(
+            &mut scene,
+            run.params(),
+            pose,
+            robot_color(0),
+            record,
+            Some(state.map.start),
+        );
         if let Some(other) = &state.compare.run {
             // Compare mode: the original planner's robot and trail in the second colour, at
             // the same cycle (lockstep); its candidates stay hidden to keep the map readable.
@@ -541,10 +555,16 @@ fn add_compare_robot(scene: &mut Scene, run: &dwa_planner::Run, shown: Option<us
     scene.robots.push(RobotMarker {
         position_m: [pose.x as f32, pose.y as f32],
         heading_rad: pose.heading_rad as f32,
-        radius_m: run.params().robot_radius_m as f32,
+        radius_m: scene_from_run::marker_radius_m(run.params()),
         color,
         sensor_range_m: None,
     });
+    scene.outlines.extend(scene_from_run::footprint_outline(
+        run.params(),
+        pose,
+        color,
+        scene_from_run::FOOTPRINT_WIDTH_PT,
+    ));
 }
 
 /// The candidate path nearest `at_m` (world metres) within `radius_m`. Paths within `tie_m` of
