@@ -788,7 +788,7 @@ fn choosing_rectangle_sets_a_valid_rectangle_footprint() {
     let mut harness = params_harness(Params::paper_improved());
     harness.run();
     assert_eq!(harness.state().params.footprint, Footprint::Disc);
-    harness.get_by_label("Rectangle").click();
+    harness.get_by_label("rectangle").click();
     harness.run();
     let params = &harness.state().params;
     assert!(
@@ -812,7 +812,7 @@ fn choosing_rectangle_sets_a_valid_rectangle_footprint() {
             assert_eq!(params.validate(), Ok(()), "{label} = {extreme}");
         }
     }
-    harness.get_by_label("Polygon").click();
+    harness.get_by_label("polygon").click();
     harness.run();
     harness.get_by_label("pentagon").click();
     harness.run();
@@ -821,7 +821,7 @@ fn choosing_rectangle_sets_a_valid_rectangle_footprint() {
         matches!(&params.footprint, Footprint::Polygon { vertices_m } if vertices_m.len() == 5)
     );
     assert_eq!(params.validate(), Ok(()));
-    harness.get_by_label("Disc").click();
+    harness.get_by_label("disc").click();
     harness.run();
     assert_eq!(harness.state().params.footprint, Footprint::Disc);
 }

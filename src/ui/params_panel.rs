@@ -321,19 +321,20 @@ pub fn pentagon_preset() -> Footprint {
 
 fn footprint_ui(ui: &mut Ui, params: &mut Params) {
     let footprint = &mut params.footprint;
+    // Lower-case names: the editor's "Rectangle" tool already owns that accessible label.
     ui.horizontal(|ui| {
         let is_disc = matches!(footprint, Footprint::Disc);
         let is_rect = matches!(footprint, Footprint::Rectangle { .. });
         let is_polygon = matches!(footprint, Footprint::Polygon { .. });
         if ui
-            .selectable_label(is_disc, "Disc")
+            .selectable_label(is_disc, "disc")
             .on_hover_text(FOOTPRINT_HINT)
             .clicked()
         {
             *footprint = Footprint::Disc;
         }
         if ui
-            .selectable_label(is_rect, "Rectangle")
+            .selectable_label(is_rect, "rectangle")
             .on_hover_text(FOOTPRINT_HINT)
             .clicked()
             && !is_rect
@@ -341,7 +342,7 @@ fn footprint_ui(ui: &mut Ui, params: &mut Params) {
             *footprint = DEFAULT_RECTANGLE;
         }
         if ui
-            .selectable_label(is_polygon, "Polygon")
+            .selectable_label(is_polygon, "polygon")
             .on_hover_text(FOOTPRINT_HINT)
             .clicked()
             && !is_polygon
