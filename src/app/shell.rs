@@ -278,10 +278,14 @@ impl<A: ShellApp> Shell<A> {
             gpu.config.height = size.height;
             gpu.surface.configure(&gpu.render_state.device, &gpu.config);
         }
+        let mut reconfigure_after_present = false;
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) => Some(frame),
             wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
-                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+                // Still drawable. wgpu refuses `configure` while a frame from
+                // `get_current_texture` is held (a validation error that ended the app on a
+                // quick resize), so the surface is reconfigured once this frame is presented.
+                reconfigure_after_present = true;
                 Some(frame)
             }
             wgpu::CurrentSurfaceTexture::Outdated => {
@@ -351,6 +355,9 @@ impl<A: ShellApp> Shell<A> {
             );
             window.pre_present_notify();
             rs.queue.present(frame);
+            if reconfigure_after_present {
+                gpu.surface.configure(&rs.device, &gpu.config);
+            }
         }
         let mut renderer = gpu.render_state.renderer.write();
         for id in textures.free.drain() {
