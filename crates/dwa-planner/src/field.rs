@@ -443,32 +443,48 @@ impl DistanceField {
         }
     }
 
-    /// Recomputes `below` and `above` for the columns `[c0, c1)`.
+    /// Recomputes `below` and `above` for the columns `[c0, c1)`, a row at a time from the
+    /// row before (whole-row slices, so the selects vectorise).
     fn build_columns(&mut self, grid: &Grid, c0: usize, c1: usize) {
         let (w, h) = (self.width, self.height);
+        if c0 >= c1 {
+            return;
+        }
         let cells = grid.cells();
         for j in 0..h {
             let row = j * w;
-            for c in c0..c1 {
-                self.below[row + c] = if cells[row + c] {
-                    (j + 1) as u16
-                } else if j > 0 {
-                    self.below[row - w + c]
-                } else {
-                    0
-                };
+            let occupied = &cells[row + c0..row + c1];
+            let mark = (j + 1) as u16;
+            if j == 0 {
+                let out = &mut self.below[c0..c1];
+                for (o, &c) in out.iter_mut().zip(occupied) {
+                    *o = if c { mark } else { 0 };
+                }
+            } else {
+                let (done, rest) = self.below.split_at_mut(row);
+                let prev = &done[row - w + c0..row - w + c1];
+                let out = &mut rest[c0..c1];
+                for ((o, &p), &c) in out.iter_mut().zip(prev).zip(occupied) {
+                    *o = if c { mark } else { p };
+                }
             }
         }
         for j in (0..h).rev() {
             let row = j * w;
-            for c in c0..c1 {
-                self.above[row + c] = if cells[row + c] {
-                    j as u16
-                } else if j + 1 < h {
-                    self.above[row + w + c]
-                } else {
-                    h as u16
-                };
+            let occupied = &cells[row + c0..row + c1];
+            let mark = j as u16;
+            if j + 1 == h {
+                let out = &mut self.above[row + c0..row + c1];
+                for (o, &c) in out.iter_mut().zip(occupied) {
+                    *o = if c { mark } else { h as u16 };
+                }
+            } else {
+                let (head, next) = self.above.split_at_mut(row + w);
+                let prev = &next[c0..c1];
+                let out = &mut head[row + c0..row + c1];
+                for ((o, &p), &c) in out.iter_mut().zip(prev).zip(occupied) {
+                    *o = if c { mark } else { p };
+                }
             }
         }
     }
