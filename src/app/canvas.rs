@@ -61,10 +61,13 @@ pub struct Canvas {
     fitted_size: Option<[f32; 2]>,
     grid_cache: Option<(u64, Arc<GridImage>)>,
     distance_cache: Option<(u64, Arc<DistanceImage>)>,
-    /// The shown cycle's candidate paths, keyed by (`AppState::run_generation`, cycle index):
-    /// a cycle's record never changes, so its 30-pose rollouts are computed once, not every
-    /// frame (3 700 of them in the dense window).
-    candidate_cache: Option<((u64, usize), Arc<Vec<CandidatePath>>)>,
+    /// The last frame's scene, with the key of the candidates it holds ([`CandidateKey`];
+    /// `None`: none). A cycle's record never changes, so while the same cycle is shown its
+    /// 30-pose rollouts (3 700 of them in the dense window) are neither recomputed nor
+    /// copied: the next scene takes them over.
+    last_scene: Option<(Option<CandidateKey>, Arc<Scene>)>,
+    /// Candidate paths computed for picking before this frame's scene was built.
+    pick_paths: Option<(CandidateKey, Vec<CandidatePath>)>,
     /// The Inspect tool is active: the pointer picks candidates instead of editing.
     pub inspect: bool,
     /// The candidate (index into the shown cycle's candidates) under the cursor while
@@ -134,13 +137,15 @@ impl Canvas {
         }
 
         let scene = self.scene(state);
-        ui.painter().add(egui_bridge::canvas_callback(
-            rect,
-            Arc::new(scene),
-            self.camera,
-        ));
+        ui.painter()
+            .add(egui_bridge::canvas_callback(rect, scene, self.camera));
         self.overlay_ui(ui, state, rect, inspecting);
         self.highlight_ui(ui, state, rect, *inspected);
+    }
+
+    /// The scene the canvas handed to the renderer last frame (headless measurements).
+    pub fn last_scene(&self) -> Option<&Arc<Scene>> {
+        self.last_scene.as_ref().map(|(_, scene)| scene)
     }
 
     /// Whether the pointer picks candidates this frame: the Inspect tool, or Alt held.
@@ -148,20 +153,45 @@ impl Canvas {
         self.inspect || ui.input(|i| i.modifiers.alt)
     }
 
-    /// The shown cycle's candidate paths as the renderer draws them (cached per cycle).
-    pub fn candidate_paths(&mut self, state: &AppState) -> Option<Arc<Vec<CandidatePath>>> {
-        let trace = state.run.trace();
-        let shown = crate::ui::shown_cycle(state.selected_cycle, trace.len())?;
-        let record = trace.get(shown)?;
-        let key = (state.run_generation, shown);
-        if let Some((k, paths)) = &self.candidate_cache {
+    /// Calls `f` with the shown cycle's candidate paths as the renderer draws them (the last
+    /// scene's when it shows that cycle, else computed once and kept for the next scene).
+    /// `None` when no cycle has run.
+    pub fn with_candidate_paths<R>(
+        &mut self,
+        state: &AppState,
+        f: impl FnOnce(&[CandidatePath]) -> R,
+    ) -> Option<R> {
+        let key = candidate_key(state)?;
+        if let Some((Some(k), scene)) = &self.last_scene {
             if *k == key {
-                return Some(paths.clone());
+                return Some(f(&scene.candidates));
             }
         }
-        let paths = Arc::new(scene_from_run::candidate_paths(record, state.run.params()));
-        self.candidate_cache = Some((key, paths.clone()));
-        Some(paths)
+        if self.pick_paths.as_ref().is_none_or(|(k, _)| *k != key) {
+            let paths = fresh_candidate_paths(state, key);
+            self.pick_paths = Some((key, paths));
+        }
+        self.pick_paths.as_ref().map(|(_, paths)| f(paths))
+    }
+
+    /// The candidate paths for this frame's scene: moved out of the last scene (or the
+    /// picking cache) when they are the same cycle's, computed otherwise.
+    fn take_candidate_paths(&mut self, state: &AppState, key: CandidateKey) -> Vec<CandidatePath> {
+        match self.last_scene.take() {
+            Some((Some(k), scene)) if k == key => {
+                // The renderer has dropped last frame's scene by now: no copy. If it has
+                // not, a copy is still cheaper than the rollouts.
+                return match Arc::try_unwrap(scene) {
+                    Ok(scene) => scene.candidates,
+                    Err(scene) => scene.candidates.clone(),
+                };
+            }
+            other => self.last_scene = other,
+        }
+        match self.pick_paths.take() {
+            Some((k, paths)) if k == key => paths,
+            _ => fresh_candidate_paths(state, key),
+        }
     }
 
     /// Inspecting: hover highlights the candidate under the cursor, a click puts it into the
@@ -172,21 +202,20 @@ impl Canvas {
         state: &AppState,
         inspected: &mut Option<usize>,
     ) {
-        let paths = if self.view.candidates {
-            self.candidate_paths(state)
-        } else {
-            None
-        };
         let at = response.hover_pos().and_then(|p| self.world_from_screen(p));
         // Point distances in world metres: the camera's scale turns the radius into metres.
         let per_pt = 1.0 / self.camera.pixels_per_m.max(f64::MIN_POSITIVE);
-        self.hovered_candidate = match (&paths, at) {
-            (Some(paths), Some(at)) => pick_candidate(
-                paths,
-                at,
-                f64::from(PICK_RADIUS_PT) * per_pt,
-                f64::from(PICK_TIE_PT) * per_pt,
-            ),
+        self.hovered_candidate = match at {
+            Some(at) if self.view.candidates => self
+                .with_candidate_paths(state, |paths| {
+                    pick_candidate(
+                        paths,
+                        at,
+                        f64::from(PICK_RADIUS_PT) * per_pt,
+                        f64::from(PICK_TIE_PT) * per_pt,
+                    )
+                })
+                .flatten(),
             _ => None,
         };
         if response.clicked_by(PointerButton::Primary) {
@@ -242,26 +271,31 @@ impl Canvas {
         if !self.view.candidates || (inspected.is_none() && self.hovered_candidate.is_none()) {
             return;
         }
-        let Some(paths) = self.candidate_paths(state) else {
+        let camera = self.camera;
+        let size = [rect.width(), rect.height()];
+        let hovered = self.hovered_candidate;
+        let Some((inspected_line, hovered_line)) = self.with_candidate_paths(state, |paths| {
+            let line = |index: usize| -> Vec<Pos2> {
+                paths.get(index).map_or_else(Vec::new, |path| {
+                    path.points_m
+                        .iter()
+                        .map(|&[x, y]| {
+                            let [sx, sy] =
+                                camera.screen_from_world([f64::from(x), f64::from(y)], size);
+                            Pos2::new(rect.min.x + sx, rect.min.y + sy)
+                        })
+                        .collect()
+                })
+            };
+            (
+                inspected.map(line),
+                hovered.filter(|&i| Some(i) != inspected).map(line),
+            )
+        }) else {
             return;
         };
         let painter = ui.painter_at(rect);
-        let size = [rect.width(), rect.height()];
-        let line = |index: usize| -> Vec<Pos2> {
-            paths.get(index).map_or_else(Vec::new, |path| {
-                path.points_m
-                    .iter()
-                    .map(|&[x, y]| {
-                        let [sx, sy] = self
-                            .camera
-                            .screen_from_world([f64::from(x), f64::from(y)], size);
-                        Pos2::new(rect.min.x + sx, rect.min.y + sy)
-                    })
-                    .collect()
-            })
-        };
-        if let Some(i) = inspected {
-            let points = line(i);
+        if let Some(points) = inspected_line {
             painter.add(egui::Shape::line(
                 points.clone(),
                 Stroke::new(5.0, egui::Color32::WHITE),
@@ -271,8 +305,7 @@ impl Canvas {
                 Stroke::new(3.0, egui::Color32::from_rgb(220, 30, 30)),
             ));
         }
-        if let Some(i) = self.hovered_candidate.filter(|&i| Some(i) != inspected) {
-            let points = line(i);
+        if let Some(points) = hovered_line {
             painter.add(egui::Shape::line(
                 points.clone(),
                 Stroke::new(4.0, egui::Color32::from_black_alpha(200)),
@@ -468,8 +501,9 @@ impl Canvas {
         image
     }
 
-    /// The scene of this frame.
-    pub fn scene(&mut self, state: &AppState) -> Scene {
+    /// The scene of this frame (kept, so that the next frame can take its candidate paths
+    /// over when the shown cycle is the same).
+    pub fn scene(&mut self, state: &AppState) -> Arc<Scene> {
         let run = &state.run;
         let trace = run.trace();
         let shown = crate::ui::shown_cycle(state.selected_cycle, trace.len());
@@ -482,10 +516,9 @@ impl Canvas {
         if self.view.distance_field {
             scene.distance = Some(self.distance_image(state));
         }
-        if self.view.candidates {
-            if let Some(paths) = self.candidate_paths(state) {
-                scene.candidates = paths.as_ref().clone();
-            }
+        let key = candidate_key(state).filter(|_| self.view.candidates);
+        if let Some(key) = key {
+            scene.candidates = self.take_candidate_paths(state, key);
         }
         let trail_end = match (state.selected_cycle, shown) {
             (Some(_), Some(i)) => (i + 1).min(run.trail().len()),
@@ -531,8 +564,29 @@ impl Canvas {
             position_m: [state.map.goal[0] as f32, state.map.goal[1] as f32],
             tolerance_m: run.params().goal_tolerance_m as f32,
         });
+        let scene = Arc::new(scene);
+        self.last_scene = Some((key, scene.clone()));
         scene
     }
+}
+
+/// Which cycle's candidates: (`AppState::run_generation`, index of the shown cycle).
+type CandidateKey = (u64, usize);
+
+/// The key of the shown cycle's candidates, when a cycle has run.
+fn candidate_key(state: &AppState) -> Option<CandidateKey> {
+    let shown = crate::ui::shown_cycle(state.selected_cycle, state.run.trace().len())?;
+    Some((state.run_generation, shown))
+}
+
+/// The candidate paths of the cycle of `key` (empty if the run has no such cycle).
+fn fresh_candidate_paths(state: &AppState, key: CandidateKey) -> Vec<CandidatePath> {
+    state
+        .run
+        .trace()
+        .get(key.1)
+        .map(|record| scene_from_run::candidate_paths(record, state.run.params()))
+        .unwrap_or_default()
 }
 
 /// Adds compare mode's second robot and its trail to `scene`: at cycle `shown` when the

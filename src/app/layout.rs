@@ -68,6 +68,9 @@ pub struct App {
     fuzzy_editor: crate::ui::FuzzyEditor,
     /// The candidate shown in the inspector (an index into the shown cycle's candidates).
     inspected: Option<usize>,
+    /// Open velocity space at start instead of collapsed (screenshots: a fresh headless
+    /// context cannot click it open).
+    pub expand_views: bool,
 }
 
 impl App {
@@ -94,6 +97,7 @@ impl App {
             fuzzy_views: crate::ui::FuzzyViews::new(),
             fuzzy_editor,
             inspected: None,
+            expand_views: false,
         }
     }
 
@@ -107,6 +111,12 @@ impl App {
     /// picked on the canvas or in velocity space.
     pub fn inspected(&self) -> Option<usize> {
         self.inspected
+    }
+
+    /// Puts candidate `index` of the shown cycle into the inspector (`None` clears it), as
+    /// a click on the canvas or in velocity space does.
+    pub fn set_inspected(&mut self, index: Option<usize>) {
+        self.inspected = index;
     }
 
     /// The app's own work in the last `App::ui` (planner steps, ui build, scene building);
@@ -583,7 +593,7 @@ impl App {
             self.inspected = None;
         }
         egui::CollapsingHeader::new("Velocity space (this cycle's candidates)")
-            .default_open(false)
+            .default_open(self.expand_views)
             .show(ui, |ui| self.velocity_space_ui(ui, record.as_ref()));
         // The inspector stands on its own, so a candidate picked on the canvas is explained
         // without opening velocity space.

@@ -1,0 +1,182 @@
+//! The app's own work per frame with the dense window (issue 5, app side), headless.
+//!
+//! `cargo run --release --example app_frame [-- FRAMES]`
+//!
+//! Builds the app on Map 1 with candidate capture on (the app always captures) and the dense
+//! window of SPEC §9 (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
+//! each frame: one planner cycle, `App::ui` on a 1600 × 1000 headless egui context (this
+//! includes the canvas's scene building), tessellation, and the renderer's buffer preparation
+//! of that scene (`Renderer::prepare`, on whatever adapter wgpu finds; skipped with a note when
+//! there is none). The GPU's own drawing and the present are not part of it. Prints the median
+//! of each part and of their sum, in milliseconds, for frames that run a cycle each (the
+//! worst case: "as fast as possible" playback) and for frames that show the same cycle
+//! (paused, or ×1 playback between cycles). The fastest frame is printed too: on a busy
+//! shared machine it is the better estimate of the work itself.
+
+use std::time::{Duration, Instant};
+
+use dwa_studio::app::{build_app, AppOptions};
+use dwa_studio::render::{headless_device, Renderer, Viewport};
+
+const WIDTH_PT: f32 = 1600.0;
+const HEIGHT_PT: f32 = 1000.0;
+/// Frames run before measuring (panels settle, caches fill).
+const WARMUP_FRAMES: usize = 5;
+
+fn median_ms(samples: &mut [Duration]) -> f64 {
+    if samples.is_empty() {
+        return f64::NAN;
+    }
+    samples.sort_unstable();
+    samples[samples.len() / 2].as_secs_f64() * 1e3
+}
+
+/// A point in time of the frame.
+struct Mark(Instant);
+
+impl Mark {
+    fn now() -> Self {
+        Self(Instant::now())
+    }
+}
+
+/// Durations of one part of the frame.
+#[derive(Default)]
+struct Samples(Vec<Duration>);
+
+impl Samples {
+    fn push(&mut self, from: &Mark, to: &Mark) {
+        self.0.push(to.0 - from.0);
+    }
+
+    /// (median, fastest) in ms; NaN when there are no samples.
+    fn medians(&mut self) -> (f64, f64) {
+        let median = median_ms(&mut self.0);
+        let fastest = self.0.first().map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
+        (median, fastest)
+    }
+}
+
+fn main() {
+    let frames: usize = match std::env::args().nth(1).map(|a| a.parse()) {
+        None => 100,
+        Some(Ok(n)) if n > 0 => n,
+        Some(_) => {
+            eprintln!("usage: app_frame [FRAMES] (a positive number of frames)");
+            std::process::exit(2);
+        }
+    };
+    let mut app = build_app(&AppOptions::default(), None);
+    app.state.set_params(dwa_planner::bench::dense_params());
+    // The renderer's upload, when an adapter is there (llvmpipe will do: only the CPU side of
+    // `prepare` is timed, not the drawing).
+    let mut gpu = match headless_device() {
+        Ok(gpu) => {
+            let renderer = Renderer::new(&gpu.device, wgpu::TextureFormat::Rgba8UnormSrgb);
+            Some((gpu, renderer))
+        }
+        Err(e) => {
+            eprintln!("note: no adapter, buffer preparation not measured: {e}");
+            None
+        }
+    };
+
+    let ctx = egui::Context::default();
+    // Per part: wall-clock samples and on-CPU samples, for stepping and for still frames.
+    let mut stepping_parts: [Samples; 5] = Default::default();
+    let mut still_parts: [Samples; 5] = Default::default();
+    let mut candidates = 0;
+    // First frames that step, then as many that only redraw the same cycle.
+    let stepping = frames + WARMUP_FRAMES;
+    for frame in 0..2 * stepping {
+        let steps = frame < stepping;
+        if steps && app.state.finished() {
+            app.state.reset_run();
+        }
+        let mut marks = vec![Mark::now()];
+        if steps {
+            app.state.step_once();
+        }
+        marks.push(Mark::now());
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(WIDTH_PT, HEIGHT_PT),
+            )),
+            time: Some(frame as f64 / 60.0),
+            predicted_dt: 1.0 / 60.0,
+            ..Default::default()
+        };
+        let output = ctx.run_ui(input, |ui| app.ui(ui));
+        marks.push(Mark::now());
+        let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        marks.push(Mark::now());
+        if let Some((gpu, renderer)) = &mut gpu {
+            // The scene the canvas handed to the render bridge this frame.
+            let scene = app.canvas.last_scene().cloned().unwrap_or_default();
+            let viewport = Viewport {
+                size_pt: app.canvas.rect.map_or([WIDTH_PT, HEIGHT_PT], |r| {
+                    [r.width().max(1.0), r.height().max(1.0)]
+                }),
+                pixels_per_point: 1.0,
+            };
+            renderer.prepare(
+                &gpu.device,
+                &gpu.queue,
+                &scene,
+                &app.canvas.camera,
+                viewport,
+            );
+            candidates = scene.candidates.len();
+        }
+        // The frame is over: the shell drops its paint callbacks (and their scene) here too.
+        drop(primitives);
+        marks.push(Mark::now());
+        let warm = if steps {
+            frame >= WARMUP_FRAMES
+        } else {
+            frame >= stepping + WARMUP_FRAMES
+        };
+        if warm {
+            let parts = if steps {
+                &mut stepping_parts
+            } else {
+                &mut still_parts
+            };
+            for (i, pair) in marks.windows(2).enumerate() {
+                parts[i].push(&pair[0], &pair[1]);
+            }
+            parts[4].push(&marks[0], &marks[4]);
+        }
+    }
+    if let Some((gpu, _)) = &gpu {
+        // Let the device finish the queued uploads before it is dropped.
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+    println!(
+        "app work per frame, dense window ({candidates} candidates drawn), {frames} frames, \
+         in ms, median / fastest frame:"
+    );
+    let names = [
+        "planner step",
+        "App::ui (+ scene)",
+        "tessellate",
+        "renderer prepare",
+        "app work per frame",
+    ];
+    println!(
+        "  {:<20} {:>17} {:>17}",
+        "", "a cycle per frame", "same cycle"
+    );
+    let mut total_ms = f64::NAN;
+    for (i, name) in names.iter().enumerate() {
+        let (a_wall, a_cpu) = stepping_parts[i].medians();
+        let (b_wall, b_cpu) = still_parts[i].medians();
+        if i == 4 {
+            total_ms = a_wall;
+        }
+        println!("  {name:<20} {a_wall:7.3} / {a_cpu:7.3} {b_wall:7.3} / {b_cpu:7.3}");
+    }
+    println!("  (goal: app work per frame < 4 ms)");
+    assert!(total_ms.is_finite(), "the frame time was measured");
+}
