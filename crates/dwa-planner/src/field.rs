@@ -750,6 +750,7 @@ impl<'f> ListBuilder<'f> {
         let radius = self.radius;
         let radius2 = radius * radius;
         let (jj, ji) = (j as i16, j);
+        let mut cand: Vec<(Square, i32)> = Vec::new();
         for i in x0..x1 {
             out.clear();
             let p = (i + 1) as usize;
@@ -795,6 +796,8 @@ impl<'f> ListBuilder<'f> {
                 emit(i, out);
                 continue;
             }
+            // Candidates with their squared gaps (known here, so the filter is a compare).
+            cand.clear();
             let iu = i as usize;
             let below = i32::from(below_here[iu]) - 1;
             let above = i32::from(above_here[iu]);
@@ -803,10 +806,10 @@ impl<'f> ListBuilder<'f> {
             // A square whose gap is not below the current U can never be kept (U only
             // shrinks), so it is not even collected.
             if (db - 1) * (db - 1) < u2 {
-                out.push([ii, below as i16]);
+                cand.push(([ii, below as i16], (db - 1) * (db - 1)));
             }
             if (da - 1) * (da - 1) < u2 {
-                out.push([ii, above as i16]);
+                cand.push(([ii, above as i16], (da - 1) * (da - 1)));
             }
             // Both sides outward in step, so that U shrinks early. Per side: still
             // scanning; the staircases' nearest rows so far (the column blockers dominate
@@ -825,7 +828,7 @@ impl<'f> ListBuilder<'f> {
                     }
                     if row[(a + 1) as usize] {
                         // The row blocker (the ring, at the latest).
-                        out.push([a as i16, jj]);
+                        cand.push(([a as i16, jj], gap_x * gap_x));
                         u2 = u2.min(d * d);
                         alive[side] = false;
                         continue;
@@ -837,8 +840,9 @@ impl<'f> ListBuilder<'f> {
                         if b > lower[side] {
                             lower[side] = b;
                             let gy = ji - b - 1;
-                            if gap_x * gap_x + gy * gy < u2 {
-                                out.push([a as i16, b as i16]);
+                            let g = gap_x * gap_x + gy * gy;
+                            if g < u2 {
+                                cand.push(([a as i16, b as i16], g));
                                 u2 = u2.min(d * d + (gy + 1) * (gy + 1));
                             }
                         }
@@ -848,15 +852,22 @@ impl<'f> ListBuilder<'f> {
                         if t < upper[side] {
                             upper[side] = t;
                             let gy = t - ji - 1;
-                            if gap_x * gap_x + gy * gy < u2 {
-                                out.push([a as i16, t as i16]);
+                            let g = gap_x * gap_x + gy * gy;
+                            if g < u2 {
+                                cand.push(([a as i16, t as i16], g));
                                 u2 = u2.min(d * d + (gy + 1) * (gy + 1));
                             }
                         }
                     }
                 }
             }
-            keep_undominated(out, i, ji, u2, radius2);
+            // Kept: gap below U and within the radius (as `keep_undominated` filters);
+            // only lists longer than the slots need the domination pass.
+            let limit = u2.min(radius2 + 1);
+            out.extend(cand.iter().filter(|c| c.1 < limit).map(|c| c.0));
+            if out.len() > SLOTS {
+                keep_undominated(out, i, ji, u2, radius2);
+            }
             emit(i, out);
         }
     }
