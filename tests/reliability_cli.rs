@@ -478,7 +478,9 @@ fn convert_limited(input: &Path, target: &Path, ignore_signal: bool) -> Output {
     let trap = if ignore_signal { "trap '' XFSZ; " } else { "" };
     Command::new("bash")
         .arg("-c")
-        .arg(format!("{trap}ulimit -c 0; ulimit -f 4; exec \"$0\" \"$@\""))
+        .arg(format!(
+            "{trap}ulimit -c 0; ulimit -f 4; exec \"$0\" \"$@\""
+        ))
         .arg(BIN)
         .arg("convert")
         .arg(input)
