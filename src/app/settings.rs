@@ -17,6 +17,10 @@ use std::path::{Path, PathBuf};
 use dwa_planner::Params;
 use serde::{Deserialize, Serialize};
 
+use super::playback::{Speed, SPEEDS};
+use super::shell::ShellApp;
+use super::App;
+
 /// The settings file's name inside the config folder.
 pub const SETTINGS_FILE: &str = "settings.ron";
 
@@ -226,6 +230,136 @@ pub fn speed_index(speed: Option<f64>, speeds: &[Option<f64>]) -> Option<usize> 
     }
 }
 
+/// The playback menu as [`speed_index`] takes it.
+fn speed_menu() -> Vec<Option<f64>> {
+    SPEEDS
+        .iter()
+        .map(|speed| match speed {
+            Speed::Times(times) => Some(*times),
+            Speed::Max => None,
+        })
+        .collect()
+}
+
+/// Applies `settings` to a freshly built app: parameters, playback speed, and the last map
+/// when `open_last_map` (no map was named on the command line) and the file still exists.
+/// Problems (a map that no longer loads) become the app's usual notices.
+pub fn apply_settings(app: &mut App, settings: &Settings, open_last_map: bool) {
+    if open_last_map {
+        if let Some(path) = settings.last_map.as_deref().filter(|p| p.is_file()) {
+            app.state.open_path(path);
+        }
+    }
+    if settings.params != app.state.params {
+        app.state.set_params(settings.params.clone());
+    }
+    if let Some(index) = speed_index(settings.speed, &speed_menu()) {
+        app.state.playback.speed_index = index;
+    }
+}
+
+/// The settings to save for `app` now: `base` (what was loaded, so fields the app does not
+/// change stay as they were) with the app's map file, parameters and speed, and the window
+/// size last seen.
+pub fn settings_of_app(app: &App, base: &Settings, window_size_pt: Option<[f32; 2]>) -> Settings {
+    let speed = match SPEEDS.get(app.state.playback.speed_index) {
+        Some(Speed::Times(times)) => Some(*times),
+        Some(Speed::Max) => None,
+        None => base.speed,
+    };
+    Settings {
+        window_size_pt: window_size_pt.unwrap_or(base.window_size_pt),
+        last_map: app.state.file.clone(),
+        panels: base.panels,
+        params: app.state.params.clone(),
+        speed,
+    }
+}
+
+/// The app with its settings: loads them at start, and saves them when the window closes.
+pub struct PersistentApp {
+    /// The app itself.
+    pub app: App,
+    store: Option<SettingsStore>,
+    loaded: Settings,
+    /// The window's size in points, as of the last frame.
+    window_size_pt: Option<[f32; 2]>,
+}
+
+impl PersistentApp {
+    /// Wraps `app`: reads `store` (none: nothing is read or written), applies the settings
+    /// (see [`apply_settings`]) and shows a notice when the file was ignored.
+    pub fn start(mut app: App, store: Option<SettingsStore>, open_last_map: bool) -> Self {
+        let loaded = match &store {
+            Some(store) => store.load(),
+            None => LoadedSettings {
+                settings: Settings::default(),
+                notice: None,
+            },
+        };
+        apply_settings(&mut app, &loaded.settings, open_last_map);
+        if let Some(notice) = loaded.notice {
+            app.state.notices.info(notice);
+        }
+        Self {
+            app,
+            store,
+            loaded: loaded.settings,
+            window_size_pt: None,
+        }
+    }
+
+    /// Saves the settings now (also done when the window closes).
+    pub fn save(&self) -> Result<(), String> {
+        match &self.store {
+            Some(store) => store.save(&settings_of_app(
+                &self.app,
+                &self.loaded,
+                self.window_size_pt,
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
+impl ShellApp for PersistentApp {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        let size = ui.ctx().content_rect().size();
+        if size.x.is_finite() && size.y.is_finite() && size.x > 0.0 && size.y > 0.0 {
+            self.window_size_pt = Some([size.x, size.y]);
+        }
+        ShellApp::ui(&mut self.app, ui);
+    }
+
+    fn title(&self) -> String {
+        ShellApp::title(&self.app)
+    }
+
+    fn close_requested(&mut self) -> bool {
+        self.app.close_requested()
+    }
+
+    fn wants_to_quit(&self) -> bool {
+        self.app.wants_to_quit()
+    }
+
+    fn gpu_ready(&mut self, render_state: &egui_wgpu::RenderState) {
+        self.app.gpu_ready(render_state);
+    }
+
+    fn frame_work(&mut self, work: std::time::Duration) {
+        ShellApp::frame_work(&mut self.app, work);
+    }
+
+    fn exiting(&mut self) {
+        self.app.exiting();
+        if let Err(message) = self.save() {
+            // The window is closing: stderr is the one place left to say it.
+            eprintln!("dwa-studio: {message}");
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -321,6 +455,55 @@ mod tests {
             Settings::default().window_size_pt
         );
         assert_eq!(loaded.settings.speed, Settings::default().speed);
+    }
+
+    #[test]
+    fn settings_apply_to_an_app_and_come_back_from_it() {
+        let dir = temp_dir("apply");
+        std::fs::create_dir_all(&dir).expect("dir");
+        let map_path = dir.join("corridor.ron");
+        dwa_planner::save_map(&map_path, &dwa_planner::builtin_map1()).expect("map");
+        let mut params = Params::paper_improved();
+        params.v_max_mps = 0.6;
+        let settings = Settings {
+            last_map: Some(map_path.clone()),
+            params: params.clone(),
+            speed: Some(4.0),
+            ..Settings::default()
+        };
+        let store = SettingsStore::at(dir.join(SETTINGS_FILE));
+        store.save(&settings).expect("save");
+
+        let app = crate::app::build_app(&crate::app::AppOptions::default(), None);
+        let persistent = PersistentApp::start(app, Some(store.clone()), true);
+        let app = &persistent.app;
+        assert_eq!(app.state.file.as_deref(), Some(map_path.as_path()));
+        assert_eq!(app.state.params, params);
+        assert_eq!(app.state.run.params().v_max_mps, 0.6, "the run uses them");
+        assert!(matches!(SPEEDS[app.state.playback.speed_index], Speed::Times(t) if t == 4.0));
+
+        let back = settings_of_app(app, &settings, Some([1000.0, 700.0]));
+        assert_eq!(back.params, params);
+        assert_eq!(back.last_map, Some(map_path.clone()));
+        assert_eq!(back.speed, Some(4.0));
+        assert_eq!(back.window_size_pt, [1000.0, 700.0]);
+        persistent.save().expect("saves");
+        assert_eq!(store.load().settings.last_map, Some(map_path));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_map_named_on_the_command_line_wins_and_a_corrupt_file_leaves_a_notice() {
+        let dir = temp_dir("notice");
+        std::fs::create_dir_all(&dir).expect("dir");
+        let store = SettingsStore::at(dir.join(SETTINGS_FILE));
+        std::fs::write(store.path(), "garbage(").expect("write");
+        let app = crate::app::build_app(&crate::app::AppOptions::default(), None);
+        let before = app.state.notices.items().len();
+        let persistent = PersistentApp::start(app, Some(store), false);
+        assert_eq!(persistent.app.state.notices.items().len(), before + 1);
+        assert_eq!(persistent.app.state.params, Params::paper_improved());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
