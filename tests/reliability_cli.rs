@@ -579,7 +579,7 @@ fn ci_runs_a_short_soak() {
         .expect(".ci/run exists");
     let line = script
         .lines()
-        .find(|l| !l.trim_start().starts_with('#') && l.contains("dwa-studio\" soak --maps"))
+        .find(|l| !l.trim_start().starts_with('#') && l.contains(" soak --maps"))
         .unwrap_or_else(|| panic!(".ci/run has no soak line"));
     let maps: usize = line
         .split("--maps")
