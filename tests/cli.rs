@@ -650,6 +650,44 @@ fn render_ui_writes_the_whole_window() {
 }
 
 #[test]
+fn render_ui_views_opens_the_teaching_views() {
+    let dir = test_dir("render-ui-views");
+    let path = open_map(&dir);
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let out_arg = out.to_string_lossy().into_owned();
+        let mut arguments = vec![
+            "render", "--map", &path, "--out", &out_arg, "--steps", "10", "--width", "1280",
+            "--height", "800", "--ui",
+        ];
+        arguments.extend_from_slice(extra);
+        let output = dwa(&arguments);
+        assert!(
+            output.status.success(),
+            "render failed: {}",
+            stderr(&output)
+        );
+        image::open(&out).expect("a PNG was written").to_rgba8()
+    };
+    let plain = render("plain.png", &[]);
+    let views = render("views.png", &["--views"]);
+    assert_eq!(plain.dimensions(), views.dimensions());
+    let changed = plain
+        .pixels()
+        .zip(views.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 1000,
+        "--views changes the picture: {changed} pixels"
+    );
+    // `--views` belongs to the window picture.
+    let out = dir.join("canvas.png").to_string_lossy().into_owned();
+    let output = dwa(&["render", "--map", &path, "--out", &out, "--views"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+}
+
+#[test]
 fn a_closed_stdout_is_not_a_panic() {
     let dir = test_dir("closed-stdout");
     let path = open_map(&dir);

@@ -48,6 +48,11 @@ pub struct RenderArgs {
     #[arg(long)]
     pub ui: bool,
 
+    /// With `--ui`: open the teaching views (velocity space, below the fuzzy panel: give the
+    /// picture room, e.g. `--height 1500`).
+    #[arg(long, requires = "ui")]
+    pub views: bool,
+
     /// The planner and its weights.
     #[command(flatten)]
     pub planner: PlannerArgs,
@@ -104,6 +109,7 @@ fn render_window(arguments: &RenderArgs, params: Params) -> Result<(), CliError>
     let mut app = build_app(&options, None);
     // Hide wall-clock timings, so that the same command gives the same picture.
     app.deterministic = true;
+    app.expand_views = arguments.views;
     app.state.set_params(params);
     let mut cycles = 0u64;
     while cycles < arguments.steps && app.state.step_once() {
