@@ -68,7 +68,14 @@ pub fn build_app(opts: &AppOptions, recovery: Option<Recovery>) -> App {
 pub fn run_app(opts: AppOptions) -> Result<(), String> {
     shell::check_display()?;
     let app = build_app(&opts, Recovery::platform_default());
-    shell::run_shell(app)
+    // Settings apply to the real window only (tests and `render --ui` stay independent of
+    // the user's files); the last map opens when none was named.
+    let store = settings::SettingsStore::platform_default();
+    shell::run_shell(settings::PersistentApp::start(
+        app,
+        store,
+        opts.map.is_none(),
+    ))
 }
 
 impl shell::ShellApp for App {

@@ -351,6 +351,10 @@ impl ShellApp for PersistentApp {
         ShellApp::frame_work(&mut self.app, work);
     }
 
+    fn initial_size_pt(&self) -> [f32; 2] {
+        self.loaded.window_size_pt
+    }
+
     fn exiting(&mut self) {
         self.app.exiting();
         if let Err(message) = self.save() {

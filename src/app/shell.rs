@@ -33,6 +33,10 @@ pub trait ShellApp {
     fn frame_work(&mut self, work: Duration);
     /// The loop is ending (for a last autosave).
     fn exiting(&mut self);
+    /// The window's inner size at start, in logical points.
+    fn initial_size_pt(&self) -> [f32; 2] {
+        [1440.0, 900.0]
+    }
 }
 
 /// Events sent to the loop from other threads.
@@ -375,7 +379,10 @@ impl<A: ShellApp> ApplicationHandler<ShellEvent> for Shell<A> {
         }
         let attributes = Window::default_attributes()
             .with_title(self.app.title())
-            .with_inner_size(winit::dpi::LogicalSize::new(1440.0, 900.0))
+            .with_inner_size({
+                let [width, height] = self.app.initial_size_pt();
+                winit::dpi::LogicalSize::new(f64::from(width), f64::from(height))
+            })
             .with_min_inner_size(winit::dpi::LogicalSize::new(900.0, 560.0));
         let window = match event_loop.create_window(attributes) {
             Ok(window) => Arc::new(window),
