@@ -275,6 +275,114 @@ pub fn save_window_png(
     save_png(&image?, path).map_err(|error| error.to_string())
 }
 
+/// The exports the app's Export menu offers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportKind {
+    /// The per-cycle trace (CSV).
+    Trace,
+    /// The run table of the main run (and compare mode's run), CSV or Markdown.
+    Table,
+    /// The canvas as shown (PNG).
+    Canvas,
+    /// The whole window (PNG).
+    Window,
+    /// The fuzzy system (fuzzylite .fll).
+    Fuzzy,
+}
+
+impl ExportKind {
+    /// Every kind, in menu order.
+    pub const ALL: [ExportKind; 5] = [
+        ExportKind::Trace,
+        ExportKind::Table,
+        ExportKind::Canvas,
+        ExportKind::Window,
+        ExportKind::Fuzzy,
+    ];
+
+    /// The menu entry and dialog title.
+    pub fn title(self) -> &'static str {
+        match self {
+            ExportKind::Trace => "Export trace (CSV)",
+            ExportKind::Table => "Export run table (CSV or Markdown)",
+            ExportKind::Canvas => "Export canvas (PNG)",
+            ExportKind::Window => "Export window (PNG)",
+            ExportKind::Fuzzy => "Export fuzzy system (.fll)",
+        }
+    }
+
+    /// The file name the dialog proposes.
+    pub fn default_name(self) -> &'static str {
+        match self {
+            ExportKind::Trace => "run.csv",
+            ExportKind::Table => "runs.md",
+            ExportKind::Canvas => "canvas.png",
+            ExportKind::Window => "window.png",
+            ExportKind::Fuzzy => "fuzzy.fll",
+        }
+    }
+
+    /// The extensions the dialog lists.
+    pub fn extensions(self) -> &'static [&'static str] {
+        match self {
+            ExportKind::Trace => &["csv"],
+            ExportKind::Table => &["csv", "md", "markdown"],
+            ExportKind::Canvas | ExportKind::Window => &["png"],
+            ExportKind::Fuzzy => &["fll"],
+        }
+    }
+}
+
+/// Runs the export `kind` of `app` to `path` and reports the result as a notice.
+/// `window_px` and `pixels_per_point` are the window's, for the PNGs.
+pub fn export_from_app(
+    app: &mut App,
+    kind: ExportKind,
+    path: &Path,
+    window_px: [u32; 2],
+    pixels_per_point: f32,
+) {
+    let result = match kind {
+        ExportKind::Trace => save_trace_csv(path, app.state.run.trace()),
+        ExportKind::Table => {
+            let main = super::compare::main_label(app.state.run.params());
+            let mut rows = vec![table_row(
+                &main,
+                app.state.run.params(),
+                app.state.run.metrics(),
+            )];
+            if let Some(other) = &app.state.compare.run {
+                rows.push(table_row(
+                    &app.state.compare.label(),
+                    other.params(),
+                    other.metrics(),
+                ));
+            }
+            save_experiment_table(path, &app.state.map.name, &rows)
+        }
+        ExportKind::Canvas => {
+            let frame = app.canvas.rect.map(|rect| CanvasFrame {
+                camera: app.canvas.camera,
+                size_pt: [rect.width(), rect.height()],
+            });
+            let scene = app.canvas.scene(&app.state);
+            save_canvas_png(path, &scene, frame.as_ref(), pixels_per_point, [1280, 960])
+        }
+        ExportKind::Window => {
+            let [width_px, height_px] = window_px;
+            save_window_png(path, app, width_px, height_px, pixels_per_point)
+        }
+        ExportKind::Fuzzy => save_fuzzy_fll(path, &app.state.fuzzy),
+    };
+    match result {
+        Ok(()) => app
+            .state
+            .notices
+            .info(format!("exported {}", path.display())),
+        Err(message) => app.state.notices.error(format!("export failed: {message}")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -468,6 +576,36 @@ mod tests {
         let text = std::fs::read_to_string(&path).expect("read");
         let back = FuzzySystem::from_fll_str(&text).expect("parses");
         assert_eq!(back, paper);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn exports_from_the_app_write_files_and_leave_notices() {
+        let dir = temp_dir("from-app");
+        let mut app = crate::app::build_app(&crate::app::AppOptions::default(), None);
+        for _ in 0..5 {
+            app.state.step_once();
+        }
+        for kind in [ExportKind::Trace, ExportKind::Table, ExportKind::Fuzzy] {
+            let path = dir.join(kind.default_name());
+            let before = app.state.notices.items().len();
+            export_from_app(&mut app, kind, &path, [800, 600], 1.0);
+            assert!(path.is_file(), "{kind:?}");
+            assert_eq!(app.state.notices.items().len(), before + 1);
+            assert!(!app.state.notices.has_error(), "{kind:?}");
+        }
+        let trace = std::fs::read_to_string(dir.join("run.csv")).expect("read");
+        assert_eq!(trace.lines().count(), 1 + app.state.run.trace().len());
+        let table = std::fs::read_to_string(dir.join("runs.md")).expect("read");
+        assert!(table.contains(IMPROVED_LABEL), "{table}");
+        export_from_app(
+            &mut app,
+            ExportKind::Trace,
+            &dir.join("no/dir/x.csv"),
+            [1, 1],
+            1.0,
+        );
+        assert!(app.state.notices.has_error());
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 pub enum Mode {
     Open,
     Save,
+    /// Write an export (trace, table, pictures, fuzzy system).
+    Export(super::export::ExportKind),
 }
 
 /// One directory entry.
@@ -49,6 +51,10 @@ impl FileDialog {
     fn refresh(&mut self) {
         self.entries.clear();
         self.error = None;
+        let extensions: &[&str] = match self.mode {
+            Mode::Export(kind) => kind.extensions(),
+            Mode::Open | Mode::Save => &MAP_EXTENSIONS,
+        };
         match std::fs::read_dir(&self.dir) {
             Ok(read) => {
                 for entry in read.flatten() {
@@ -61,9 +67,7 @@ impl FileDialog {
                         || Path::new(&name)
                             .extension()
                             .and_then(|e| e.to_str())
-                            .is_some_and(|e| {
-                                MAP_EXTENSIONS.iter().any(|m| e.eq_ignore_ascii_case(m))
-                            });
+                            .is_some_and(|e| extensions.iter().any(|m| e.eq_ignore_ascii_case(m)));
                     if listed {
                         self.entries.push(Entry { name, is_dir });
                     }
@@ -98,6 +102,7 @@ impl FileDialog {
         let title = match self.mode {
             Mode::Open => "Open map",
             Mode::Save => "Save map as",
+            Mode::Export(kind) => kind.title(),
         };
         egui::Window::new(title)
             .collapsible(false)
@@ -165,6 +170,7 @@ impl FileDialog {
                     let verb = match self.mode {
                         Mode::Open => "Open",
                         Mode::Save => "Save",
+                        Mode::Export(_) => "Export",
                     };
                     if ui
                         .add_enabled(self.chosen_path().is_some(), egui::Button::new(verb))

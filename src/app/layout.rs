@@ -314,6 +314,7 @@ impl App {
                 .and_then(|p| p.file_name())
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "map.ron".to_string()),
+            Mode::Export(kind) => kind.default_name().to_string(),
         };
         self.file_dialog = Some(FileDialog::new(mode, dir, name));
     }
@@ -342,6 +343,13 @@ impl App {
             if ui.button("Save as…").clicked() {
                 self.open_dialog(Mode::Save);
             }
+            ui.menu_button("Export", |ui| {
+                for kind in super::export::ExportKind::ALL {
+                    if ui.button(kind.title()).clicked() {
+                        self.open_dialog(Mode::Export(kind));
+                    }
+                }
+            });
             ui.separator();
             let play_label = if self.state.playback.playing {
                 "Pause"
@@ -854,6 +862,12 @@ impl App {
                         Mode::Open => self.state.request_open(path),
                         Mode::Save => {
                             self.state.save_as(&path);
+                        }
+                        Mode::Export(kind) => {
+                            let ppp = ctx.pixels_per_point();
+                            let size = ctx.content_rect().size() * ppp;
+                            let window_px = [size.x.round() as u32, size.y.round() as u32];
+                            super::export::export_from_app(self, kind, &path, window_px, ppp);
                         }
                     }
                 }
