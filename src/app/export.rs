@@ -586,7 +586,7 @@ mod tests {
         for _ in 0..5 {
             app.state.step_once();
         }
-        for kind in [ExportKind::Trace, ExportKind::Table, ExportKind::Fuzzy] {
+        for kind in ExportKind::ALL {
             let path = dir.join(kind.default_name());
             let before = app.state.notices.items().len();
             export_from_app(&mut app, kind, &path, [800, 600], 1.0);
@@ -594,6 +594,8 @@ mod tests {
             assert_eq!(app.state.notices.items().len(), before + 1);
             assert!(!app.state.notices.has_error(), "{kind:?}");
         }
+        let window = image::open(dir.join("window.png")).expect("png").to_rgba8();
+        assert_eq!(window.dimensions(), (800, 600));
         let trace = std::fs::read_to_string(dir.join("run.csv")).expect("read");
         assert_eq!(trace.lines().count(), 1 + app.state.run.trace().len());
         let table = std::fs::read_to_string(dir.join("runs.md")).expect("read");
