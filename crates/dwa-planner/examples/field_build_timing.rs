@@ -1,4 +1,4 @@
-//! Helper FB's build-only timing: builds the 2000² 10 % grid (field_timing's seed) `N` times
+//! Build-only timing of the distance structure: builds the 2000² 10 % grid (field_timing's seed) `N` times
 //! and prints on-CPU time per build (thread CPU clock), for `perf stat` / comparisons.
 use dwa_planner::{DistanceField, Grid};
 use std::hint::black_box;
