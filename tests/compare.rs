@@ -3,34 +3,16 @@
 //! drive both in lockstep, painted cells reach both planners, and the Run table lists both.
 
 use dwa_planner::{Improvements, Params};
-use dwa_studio::app::{build_app, App, AppOptions};
-use dwa_studio::editor::generate;
+use dwa_studio::app::App;
 use dwa_studio::ui::widgets::fmt_num;
 use egui::{Event, Key, Modifiers, PointerButton, Pos2};
 use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 
-/// The app on Map 1 (the default), without autosave, with timings hidden.
-fn map1_app() -> App {
-    let mut app = build_app(&AppOptions::default(), None);
-    app.deterministic = true;
-    app
-}
+#[path = "common/app.rs"]
+mod app_harness;
 
-/// The app on an empty 12 × 12 m map at 0.5 m, so tests know which cells are free.
-fn empty_app() -> App {
-    let mut app = map1_app();
-    let empty = generate::new_map(12.0, 12.0, 0.5).expect("valid size");
-    app.state.install_map(empty, None);
-    app
-}
-
-fn harness(app: App) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
-}
+use app_harness::{empty_app, harness, map1_app};
 
 /// Clicks the toolbar's Compare toggle.
 fn toggle_compare(h: &mut Harness<'_, App>) {

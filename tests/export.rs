@@ -8,18 +8,16 @@ use dwa_studio::app::{build_app, App, AppOptions};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 
+#[path = "common/app.rs"]
+mod app_harness;
+
+use app_harness::harness;
+
 fn temp_dir(label: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("dwa-export-ui-{label}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
-}
-
-fn harness(app: App) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
 }
 
 /// Opens Export ▸ `entry` and confirms the proposed name.

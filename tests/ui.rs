@@ -6,32 +6,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use dwa_studio::app::{build_app, App, AppOptions};
-use dwa_studio::editor::generate;
 use egui::{Event, Key, Modifiers, PointerButton, Pos2};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 
-/// The app on Map 1 (the default), without autosave, with timings hidden.
-fn map1_app() -> App {
-    let mut app = build_app(&AppOptions::default(), None);
-    app.deterministic = true;
-    app
-}
+#[path = "common/app.rs"]
+mod app_harness;
 
-/// The app on an empty 12 × 12 m map at 0.5 m, so tests know which cells are free.
-fn new_app() -> App {
-    let mut app = map1_app();
-    let empty = generate::new_map(12.0, 12.0, 0.5).expect("valid size");
-    app.state.install_map(empty, None);
-    app
-}
-
-fn harness(app: App) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
-}
+use app_harness::{empty_app, harness, map1_app};
 
 /// A file dropped onto the window, as egui-winit hands it over.
 #[derive(Debug)]
@@ -58,7 +40,7 @@ fn press(h: &Harness<'_, App>, pos: Pos2, pressed: bool) {
 
 #[test]
 fn play_advances_the_run_and_pause_stops_it() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     assert_eq!(h.state().state.run.steps(), 0);
     h.get_by_label("Play").click();
@@ -82,7 +64,7 @@ fn play_advances_the_run_and_pause_stops_it() {
 
 #[test]
 fn step_button_and_right_arrow_advance_exactly_one_cycle_each() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     h.get_by_label("Step").click();
     h.run();
@@ -98,7 +80,7 @@ fn step_button_and_right_arrow_advance_exactly_one_cycle_each() {
 
 #[test]
 fn painting_on_the_canvas_reaches_the_planner_and_undo_removes_it() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     // Start a run first: painting must change what the *live* run sees.
     h.get_by_label("Step").click();
@@ -171,7 +153,7 @@ fn a_bad_dropped_file_shows_an_error_and_keeps_the_map() {
     let bad = dir.join("broken.ron");
     std::fs::write(&bad, "( name: \"half a map\", cells: [ \"..#").expect("write temp file");
 
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     let before = h.state().state.map.clone();
     h.input_mut()
@@ -221,7 +203,7 @@ fn whole_window_snapshot() {
 
 #[test]
 fn offscreen_window_render_shows_panels_and_a_painted_cell() {
-    let mut app = new_app();
+    let mut app = empty_app();
     // An obstacle block in the middle of the map, painted through the state.
     for ix in 10..14 {
         for iy in 10..14 {
@@ -259,7 +241,7 @@ fn offscreen_window_render_shows_panels_and_a_painted_cell() {
 
 #[test]
 fn a_notice_appearing_mid_stroke_keeps_the_stroke_whole_and_undoable() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     h.state_mut().state.playback.toggle();
     h.run_steps(3);
@@ -316,7 +298,7 @@ fn unsaved_edits_prompt_before_open_and_cancel_keeps_them() {
     let other = dir.join("other.ron");
     std::fs::write(&other, "not a map").expect("write temp file");
 
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     make_dirty(&mut h);
     h.input_mut()
@@ -346,13 +328,13 @@ fn unsaved_edits_prompt_before_open_and_cancel_keeps_them() {
 
 #[test]
 fn closing_with_unsaved_edits_asks_first() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     assert!(
         h.state_mut().state.request_quit(),
         "no edits: the window closes at once"
     );
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     make_dirty(&mut h);
     assert!(!h.state_mut().state.request_quit(), "edits: ask first");
@@ -373,7 +355,7 @@ fn temp_dir(label: &str) -> PathBuf {
 #[test]
 fn save_as_then_dropping_the_file_opens_it_again() {
     let dir = temp_dir("save");
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     make_dirty(&mut h);
     let path = dir.join("edited");
@@ -452,7 +434,7 @@ fn drag_world(h: &mut Harness<'_, App>, a: [f64; 2], b: [f64; 2]) {
 
 #[test]
 fn rectangle_and_start_tools_work_through_the_canvas() {
-    let mut h = harness(new_app());
+    let mut h = harness(empty_app());
     h.run();
     h.get_by_label("Rectangle").click();
     h.run();
