@@ -5,28 +5,19 @@
 use dwa_planner::{Improvements, Params};
 use dwa_studio::app::App;
 use dwa_studio::ui::widgets::fmt_num;
-use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+use egui::{Event, Key, Modifiers};
 use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 
 #[path = "common/app.rs"]
 mod app_harness;
 
-use app_harness::{empty_app, harness, map1_app};
+use app_harness::{empty_app, harness, map1_app, press, snapshot_harness};
 
 /// Clicks the toolbar's Compare toggle.
 fn toggle_compare(h: &mut Harness<'_, App>) {
     h.get_by_label("Compare").click();
     h.run();
-}
-
-fn press(h: &Harness<'_, App>, pos: Pos2, pressed: bool) {
-    h.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers: Modifiers::NONE,
-    });
 }
 
 #[test]
@@ -237,24 +228,13 @@ fn offscreen_window_shows_both_robots_in_their_colours() {
 
 #[test]
 fn compare_window_snapshot() {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    dwa_studio::render::egui_bridge::install(&render_state);
     let mut app = map1_app();
     app.state.set_compare_weights(0.8, 0.3);
     app.state.set_compare(true);
     for _ in 0..60 {
         app.state.step_once();
     }
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state,
-        ))
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
+    let mut h = snapshot_harness(app);
     h.run();
     h.snapshot("compare_window");
 }

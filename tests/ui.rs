@@ -6,14 +6,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use dwa_studio::app::{build_app, App, AppOptions};
-use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+use egui::{Event, Key, Modifiers};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 
 #[path = "common/app.rs"]
 mod app_harness;
 
-use app_harness::{empty_app, harness, map1_app};
+use app_harness::{empty_app, harness, map1_app, press, snapshot_harness};
 
 /// A file dropped onto the window, as egui-winit hands it over.
 #[derive(Debug)]
@@ -27,15 +27,6 @@ impl egui::DroppedFile for Dropped {
     fn bytes(&self) -> Result<Vec<u8>, String> {
         std::fs::read(&self.0).map_err(|e| e.to_string())
     }
-}
-
-fn press(h: &Harness<'_, App>, pos: Pos2, pressed: bool) {
-    h.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers: Modifiers::NONE,
-    });
 }
 
 #[test]
@@ -180,23 +171,12 @@ fn a_bad_dropped_file_shows_an_error_and_keeps_the_map() {
 
 #[test]
 fn whole_window_snapshot() {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    dwa_studio::render::egui_bridge::install(&render_state);
     let mut app = map1_app();
     assert_eq!(app.state.map.name, "Map 1: dense obstacles");
     for _ in 0..25 {
         app.state.step_once();
     }
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state,
-        ))
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
+    let mut h = snapshot_harness(app);
     h.run();
     h.snapshot("app_window");
 }
