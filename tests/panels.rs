@@ -196,6 +196,18 @@ fn params_panel_snapshot() {
     harness.snapshot("params_panel");
 }
 
+#[test]
+fn polygon_footprint_editor_snapshot() {
+    let mut params = Params::paper_improved();
+    params.footprint = dwa_planner::Footprint::Polygon {
+        vertices_m: vec![[0.35, 0.0], [0.1, 0.22], [-0.2, 0.2], [-0.2, -0.2]],
+    };
+    let mut harness = params_harness(params);
+    harness.run();
+    harness.fit_contents();
+    harness.snapshot("params_polygon_footprint");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Fuzzy gauges and rules
 
@@ -824,4 +836,101 @@ fn choosing_rectangle_sets_a_valid_rectangle_footprint() {
     harness.get_by_label("disc").click();
     harness.run();
     assert_eq!(harness.state().params.footprint, Footprint::Disc);
+}
+
+#[test]
+fn polygon_vertices_are_edited_one_by_one_and_stay_convex() {
+    use dwa_planner::Footprint;
+    fn vertices(harness: &Harness<'static, ParamsState>) -> Vec<[f64; 2]> {
+        match &harness.state().params.footprint {
+            Footprint::Polygon { vertices_m } => vertices_m.clone(),
+            other => panic!("expected a polygon, got {other:?}"),
+        }
+    }
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    harness.get_by_label("polygon").click();
+    harness.run();
+    let triangle = vertices(&harness);
+    assert_eq!(triangle.len(), 3);
+    assert_eq!(harness.get_all_by_label("x").count(), 3, "one x per vertex");
+    // A triangle cannot lose a vertex: its remove buttons do nothing.
+    harness
+        .get_all_by_label("remove")
+        .next()
+        .expect("a remove button")
+        .click();
+    harness.run();
+    assert_eq!(vertices(&harness), triangle);
+
+    // Add a vertex: four, still valid, the old three kept in order around it.
+    harness.get_by_label("add vertex").click();
+    harness.run();
+    let square_ish = vertices(&harness);
+    assert_eq!(square_ish.len(), 4);
+    assert_eq!(harness.state().params.validate(), Ok(()));
+    assert!(triangle.iter().all(|v| square_ish.contains(v)));
+
+    // Move one coordinate of one vertex: only that number changes.
+    harness
+        .get_all_by_label("x")
+        .next()
+        .expect("vertex 1 x")
+        .set_value_accesskit(0.5);
+    harness.run();
+    let moved = vertices(&harness);
+    assert_eq!(moved[0], [0.5, square_ish[0][1]]);
+    assert_eq!(&moved[1..], &square_ish[1..]);
+
+    // An edit that would dent the polygon is refused and said so; the polygon stays.
+    let added = square_ish
+        .iter()
+        .position(|v| !triangle.contains(v))
+        .expect("the added vertex");
+    // Its y to 0 puts it inside the other three: a dent.
+    harness
+        .get_all_by_label("y")
+        .nth(added)
+        .expect("the added vertex's y")
+        .set_value_accesskit(0.0);
+    harness.run();
+    assert_eq!(vertices(&harness), moved, "a dent is refused");
+    assert!(harness
+        .query_by_label_contains("edit refused: the polygon is not convex")
+        .is_some());
+    assert_eq!(harness.state().params.validate(), Ok(()));
+
+    // Whatever is typed, the footprint stays valid.
+    for extreme in [1e12, -1e12, 0.0, 0.3] {
+        for (axis, index) in [("x", 1), ("y", 2), ("y", 0)] {
+            harness
+                .get_all_by_label(axis)
+                .nth(index)
+                .expect("a vertex field")
+                .set_value_accesskit(extreme);
+            harness.run();
+            assert_eq!(
+                harness.state().params.validate(),
+                Ok(()),
+                "{axis}{index} = {extreme}"
+            );
+        }
+    }
+
+    // Back to three: remove one; the remove buttons then do nothing again.
+    harness
+        .get_all_by_label("remove")
+        .next()
+        .expect("a remove button")
+        .click();
+    harness.run();
+    assert_eq!(vertices(&harness).len(), 3);
+    harness
+        .get_all_by_label("remove")
+        .next()
+        .expect("a remove button")
+        .click();
+    harness.run();
+    assert_eq!(vertices(&harness).len(), 3);
+    assert_eq!(harness.state().params.validate(), Ok(()));
 }

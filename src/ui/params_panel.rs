@@ -395,14 +395,7 @@ fn footprint_ui(ui: &mut Ui, params: &mut Params) {
                     );
                 });
         }
-        Footprint::Polygon { vertices_m } => {
-            let text = vertices_m
-                .iter()
-                .map(|v| format!("({:.2}, {:.2})", v[0], v[1]))
-                .collect::<Vec<_>>()
-                .join(" ");
-            ui.weak(format!("vertices (m, robot frame): {text}"));
-        }
+        Footprint::Polygon { vertices_m } => polygon_ui(ui, vertices_m),
     }
     if matches!(footprint, Footprint::Polygon { .. }) {
         ui.horizontal(|ui| {
@@ -419,6 +412,136 @@ fn footprint_ui(ui: &mut Ui, params: &mut Params) {
         // Only a footprint loaded from a file can get here: the controls keep it valid.
         ui.colored_label(palette::BAD, message);
     }
+}
+
+/// How far from the rotation centre a polygon vertex may be placed, metres.
+const VERTEX_LIMIT_M: f64 = 2.0;
+/// Hover text of the vertex table.
+const VERTEX_HINT: &str = "A vertex of the footprint, robot frame (x ahead, y left), metres. \
+An edit that would make the polygon non-convex or flat is refused: the vertex stays where it \
+was and the reason shows below.";
+
+/// The vertex table of a polygon footprint: every vertex's x and y, a button to remove it
+/// (while more than three are left) and one to add a vertex.
+///
+/// Every edit is tried on a copy and kept only if the polygon stays valid, so the controls
+/// cannot produce a footprint that [`Footprint::validate`] refuses; the last refusal is shown
+/// until the next accepted edit.
+fn polygon_ui(ui: &mut Ui, vertices: &mut Vec<[f64; 2]>) {
+    let refusal_id = ui.scope_id().with("polygon_refusal");
+    let mut edit: Option<Vec<[f64; 2]>> = None;
+    Grid::new("params_polygon")
+        .num_columns(6)
+        .striped(true)
+        .show(ui, |ui| {
+            for (i, vertex) in vertices.iter().enumerate() {
+                ui.label(format!("vertex {}", i + 1))
+                    .on_hover_text(VERTEX_HINT);
+                for (axis, name) in ["x", "y"].into_iter().enumerate() {
+                    let label = ui.label(name);
+                    let mut value = vertex[axis];
+                    let response = ui
+                        .add(
+                            DragValue::new(&mut value)
+                                .range(-VERTEX_LIMIT_M..=VERTEX_LIMIT_M)
+                                .speed(0.005)
+                                .fixed_decimals(3)
+                                .suffix(" m"),
+                        )
+                        .labelled_by(label.id)
+                        .on_hover_text(VERTEX_HINT);
+                    if response.changed() && value != vertex[axis] {
+                        let mut moved = vertices.clone();
+                        moved[i][axis] = value;
+                        edit = Some(moved);
+                    }
+                }
+                let removable = vertices.len() > 3;
+                if ui
+                    .add_enabled(removable, egui::Button::new("remove"))
+                    .on_hover_text("Remove this vertex (a polygon keeps at least three)")
+                    .on_disabled_hover_text("A polygon needs at least three vertices")
+                    .clicked()
+                {
+                    let mut fewer = vertices.clone();
+                    fewer.remove(i);
+                    edit = Some(fewer);
+                }
+                ui.end_row();
+            }
+        });
+    if ui
+        .button("add vertex")
+        .on_hover_text("Split the longest edge at its midpoint; then drag the new vertex out")
+        .clicked()
+    {
+        match with_vertex_added(vertices) {
+            Some(more) => edit = Some(more),
+            None => ui.data_mut(|data| {
+                data.insert_temp(
+                    refusal_id,
+                    "no vertex can be added to this polygon without making it non-convex"
+                        .to_string(),
+                );
+            }),
+        }
+    }
+    if let Some(candidate) = edit {
+        match (Footprint::Polygon {
+            vertices_m: candidate.clone(),
+        })
+        .validate()
+        {
+            Ok(()) => {
+                *vertices = candidate;
+                ui.data_mut(|data| data.remove::<String>(refusal_id));
+            }
+            Err(message) => ui.data_mut(|data| {
+                data.insert_temp(refusal_id, message);
+            }),
+        }
+    }
+    if let Some(message) = ui.data(|data| data.get_temp::<String>(refusal_id)) {
+        ui.colored_label(palette::WARN, format!("edit refused: {message}"));
+    }
+}
+
+/// `vertices` with a new vertex just outside the midpoint of the longest edge. The midpoint
+/// itself is collinear with its neighbours, which the footprint refuses, so it is pushed
+/// outwards by the largest of a few fractions of the edge length that keeps the polygon
+/// convex: the vertex is visibly there to drag. `None` if no such push exists.
+fn with_vertex_added(vertices: &[[f64; 2]]) -> Option<Vec<[f64; 2]>> {
+    let n = vertices.len();
+    let edge_length = |i: usize| {
+        let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+        (b[0] - a[0]).hypot(b[1] - a[1])
+    };
+    let longest = (0..n).max_by(|&i, &j| edge_length(i).total_cmp(&edge_length(j)))?;
+    let (a, b) = (vertices[longest], vertices[(longest + 1) % n]);
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    // The winding tells which normal of the edge points out.
+    let area2: f64 = (0..n)
+        .map(|i| {
+            let (p, q) = (vertices[i], vertices[(i + 1) % n]);
+            p[0] * q[1] - p[1] * q[0]
+        })
+        .sum();
+    let outward = if area2 >= 0.0 { [ey, -ex] } else { [-ey, ex] };
+    let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+    [0.1, 0.03, 0.01, 0.001].into_iter().find_map(|push| {
+        let new_vertex = [
+            (mid[0] + push * outward[0]).clamp(-VERTEX_LIMIT_M, VERTEX_LIMIT_M),
+            (mid[1] + push * outward[1]).clamp(-VERTEX_LIMIT_M, VERTEX_LIMIT_M),
+        ];
+        let mut out = vertices.to_vec();
+        out.insert(longest + 1, new_vertex);
+        let valid = Footprint::Polygon {
+            vertices_m: out.clone(),
+        }
+        .validate()
+        .is_ok();
+        valid.then_some(out)
+    })
 }
 
 fn sampling_ui(ui: &mut Ui, params: &mut Params) {
