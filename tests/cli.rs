@@ -714,3 +714,68 @@ fn a_closed_stdout_is_not_a_panic() {
         assert!(!stderr(&output).contains("panicked"), "{}", stderr(&output));
     }
 }
+
+#[test]
+fn footprint_flag_changes_the_robot_shape_in_every_form() {
+    let dir = test_dir("footprint-flag");
+    let path = open_map(&dir);
+    let run = |footprint: &str| {
+        let output = dwa(&[
+            "run",
+            "--map",
+            &path,
+            "--json",
+            "--max-steps",
+            "60",
+            "--footprint",
+            footprint,
+        ]);
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{footprint}: {}",
+            stderr(&output)
+        );
+        json(&output)
+    };
+    let disc = run("disc");
+    let square = run("rect:0.8,0.8");
+    // The same square in the polygon and the RON forms gives the same bits.
+    assert_eq!(run("polygon:0.4,0.4;-0.4,0.4;-0.4,-0.4;0.4,-0.4"), square);
+    assert_eq!(
+        run("Rectangle(length_m: 0.8, width_m: 0.8, center_offset_m: 0.0)"),
+        square
+    );
+    let clearance = |value: &Value| value["min_clearance_m"].as_f64().expect("clearance");
+    // Its corners reach 0.57 m from the centre, the disc 0.2 m: the square comes closer.
+    assert!(
+        clearance(&square) < clearance(&disc) - 0.1,
+        "square {} vs disc {}",
+        clearance(&square),
+        clearance(&disc)
+    );
+    // The experiment takes the flag for all of its rows.
+    let table = dwa(&[
+        "experiment",
+        "--map",
+        &path,
+        "--max-steps",
+        "20",
+        "--footprint",
+        "rect:0.5,0.3",
+    ]);
+    assert_eq!(table.status.code(), Some(0), "{}", stderr(&table));
+    for (bad, says) in [
+        ("rect:0.5", "LENGTH,WIDTH"),
+        ("polygon:0,0;1,0;0.2,0.2;0,1", "not convex"),
+        ("hexagon", "not a footprint"),
+    ] {
+        let output = dwa(&["run", "--map", &path, "--footprint", bad]);
+        assert_bad_input(&output, says);
+        assert!(
+            stderr(&output).contains("--footprint"),
+            "{}",
+            stderr(&output)
+        );
+    }
+}

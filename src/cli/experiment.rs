@@ -25,6 +25,10 @@ pub struct ExperimentArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000_000), allow_hyphen_values = true)]
     pub max_steps: Option<u64>,
 
+    /// The robot's shape for every row, as `run --footprint`.
+    #[arg(long, value_name = "SHAPE", value_parser = super::footprint_arg::parse_footprint, allow_hyphen_values = true)]
+    pub footprint: Option<dwa_planner::Footprint>,
+
     /// Print a JSON list of run objects (as `run --json`) instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -100,6 +104,9 @@ pub fn run(arguments: &ExperimentArgs) -> Result<(), CliError> {
     if let Some(max_steps) = arguments.max_steps {
         base.max_steps = usize::try_from(max_steps)
             .map_err(|_| CliError::bad_input("--max-steps is too large for this machine"))?;
+    }
+    if let Some(footprint) = &arguments.footprint {
+        base.footprint = footprint.clone();
     }
     let rows = experiment_rows(&map, &base)?;
     if arguments.json {

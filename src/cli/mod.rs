@@ -9,6 +9,7 @@ pub mod bench;
 pub mod convert;
 pub mod error;
 pub mod experiment;
+pub mod footprint_arg;
 pub mod info;
 pub mod maps;
 pub mod open;

@@ -62,6 +62,12 @@ pub struct PlannerArgs {
     /// Sensor range in metres: the planner knows only obstacles seen within it so far.
     #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
     pub sensor_range: Option<f64>,
+
+    /// The robot's shape: disc (default), rect:LENGTH,WIDTH[,OFFSET], polygon:X,Y;X,Y;X,Y
+    /// (metres, robot frame: x ahead, y left) or the RON form, e.g. `Rectangle(length_m: 0.5,
+    /// width_m: 0.3, center_offset_m: 0.0)`.
+    #[arg(long, value_name = "SHAPE", value_parser = super::footprint_arg::parse_footprint, allow_hyphen_values = true)]
+    pub footprint: Option<dwa_planner::Footprint>,
 }
 
 /// Flags of `dwa-studio run`.
@@ -135,6 +141,9 @@ pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> 
     }
     if let Some(range_m) = arguments.sensor_range {
         params.sensor_range_m = Some(range_m);
+    }
+    if let Some(footprint) = &arguments.footprint {
+        params.footprint = footprint.clone();
     }
     params
         .validate()
