@@ -226,9 +226,8 @@ impl FootprintShape {
         self.clearance_capped_m(grid, field, pose, f64::INFINITY, &mut Vec::new())
     }
 
-    /// `min(clearance_m(pose), cap_m)`, stopping early when the broad phase shows the
-    /// clearance reaches the cap. `scratch` holds the placed vertices (reused, no
-    /// allocation once grown).
+    /// `min(clearance_m(pose), cap_m)`, exactly, for `cap_m ≥ 0`; the smaller the cap, the
+    /// less it scans. `scratch` holds the placed polygon (reused, no allocation once grown).
     pub fn clearance_capped_m(
         &self,
         grid: &Grid,
@@ -237,75 +236,71 @@ impl FootprintShape {
         cap_m: f64,
         scratch: &mut Vec<[f64; 2]>,
     ) -> f64 {
-        self.clearance_bracket_m(grid, field, pose, cap_m, f64::INFINITY, scratch)
-            .0
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
+            return 0.0f64.min(cap_m);
+        }
+        let (s, c) = pose.heading_rad.sin_cos();
+        self.clearance_below_m(grid, field, [pose.x, pose.y], [s, c], cap_m, scratch)
     }
 
-    /// A bracket `[lo, hi]` of the clearance at `pose`: exact (`lo == hi`) when it is below
-    /// `cap_m`, `[cap_m, ∞]` when it is not; and, when the broad phase already shows it above
-    /// `enough_m`, the broad phase's bracket without the exact narrow phase.
-    pub(crate) fn clearance_bracket_m(
-        &self,
-        grid: &Grid,
-        field: &DistanceField,
-        pose: Pose,
-        cap_m: f64,
-        enough_m: f64,
-        scratch: &mut Vec<[f64; 2]>,
-    ) -> (f64, f64) {
-        if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
-            let c = 0.0f64.min(cap_m);
-            return (c, c);
-        }
-        let r = self.circumradius_m;
-        let query = |x: f64, y: f64, cap: f64| {
-            if cap.is_finite() {
-                field.distance_capped_m(x, y, cap)
-            } else {
-                field.distance_m(x, y)
-            }
-        };
-        // Broad phase: clearance ≥ D − R.
-        let centre = query(pose.x, pose.y, cap_m + r);
-        if centre - r >= cap_m {
-            return (cap_m, f64::INFINITY);
-        }
-        if centre - r > enough_m {
-            // Every point of the polygon is within R of the centre, whose distance is exact
-            // here (below the query's cap): the clearance is within D ± R.
-            return (centre - r, centre + r);
-        }
-        self.place_into(pose, scratch);
-        let n = self.vertices.len();
-        let (s, c) = pose.heading_rad.sin_cos();
-        scratch.extend(
+    /// Places the polygon at `centre` with heading sine and cosine `rot` into `out` in the
+    /// packed layout of [`Packed`].
+    fn place_packed(&self, centre: [f64; 2], rot: [f64; 2], out: &mut Vec<[f64; 2]>) {
+        let ([x, y], [s, c]) = (centre, rot);
+        out.clear();
+        out.extend(
+            self.vertices
+                .iter()
+                .map(|v| [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]]),
+        );
+        push_edges(out);
+        out.extend(
             self.normals
                 .iter()
                 .map(|m| [c * m[0] - s * m[1], s * m[0] + c * m[1]]),
         );
-        let (polygon, normals) = scratch.split_at(n);
-        // Upper bound: the distance from each vertex (a point of the polygon) to the nearest
-        // obstacle; the field includes the border.
-        let mut best = cap_m;
+    }
+
+    /// `min(clearance, limit_m)` of the polygon placed at `centre` with heading sine and
+    /// cosine `rot` (finite), exactly.
+    ///
+    /// The nearest obstacle square, if nearer than `best` (the limit, lowered by the border
+    /// distance), reaches within `best` of the polygon's bounding box, so only those cells
+    /// are scanned. When that box holds many cells (fine grids, large limits), the distance
+    /// field first lowers `best` cheaply: at the centre (`D − R ≥ best` proves the answer
+    /// without any scan) and at each vertex (a point of the polygon: an upper bound).
+    pub(crate) fn clearance_below_m(
+        &self,
+        grid: &Grid,
+        field: &DistanceField,
+        centre: [f64; 2],
+        rot: [f64; 2],
+        limit_m: f64,
+        scratch: &mut Vec<[f64; 2]>,
+    ) -> f64 {
+        if limit_m <= 0.0 {
+            return limit_m;
+        }
+        self.place_packed(centre, rot, scratch);
+        let n = self.vertices.len();
+        let packed = Packed::new(scratch, n);
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for v in polygon {
-            best = best.min(query(v[0], v[1], best));
+        for v in packed.vertices {
             lo_x = lo_x.min(v[0]);
             lo_y = lo_y.min(v[1]);
             hi_x = hi_x.max(v[0]);
             hi_y = hi_y.max(v[1]);
         }
+        // The map border: the polygon point nearest the outside is a vertex (0 when one is
+        // outside, which is then the clearance).
+        let mut best = limit_m.min(border_distance(grid, packed.vertices));
         if best <= 0.0 {
-            // A vertex in an obstacle or outside the map.
-            let c = best.min(0.0);
-            return (c, c);
+            return 0.0;
         }
-        best = best.min(border_distance(grid, polygon));
-        // Narrow phase over the obstacle squares that reach within `best` of the bounding
-        // box: any nearer square must.
         let res = grid.resolution_m();
         let [ox, oy] = grid.origin_m();
+        let (w, h) = (grid.width(), grid.height());
         let span = |lo: f64, hi: f64, origin: f64, n: usize| -> (usize, usize) {
             let a = ((lo - origin) / res).floor();
             let b = ((hi - origin) / res).floor();
@@ -317,12 +312,29 @@ impl FootprintShape {
             };
             (a, b)
         };
-        let (ix0, ix1) = span(lo_x - best, hi_x + best, ox, grid.width());
-        let (iy0, iy1) = span(lo_y - best, hi_y + best, oy, grid.height());
-        let (w, cells) = (grid.width(), grid.cells());
-        for iy in iy0..iy1 {
-            let row = &cells[iy * w + ix0..iy * w + ix1];
-            for (ix, &occupied) in (ix0..ix1).zip(row) {
+        let mut xs = span(lo_x - best, hi_x + best, ox, w);
+        let mut ys = span(lo_y - best, hi_y + best, oy, h);
+        let r = self.circumradius_m;
+        if (xs.1 - xs.0) * (ys.1 - ys.0) > SCAN_CELLS {
+            // Every point of the polygon is within R of the centre: clearance ≥ D − R.
+            let d = field.distance_capped_m(centre[0], centre[1], best + r);
+            if d - r >= best {
+                return best;
+            }
+            for v in packed.vertices {
+                best = best.min(field.distance_capped_m(v[0], v[1], best));
+            }
+            if best <= 0.0 {
+                // A vertex in an obstacle.
+                return 0.0;
+            }
+            xs = span(lo_x - best, hi_x + best, ox, w);
+            ys = span(lo_y - best, hi_y + best, oy, h);
+        }
+        let cells = grid.cells();
+        for iy in ys.0..ys.1 {
+            let row = &cells[iy * w + xs.0..iy * w + xs.1];
+            for (ix, &occupied) in (xs.0..xs.1).zip(row) {
                 if !occupied {
                     continue;
                 }
@@ -335,8 +347,8 @@ impl FootprintShape {
                     continue;
                 }
                 // Every point of the polygon is within R of the centre.
-                let cx = (sx - pose.x).max(0.0).max(pose.x - (sx + res));
-                let cy = (sy - pose.y).max(0.0).max(pose.y - (sy + res));
+                let cx = (sx - centre[0]).max(0.0).max(centre[0] - (sx + res));
+                let cy = (sy - centre[1]).max(0.0).max(centre[1] - (sy + res));
                 let reach = best + r;
                 if cx * cx + cy * cy >= reach * reach {
                     continue;
@@ -344,7 +356,7 @@ impl FootprintShape {
                 // Separating axes: the gap along each edge normal also bounds the distance
                 // from below; none positive means the two intersect.
                 let mut sep = gx.max(gy);
-                for (a, m) in polygon.iter().zip(normals) {
+                for (a, m) in packed.vertices.iter().zip(packed.normals) {
                     let (px, py) = (sx - a[0], sy - a[1]);
                     // The square's corner that reaches farthest against the normal.
                     let reach = px * m[0] + py * m[1] + res * (m[0].min(0.0) + m[1].min(0.0));
@@ -354,16 +366,82 @@ impl FootprintShape {
                     continue;
                 }
                 if sep <= 0.0 {
-                    return (0.0, 0.0);
+                    return 0.0;
                 }
-                best = best.min(disjoint_polygon_square_distance(polygon, sx, sy, res));
+                best = best.min(packed.disjoint_square_distance(sx, sy, res));
             }
         }
-        if best < cap_m {
-            (best, best)
-        } else {
-            (cap_m, f64::INFINITY)
+        best
+    }
+}
+
+/// Above this many cells in the scan box, the distance field lowers the scan limit first.
+const SCAN_CELLS: usize = 48;
+
+/// Appends, after the `n` vertices in `out`, the edge vectors (vertex i to i + 1) and their
+/// inverse squared lengths: the packed layout of [`Packed`] without the normals.
+fn push_edges(out: &mut Vec<[f64; 2]>) {
+    let n = out.len();
+    for i in 0..n {
+        let (a, b) = (out[i], out[(i + 1) % n]);
+        out.push([b[0] - a[0], b[1] - a[1]]);
+    }
+    for i in n..2 * n {
+        let [ex, ey] = out[i];
+        out.push([1.0 / (ex * ex + ey * ey), 0.0]);
+    }
+}
+
+/// A placed convex polygon (world frame, counter-clockwise) as packed in a scratch vector:
+/// `n` vertices, `n` edge vectors, `n` inverse squared edge lengths, then (the fast path
+/// only) `n` outward unit normals.
+struct Packed<'a> {
+    vertices: &'a [[f64; 2]],
+    edges: &'a [[f64; 2]],
+    inv_len2: &'a [[f64; 2]],
+    normals: &'a [[f64; 2]],
+}
+
+impl<'a> Packed<'a> {
+    fn new(buf: &'a [[f64; 2]], n: usize) -> Self {
+        let (vertices, rest) = buf.split_at(n);
+        let (edges, rest) = rest.split_at(n);
+        let (inv_len2, normals) = rest.split_at(n);
+        Self {
+            vertices,
+            edges,
+            inv_len2,
+            normals,
         }
+    }
+
+    /// Exact distance to the square `[x0, x0+side] × [y0, y0+side]`, known not to
+    /// intersect the polygon: the nearest pair of disjoint convex shapes involves a vertex of
+    /// one and an edge of the other. Squared distances, one square root at the end (the
+    /// root is monotonic and correctly rounded, so this is the minimum of the distances).
+    fn disjoint_square_distance(&self, x0: f64, y0: f64, side: f64) -> f64 {
+        let corners = [
+            [x0, y0],
+            [x0 + side, y0],
+            [x0 + side, y0 + side],
+            [x0, y0 + side],
+        ];
+        let mut best2 = f64::INFINITY;
+        for v in self.vertices {
+            let dx = (x0 - v[0]).max(0.0).max(v[0] - (x0 + side));
+            let dy = (y0 - v[1]).max(0.0).max(v[1] - (y0 + side));
+            best2 = best2.min(dx * dx + dy * dy);
+        }
+        for ((a, e), inv) in self.vertices.iter().zip(self.edges).zip(self.inv_len2) {
+            let [ex, ey] = *e;
+            for c in &corners {
+                let (px, py) = (c[0] - a[0], c[1] - a[1]);
+                let t = ((px * ex + py * ey) * inv[0]).clamp(0.0, 1.0);
+                let (dx, dy) = (px - t * ex, py - t * ey);
+                best2 = best2.min(dx * dx + dy * dy);
+            }
+        }
+        best2.sqrt()
     }
 }
 
@@ -379,49 +457,23 @@ pub fn border_distance(grid: &Grid, polygon: &[[f64; 2]]) -> f64 {
 /// Exact distance between a convex counter-clockwise polygon and the axis-aligned square
 /// `[x0, x0+side] × [y0, y0+side]`; 0 when they touch or overlap.
 pub fn polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {
-    let corners = [
-        [x0, y0],
-        [x0 + side, y0],
-        [x0 + side, y0 + side],
-        [x0, y0 + side],
-    ];
-    if convex_overlap(polygon, &corners) {
-        return 0.0;
-    }
-    disjoint_polygon_square_distance(polygon, x0, y0, side)
+    let mut buf = polygon.to_vec();
+    push_edges(&mut buf);
+    packed_square_distance(&Packed::new(&buf, polygon.len()), x0, y0, side)
 }
 
-/// [`polygon_square_distance`] for a polygon and square known not to intersect.
-fn disjoint_polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {
+/// [`polygon_square_distance`] on a packed polygon (normals not needed).
+fn packed_square_distance(polygon: &Packed<'_>, x0: f64, y0: f64, side: f64) -> f64 {
     let corners = [
         [x0, y0],
         [x0 + side, y0],
         [x0 + side, y0 + side],
         [x0, y0 + side],
     ];
-    // Disjoint convex shapes: the nearest pair involves a vertex of one and an edge of the
-    // other.
-    // Squared distances, one square root at the end (the root is monotonic and correctly
-    // rounded, so this is the minimum of the distances).
-    let mut best2 = f64::INFINITY;
-    for v in polygon {
-        let dx = (x0 - v[0]).max(0.0).max(v[0] - (x0 + side));
-        let dy = (y0 - v[1]).max(0.0).max(v[1] - (y0 + side));
-        best2 = best2.min(dx * dx + dy * dy);
+    if convex_overlap(polygon.vertices, &corners) {
+        return 0.0;
     }
-    let n = polygon.len();
-    for i in 0..n {
-        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
-        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-        let len2 = ex * ex + ey * ey;
-        for c in &corners {
-            let (px, py) = (c[0] - a[0], c[1] - a[1]);
-            let t = ((px * ex + py * ey) / len2).clamp(0.0, 1.0);
-            let (dx, dy) = (px - t * ex, py - t * ey);
-            best2 = best2.min(dx * dx + dy * dy);
-        }
-    }
-    best2.sqrt()
+    polygon.disjoint_square_distance(x0, y0, side)
 }
 
 /// Separating-axis test for a convex CCW polygon and a square given by its CCW corners:
@@ -461,14 +513,17 @@ pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Po
     if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
         return 0.0;
     }
-    let polygon = shape.placed(pose);
+    let mut buf = shape.placed(pose);
+    let n = buf.len();
+    push_edges(&mut buf);
+    let polygon = Packed::new(&buf, n);
     let res = grid.resolution_m();
-    let mut best = border_distance(grid, &polygon);
+    let mut best = border_distance(grid, polygon.vertices);
     for iy in 0..grid.height() {
         for ix in 0..grid.width() {
             if grid.is_obstacle(ix, iy) {
                 let [sx, sy] = grid.cell_min_corner_m(ix, iy);
-                best = best.min(polygon_square_distance(&polygon, sx, sy, res));
+                best = best.min(packed_square_distance(&polygon, sx, sy, res));
             }
         }
     }
@@ -505,7 +560,7 @@ pub(crate) struct RolloutOut<'a> {
 /// Reused buffers of the footprint rollouts (no allocation once grown).
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
-    /// Placed vertices of the pose being queried.
+    /// The placed polygon of the pose being queried (packed, see [`Packed`]).
     pub(crate) vertices: Vec<[f64; 2]>,
     /// Clearance brackets of every pose of the current and the previous v row
     /// (`iw * steps + k`).
@@ -516,14 +571,32 @@ pub struct Scratch {
     /// The neighbours' widened brackets of the candidate being evaluated.
     near_lo: Vec<f64>,
     near_hi: Vec<f64>,
+    /// `(sin, cos)` of the heading of pose k of ω sample iw (`iw * steps + k`), NaN until
+    /// first needed: every v shares the headings, so each is computed once per cycle.
+    rot: Vec<[f64; 2]>,
 }
 
 /// A pose is skipped only if its lower bracket is above the bound by this much (metres).
 const BRACKET_MARGIN_M: f64 = 1e-9;
 /// Relative widening, so that rounding can only loosen the brackets.
 const WIDEN: f64 = 1.0 + 1e-12;
+/// How far above a candidate's running bound a query still looks for the exact value
+/// (metres): a pose proved only "above the limit" gives its neighbours that limit as lower
+/// bracket, and their bounds differ a little from this candidate's.
+const QUERY_HEADROOM_M: f64 = 0.05;
 
 impl Rollouts<'_> {
+    /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle).
+    #[inline]
+    fn rotation(&self, rot: &mut [[f64; 2]], iw: usize, k: usize, heading_rad: f64) -> [f64; 2] {
+        let slot = &mut rot[iw * self.steps + k];
+        if slot[0].is_nan() {
+            let (s, c) = heading_rad.sin_cos();
+            *slot = [s, c];
+        }
+        *slot
+    }
+
     /// Clearance, endpoint, collision and admissibility of every candidate; returns the
     /// number of admissible candidates and of clearance queries.
     ///
@@ -535,7 +608,10 @@ impl Rollouts<'_> {
     ///   `R·(k+1)·|Δω|·dt` for the turn.
     ///
     /// A pose is queried only when its lower bracket reaches below the clearance that can
-    /// still matter, so the minimum below it is exact, as if every pose were queried.
+    /// still matter (the bound), so the minimum below it is exact, as if every pose were
+    /// queried. A query asks only for `min(clearance, bound + headroom)`: exact below that
+    /// limit, else a proof that the pose is no nearer than the limit (its new lower
+    /// bracket).
     pub(crate) fn evaluate(&self, out: RolloutOut<'_>, scratch: &mut Scratch) -> (usize, usize) {
         let p = self.params;
         let dt = p.dt_s;
@@ -553,8 +629,10 @@ impl Rollouts<'_> {
         }
         scratch.near_lo.resize(steps, 0.0);
         scratch.near_hi.resize(steps, 0.0);
+        scratch.rot.clear();
+        scratch.rot.resize(m, [f64::NAN; 2]);
         // One cap for every query of the cycle, above what any candidate needs (with
-        // headroom): a capped pose's lower bracket then still clears its neighbours' bounds.
+        // headroom).
         let query_cap = match (
             self.v.first(),
             self.v.last(),
@@ -621,6 +699,7 @@ impl Rollouts<'_> {
                 // needs, a certain refusal: nothing to query either way.
                 let mut collided = best_hi <= 0.0;
                 let mut too_fast = best_hi < too_fast_below;
+                let limit = |bound: f64| ((bound + QUERY_HEADROOM_M) * WIDEN).min(query_cap);
                 // The pose with the lowest upper bracket first: most likely the minimum, its
                 // value lets most others be skipped.
                 if best_hi.is_finite() && !collided && !too_fast {
@@ -629,29 +708,32 @@ impl Rollouts<'_> {
                         for _ in 0..=k {
                             heading += omega * dt;
                         }
-                        let at = Pose::new(
+                        let centre = [
                             self.pose.x + vdt * self.shape_x[k * nw + iw],
                             self.pose.y + vdt * self.shape_y[k * nw + iw],
-                            heading,
-                        );
+                        ];
+                        let rot = self.rotation(&mut scratch.rot, iw, k, heading);
                         queries += 1;
-                        let (lo_q, hi_q) = self.shape.clearance_bracket_m(
+                        // Its upper bracket is below the limit, so this is exact.
+                        let lim = limit(bound);
+                        let c = self.shape.clearance_below_m(
                             self.grid,
                             self.field,
-                            at,
-                            query_cap,
-                            f64::INFINITY,
+                            centre,
+                            rot,
+                            lim,
                             &mut scratch.vertices,
                         );
                         // The pass below finds an exact bracket closed.
-                        scratch.near_lo[k] = scratch.near_lo[k].max(lo_q);
-                        scratch.near_hi[k] = scratch.near_hi[k].min(hi_q);
-                        if lo_q == hi_q {
-                            let c = lo_q;
+                        if c < lim {
+                            scratch.near_lo[k] = c;
+                            scratch.near_hi[k] = c;
                             min_c = min_c.min(c);
                             bound = bound.min(c);
                             collided = c <= 0.0;
                             too_fast = c < too_fast_below;
+                        } else {
+                            scratch.near_lo[k] = scratch.near_lo[k].max(lim);
                         }
                     }
                 }
@@ -669,31 +751,35 @@ impl Rollouts<'_> {
                         k += 1;
                         continue;
                     }
-                    let at = Pose::new(
+                    let centre = [
                         self.pose.x + vdt * self.shape_x[k * nw + iw],
                         self.pose.y + vdt * self.shape_y[k * nw + iw],
-                        heading,
-                    );
+                    ];
+                    let rot = self.rotation(&mut scratch.rot, iw, k, heading);
                     queries += 1;
-                    // min(exact, cap): exact wherever it is below what can matter.
-                    let (lo_q, hi_q) = self.shape.clearance_bracket_m(
+                    // min(exact, limit): exact wherever it is below what can matter.
+                    let lim = limit(bound);
+                    let c = self.shape.clearance_below_m(
                         self.grid,
                         self.field,
-                        at,
-                        query_cap,
-                        bound,
+                        centre,
+                        rot,
+                        lim,
                         &mut scratch.vertices,
                     );
-                    scratch.lo[base + k] = lo.max(lo_q);
-                    scratch.hi[base + k] = hi.min(hi_q);
-                    if lo_q == hi_q {
-                        let c = lo_q;
+                    if c < lim {
+                        scratch.lo[base + k] = c;
+                        scratch.hi[base + k] = c;
                         min_c = min_c.min(c);
                         bound = bound.min(c);
                         collided = c <= 0.0;
                         too_fast = c < too_fast_below;
+                        own_lo = c - step;
+                    } else {
+                        scratch.lo[base + k] = lo.max(lim);
+                        scratch.hi[base + k] = hi;
+                        own_lo = lim - step;
                     }
-                    own_lo = lo_q - step;
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets.

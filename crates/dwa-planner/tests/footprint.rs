@@ -412,3 +412,128 @@ fn footprint_runs_on_map1_agree_with_the_naive_reference() {
         assert!((metrics.min_clearance_m - min_clearance).abs() < 1e-9);
     }
 }
+
+/// The clearance by parry2d (an independent implementation): the placed footprint as a
+/// `ConvexPolygon` against every obstacle square as a `Cuboid`, and against the outside of the
+/// map as four slabs (cuboids 100 m thick along each side).
+fn parry_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Pose) -> f64 {
+    use parry2d_f64::math::{Pose as Iso, Vector};
+    use parry2d_f64::query;
+    use parry2d_f64::shape::{ConvexPolygon, Cuboid};
+
+    let polygon = ConvexPolygon::from_convex_polyline(
+        shape
+            .vertices_m()
+            .iter()
+            .map(|v| Vector::new(v[0], v[1]))
+            .collect(),
+    )
+    .expect("a valid footprint is a valid parry polygon");
+    let at = Iso::new(Vector::new(pose.x, pose.y), pose.heading_rad);
+    let distance = |cuboid: &Cuboid, centre: [f64; 2]| {
+        let place = Iso::from_translation(Vector::new(centre[0], centre[1]));
+        query::distance(&at, &polygon, &place, cuboid)
+            .expect("polygon-cuboid distance is supported")
+            .distance
+    };
+    let res = grid.resolution_m();
+    let square = Cuboid::new(Vector::new(0.5 * res, 0.5 * res));
+    let mut best = f64::INFINITY;
+    for iy in 0..grid.height() {
+        for ix in 0..grid.width() {
+            if grid.is_obstacle(ix, iy) {
+                let [sx, sy] = grid.cell_min_corner_m(ix, iy);
+                best = best.min(distance(&square, [sx + 0.5 * res, sy + 0.5 * res]));
+            }
+        }
+    }
+    let [x0, y0] = grid.origin_m();
+    let [x1, y1] = grid.max_corner_m();
+    let (slab, far) = (100.0, 300.0);
+    let vertical = Cuboid::new(Vector::new(slab, far));
+    let horizontal = Cuboid::new(Vector::new(far, slab));
+    for (cuboid, centre) in [
+        (&vertical, [x0 - slab, 0.5 * (y0 + y1)]),
+        (&vertical, [x1 + slab, 0.5 * (y0 + y1)]),
+        (&horizontal, [0.5 * (x0 + x1), y0 - slab]),
+        (&horizontal, [0.5 * (x0 + x1), y1 + slab]),
+    ] {
+        best = best.min(distance(cuboid, centre));
+    }
+    best
+}
+
+/// A random convex polygon: 3 to 8 points on an ellipse at increasing angles, shifted off the
+/// rotation centre.
+fn random_polygon(rng: &mut Rng) -> Footprint {
+    let n = 3 + (rng.next_u64() % 6) as usize;
+    let (a, b) = (rng.uniform(0.1, 0.6), rng.uniform(0.1, 0.4));
+    let (dx, dy) = (rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.1));
+    let mut angles: Vec<f64> = (0..n)
+        .map(|i| (i as f64 + rng.uniform(0.1, 0.9)) * std::f64::consts::TAU / n as f64)
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    Footprint::Polygon {
+        vertices_m: angles
+            .iter()
+            .map(|t| [dx + a * t.cos(), dy + b * t.sin()])
+            .collect(),
+    }
+}
+
+#[test]
+fn clearance_equals_parry2d_distance_on_random_poses_and_shapes() {
+    let mut rng = Rng(0x9A77);
+    let grids = [
+        builtin_map1().grid,
+        random_grid(&mut rng, 40, 0.25, 0.1),
+        random_grid(&mut rng, 60, 0.1, 0.03),
+    ];
+    let (mut touching, mut free) = (0, 0);
+    for grid in &grids {
+        let field = DistanceField::new(grid);
+        let [x0, y0] = grid.origin_m();
+        let [x1, y1] = grid.max_corner_m();
+        let mut scratch = Vec::new();
+        for _ in 0..12 {
+            let footprint = if rng.uniform(0.0, 1.0) < 0.5 {
+                rect(
+                    rng.uniform(0.1, 1.0),
+                    rng.uniform(0.1, 0.6),
+                    rng.uniform(-0.3, 0.3),
+                )
+            } else {
+                random_polygon(&mut rng)
+            };
+            let shape = shape_of(&footprint);
+            for _ in 0..40 {
+                let pose = Pose::new(
+                    rng.uniform(x0 - 0.2, x1 + 0.2),
+                    rng.uniform(y0 - 0.2, y1 + 0.2),
+                    rng.uniform(-4.0, 4.0),
+                );
+                let reference = parry_clearance_m(grid, &shape, pose);
+                let fast = shape.clearance_m(grid, &field, pose);
+                assert!(
+                    (fast - reference).abs() <= 1e-6,
+                    "{footprint:?} at {pose:?}: ours {fast}, parry2d {reference}"
+                );
+                let cap = rng.uniform(0.0, 1.5);
+                let capped = shape.clearance_capped_m(grid, &field, pose, cap, &mut scratch);
+                assert!(
+                    (capped - reference.min(cap)).abs() <= 1e-6,
+                    "{footprint:?} at {pose:?} cap {cap}: ours {capped}, parry2d {reference}"
+                );
+                if reference <= 0.0 {
+                    touching += 1;
+                } else {
+                    free += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        touching > 100 && free > 300,
+        "{touching} touching, {free} free"
+    );
+}
