@@ -6,8 +6,9 @@
 //! window of SPEC §9 (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
 //! each frame: one planner cycle, `App::ui` on a 1600 × 1000 headless egui context (this
 //! includes the canvas's scene building), tessellation, and the renderer's buffer preparation
-//! of that scene (`Renderer::prepare`, on whatever adapter wgpu finds; skipped with a note when
-//! there is none). The GPU's own drawing and the present are not part of it. Prints the median
+//! of that scene (`Renderer::prepare` and the queue submit that flushes its writes, on
+//! whatever adapter wgpu finds; skipped with a note when there is none). The GPU's own
+//! drawing and the present are not part of it. Prints the median
 //! of each part and of their sum, in milliseconds, for frames that run a cycle each (the
 //! worst case: "as fast as possible" playback) and for frames that show the same cycle
 //! (paused, or ×1 playback between cycles). The fastest frame is printed too: on a busy
@@ -86,6 +87,10 @@ fn main() {
     let mut stepping_parts: [Samples; 5] = Default::default();
     let mut still_parts: [Samples; 5] = Default::default();
     let mut candidates = 0;
+    // Candidate bytes uploaded per frame, stepping frames first.
+    let mut uploaded_bytes: Vec<u64> = Vec::new();
+    // `Renderer::prepare`'s own time (from its stats), stepping frames first.
+    let mut prepare_times: Vec<Duration> = Vec::new();
     // First frames that step, then as many that only redraw the same cycle.
     let stepping = frames + WARMUP_FRAMES;
     for frame in 0..2 * stepping {
@@ -127,11 +132,22 @@ fn main() {
                 &app.canvas.camera,
                 viewport,
             );
+            // The shell submits every frame: that is when the queued writes are flushed
+            // (without it they would pile up in fresh staging memory frame after frame).
+            gpu.queue.submit([]);
             candidates = scene.candidates.len();
+            let stats = renderer.stats();
+            uploaded_bytes.push(stats.candidate_upload_bytes);
+            prepare_times.push(stats.prepare_time);
         }
         // The frame is over: the shell drops its paint callbacks (and their scene) here too.
         drop(primitives);
         marks.push(Mark::now());
+        if let Some((gpu, _)) = &gpu {
+            // Finished submissions give their staging memory back (not timed: wgpu does
+            // this on the next submit in the window).
+            let _ = gpu.device.poll(wgpu::PollType::Poll);
+        }
         let warm = if steps {
             frame >= WARMUP_FRAMES
         } else {
@@ -161,7 +177,7 @@ fn main() {
         "planner step",
         "App::ui (+ scene)",
         "tessellate",
-        "renderer prepare",
+        "prepare + submit",
         "app work per frame",
     ];
     println!(
@@ -178,5 +194,21 @@ fn main() {
         println!("  {name:<20} {a_wall:7.3} / {a_cpu:7.3} {b_wall:7.3} / {b_cpu:7.3}");
     }
     println!("  (goal: app work per frame < 4 ms)");
+    if !uploaded_bytes.is_empty() {
+        let split = stepping.min(uploaded_bytes.len());
+        let (stepping_prepare, still_prepare) = prepare_times.split_at_mut(split);
+        let (a_median, a_best) = Samples(stepping_prepare[WARMUP_FRAMES..].to_vec()).medians();
+        let (b_median, b_best) = Samples(still_prepare[WARMUP_FRAMES..].to_vec()).medians();
+        println!(
+            "  of which prepare     {a_median:7.3} / {a_best:7.3} {b_median:7.3} / {b_best:7.3}"
+        );
+        let (stepping_bytes, still_bytes) = uploaded_bytes.split_at(split);
+        let mean_mb = |b: &[u64]| b.iter().sum::<u64>() as f64 / b.len().max(1) as f64 / 1e6;
+        println!(
+            "  candidate segments uploaded per frame: {:.2} MB stepping, {:.2} MB same cycle",
+            mean_mb(stepping_bytes),
+            mean_mb(still_bytes)
+        );
+    }
     assert!(total_ms.is_finite(), "the frame time was measured");
 }

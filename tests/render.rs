@@ -408,6 +408,86 @@ fn many_candidates_reuse_their_buffer() {
 }
 
 #[test]
+fn candidate_segments_are_uploaded_once_per_revision() {
+    use dwa_studio::render::scene::next_revision;
+    let mut off = gpu::offscreen();
+    let cam = camera();
+    let mut scene = Scene::with_grid(GridImage::new(8, 6, 1.0, [0.0, 0.0]));
+    scene.grid_lines = false;
+    // Two horizontal candidates of 3 segments each, through pixel rows 60 and 100.
+    let path = |y_px: u32, kind, score| CandidatePath {
+        points_m: [40, 80, 120, 160]
+            .map(|x| world_at_pixel(x, y_px, &cam))
+            .to_vec(),
+        kind,
+        score,
+    };
+    scene.candidates = vec![
+        path(60, CandidateKind::Admissible, 0.0),
+        path(100, CandidateKind::Admissible, 1.0),
+    ];
+    scene.candidates_revision = next_revision();
+    let segment_bytes = 32;
+    let uploaded =
+        |off: &dwa_studio::render::Offscreen| off.renderer().stats().candidate_upload_bytes;
+
+    let first = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 6 * segment_bytes, "first prepare uploads");
+    assert_eq!(first.get_pixel(100, 60).0, score_color(0.0));
+    assert_eq!(first.get_pixel(100, 100).0, score_color(1.0));
+
+    // The same cycle again: nothing uploaded, and the buffer still draws the same picture.
+    let again = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 0, "same revision and style: no upload");
+    assert_eq!(off.renderer().stats().candidate_segments, 6);
+    assert!(again == first, "the kept segments draw the same pixels");
+
+    // A new cycle (new revision): uploaded, and the new colours are drawn.
+    scene.candidates[0].score = 1.0;
+    scene.candidates.truncate(1);
+    scene.candidates_revision = next_revision();
+    let changed = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 3 * segment_bytes, "new revision uploads");
+    assert_eq!(changed.get_pixel(100, 60).0, score_color(1.0));
+    assert_eq!(
+        changed.get_pixel(100, 100).0,
+        palette::FREE,
+        "old path gone"
+    );
+
+    // The same revision with another line width is drawn differently: uploaded.
+    scene.style.candidate_width_pt = 5.0;
+    let wide = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 3 * segment_bytes, "new style uploads");
+    assert_eq!(wide.get_pixel(100, 62).0, score_color(1.0), "wider line");
+    off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 0);
+
+    // Candidates hidden (empty, untracked) and shown again with the old revision: the
+    // buffer held nothing in between, so they are uploaded again.
+    let shown = std::mem::take(&mut scene.candidates);
+    let revision = std::mem::replace(&mut scene.candidates_revision, 0);
+    off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(off.renderer().stats().candidate_segments, 0);
+    scene.candidates = shown;
+    scene.candidates_revision = revision;
+    let back = off.render(&scene, &cam, W, H).expect("render");
+    assert_eq!(uploaded(&off), 3 * segment_bytes);
+    assert_eq!(back.get_pixel(100, 62).0, score_color(1.0));
+
+    // Revision 0 means untracked: every prepare uploads.
+    scene.candidates_revision = 0;
+    for _ in 0..2 {
+        off.render(&scene, &cam, W, H).expect("render");
+        assert_eq!(
+            uploaded(&off),
+            3 * segment_bytes,
+            "untracked: always uploaded"
+        );
+    }
+}
+
+#[test]
 fn bad_sizes_are_errors_not_panics() {
     let mut off = gpu::offscreen();
     let scene = Scene::default();
@@ -561,6 +641,11 @@ fn save_png_names_the_file_on_error() {
 
 /// A 12 × 12 m map at 0.5 m with two blocks, for runs.
 fn run_on_test_map() -> dwa_planner::Run {
+    run_on_test_map_with(dwa_planner::Params::paper_improved())
+}
+
+/// [`run_on_test_map`] with `params`.
+fn run_on_test_map_with(params: dwa_planner::Params) -> dwa_planner::Run {
     let mut rows = vec![vec![false; 24]; 24];
     for row in rows.iter_mut().take(14).skip(8) {
         for c in row.iter_mut().take(14).skip(9) {
@@ -577,7 +662,7 @@ fn run_on_test_map() -> dwa_planner::Run {
         grid,
         dwa_planner::Pose::new(1.0, 1.0, 18f64.to_radians()),
         [11.0, 10.0],
-        dwa_planner::Params::paper_improved(),
+        params,
         dwa_planner::FuzzySystem::paper(),
     )
     .expect("paper parameters are valid");
@@ -624,6 +709,38 @@ fn scene_from_a_run_puts_robot_and_chosen_candidate_where_the_run_says() {
     if let Some(path) = std::env::var_os("DWA_RENDER_SAMPLE_RUN") {
         save_png(&img, std::path::Path::new(&path)).expect("save");
     }
+}
+
+#[test]
+fn candidate_paths_are_the_planners_predicted_poses() {
+    use dwa_planner::robot::rollout;
+    use dwa_studio::render::scene_from_run::candidate_paths;
+    // The dense window (3 700 candidates, many ω), several cycles into a run so the heading
+    // is not a round number.
+    let mut run = run_on_test_map_with(dwa_planner::bench::dense_params());
+    for _ in 0..5 {
+        run.step();
+    }
+    let record = run.trace().last().expect("5 cycles ran");
+    let candidates = record.candidates.as_ref().expect("capture is on");
+    assert!(candidates.len() > 1000, "{} candidates", candidates.len());
+    let paths = candidate_paths(record, run.params());
+    assert_eq!(paths.len(), candidates.len());
+    let mut worst_m = 0.0f64;
+    for (path, c) in paths.iter().zip(candidates) {
+        let poses = rollout(record.pose, c.twist, run.params());
+        assert_eq!(path.points_m.len(), poses.len() + 1);
+        assert_eq!(
+            path.points_m[0],
+            [record.pose.x as f32, record.pose.y as f32]
+        );
+        for (p, pose) in path.points_m[1..].iter().zip(&poses) {
+            let d = (f64::from(p[0]) - pose.x).hypot(f64::from(p[1]) - pose.y);
+            worst_m = worst_m.max(d);
+        }
+    }
+    // f32 has 24 bits: one unit in the last place is below 1e-6 m on this 12 m map.
+    assert!(worst_m < 2e-6, "worst difference {worst_m} m");
 }
 
 #[test]

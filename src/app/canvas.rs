@@ -9,10 +9,11 @@ use egui::{PointerButton, Pos2, Rect, Sense, Stroke};
 
 use super::state::AppState;
 use crate::editor::{Preview, Tool};
-use crate::render::scene::robot_color;
+use crate::render::egui_bridge::PrepareReport;
+use crate::render::scene::{next_revision, robot_color};
 use crate::render::{
     egui_bridge, scene_from_run, Camera, CandidatePath, DistanceImage, GoalMarker, GridImage,
-    RobotMarker, Scene, StartMarker, Trail,
+    PrepareStats, RobotMarker, Scene, StartMarker, Trail,
 };
 
 /// Free space around the map when it is fitted to the canvas, in points.
@@ -68,6 +69,12 @@ pub struct Canvas {
     last_scene: Option<(Option<CandidateKey>, Arc<Scene>)>,
     /// Candidate paths computed for picking before this frame's scene was built.
     pick_paths: Option<(CandidateKey, Vec<CandidatePath>)>,
+    /// The `Scene::candidates_revision` given to the paths of a cycle: the same cycle keeps
+    /// its number, so the renderer uploads its 110 000 segments once, not every frame.
+    candidates_revision: Option<(CandidateKey, u64)>,
+    /// Where the render bridge leaves the renderer's stats of each frame (the upload time in
+    /// the status bar).
+    prepare_report: Arc<PrepareReport>,
     /// The Inspect tool is active: the pointer picks candidates instead of editing.
     pub inspect: bool,
     /// The candidate (index into the shown cycle's candidates) under the cursor while
@@ -137,10 +144,20 @@ impl Canvas {
         }
 
         let scene = self.scene(state);
-        ui.painter()
-            .add(egui_bridge::canvas_callback(rect, scene, self.camera));
+        ui.painter().add(egui_bridge::canvas_callback_reporting(
+            rect,
+            scene,
+            self.camera,
+            self.prepare_report.clone(),
+        ));
         self.overlay_ui(ui, state, rect, inspecting);
         self.highlight_ui(ui, state, rect, *inspected);
+    }
+
+    /// What the renderer's last `prepare` of this canvas did and how long it took (`None`
+    /// until a frame has been drawn through the render bridge).
+    pub fn last_prepare(&self) -> Option<PrepareStats> {
+        self.prepare_report.last()
     }
 
     /// The scene the canvas handed to the renderer last frame (headless measurements).
@@ -519,6 +536,14 @@ impl Canvas {
         let key = candidate_key(state).filter(|_| self.view.candidates);
         if let Some(key) = key {
             scene.candidates = self.take_candidate_paths(state, key);
+            scene.candidates_revision = match self.candidates_revision {
+                Some((k, revision)) if k == key => revision,
+                _ => {
+                    let revision = next_revision();
+                    self.candidates_revision = Some((key, revision));
+                    revision
+                }
+            };
         }
         let trail_end = match (state.selected_cycle, shown) {
             (Some(_), Some(i)) => (i + 1).min(run.trail().len()),
@@ -701,6 +726,32 @@ mod tests {
             kind: CandidateKind::Admissible,
             score: 0.5,
         }
+    }
+
+    #[test]
+    fn the_same_cycle_keeps_its_candidates_revision_and_a_new_one_takes_another() {
+        let mut state = AppState::new(super::super::state::default_map(), None);
+        let mut canvas = Canvas::default();
+        assert_eq!(canvas.scene(&state).candidates_revision, 0, "no cycle yet");
+        state.step_once();
+        let first = canvas.scene(&state);
+        assert!(!first.candidates.is_empty());
+        assert_ne!(first.candidates_revision, 0);
+        let (revision, paths) = (first.candidates_revision, first.candidates.clone());
+        drop(first);
+        let again = canvas.scene(&state);
+        assert_eq!(again.candidates_revision, revision, "same cycle, same revision");
+        assert_eq!(again.candidates, paths);
+        drop(again);
+        state.step_once();
+        let next = canvas.scene(&state);
+        assert_ne!(next.candidates_revision, revision, "a new cycle, a new revision");
+        assert_ne!(next.candidates, paths);
+        drop(next);
+        canvas.view.candidates = false;
+        let hidden = canvas.scene(&state);
+        assert!(hidden.candidates.is_empty());
+        assert_eq!(hidden.candidates_revision, 0);
     }
 
     #[test]

@@ -60,8 +60,10 @@ pub struct App {
     pub deterministic: bool,
     /// The last frame's work as measured by the shell (ui + tessellation + GPU submit).
     pub frame_work: Option<Duration>,
-    /// How long the app's own ui code took last frame.
+    /// How long the app's own ui code took last frame (planner steps included).
     app_work: Option<Duration>,
+    /// How long the planner steps of the last frame took (part of `app_work`).
+    planner_work: Option<Duration>,
     /// Seconds between the last two frames.
     frame_interval_s: f32,
     fuzzy_views: crate::ui::FuzzyViews,
@@ -93,6 +95,7 @@ impl App {
             deterministic: false,
             frame_work: None,
             app_work: None,
+            planner_work: None,
             frame_interval_s: 0.0,
             fuzzy_views: crate::ui::FuzzyViews::new(),
             fuzzy_editor,
@@ -134,7 +137,9 @@ impl App {
         self.take_dropped_files(&ctx);
         self.shortcuts(&ctx);
         let frame_s = ctx.input(|i| f64::from(i.stable_dt));
+        let planner_started = Instant::now();
         self.state.advance(frame_s);
+        self.planner_work = Some(planner_started.elapsed());
         if self.state.playback.playing {
             ctx.request_repaint();
         }
@@ -841,11 +846,30 @@ impl App {
                             format!("{:.1}", d.as_secs_f64() * 1e3)
                         })
                     };
+                    // The app's own work: planner steps and UI build (`App::ui`) plus the
+                    // canvas's buffer upload (the renderer's prepare), all of last frame.
+                    // The shell's figure also holds tessellation, waiting for the surface
+                    // and presenting, so it is only in the tooltip.
+                    let upload = self.canvas.last_prepare().map(|p| p.prepare_time);
+                    let work = self.app_work.map(|a| a + upload.unwrap_or_default());
+                    let ui_build = self
+                        .app_work
+                        .zip(self.planner_work)
+                        .map(|(a, p)| a.saturating_sub(p));
                     ui.monospace(format!(
-                        "frame {:.1} ms · work {} ms · app {} ms",
-                        self.frame_interval_s * 1e3,
-                        ms(self.frame_work),
-                        ms(self.app_work)
+                        "work {} ms · frame {:.1} ms",
+                        ms(work),
+                        self.frame_interval_s * 1e3
+                    ))
+                    .on_hover_text(format!(
+                        "work: the app's own work last frame (goal under 4 ms): planner {} ms \
+                         + UI build {} ms + canvas upload {} ms.\nframe: time between the last \
+                         two frames. The shell's whole frame (with tessellation, waiting for \
+                         the window surface and presenting) took {} ms.",
+                        ms(self.planner_work),
+                        ms(ui_build),
+                        ms(upload),
+                        ms(self.frame_work)
                     ));
                 }
             });

@@ -19,13 +19,13 @@
 //! position with `camera.world_from_screen([p.x - rect.min.x, p.y - rect.min.y], [rect.width(), rect.height()])`.
 //! Only one canvas can be drawn per frame (all callbacks share one renderer's buffers).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use egui_wgpu::{CallbackResources, CallbackTrait, ScreenDescriptor};
 
 use super::camera::Camera;
 use super::gpu_util::{TargetConfig, Viewport};
-use super::renderer::Renderer;
+use super::renderer::{PrepareStats, Renderer};
 use super::scene::Scene;
 
 /// The renderer as stored in egui-wgpu's callback resources.
@@ -70,8 +70,51 @@ pub fn canvas_callback(rect: egui::Rect, scene: Arc<Scene>, camera: Camera) -> e
             scene,
             camera,
             rect,
+            report: None,
         },
     )
+}
+
+/// Like [`canvas_callback`], and the renderer's [`PrepareStats`] of this frame are left in
+/// `report` once egui-wgpu has run the callback's `prepare` (after the UI code of the frame:
+/// the UI reads the previous frame's).
+pub fn canvas_callback_reporting(
+    rect: egui::Rect,
+    scene: Arc<Scene>,
+    camera: Camera,
+    report: Arc<PrepareReport>,
+) -> egui::PaintCallback {
+    egui_wgpu::Callback::new_paint_callback(
+        rect,
+        CanvasCallback {
+            scene,
+            camera,
+            rect,
+            report: Some(report),
+        },
+    )
+}
+
+/// The stats of the last `prepare` of a canvas callback, shared between the UI (which reads
+/// them, e.g. for the status bar) and the callback (which writes them).
+#[derive(Debug, Default)]
+pub struct PrepareReport(Mutex<Option<PrepareStats>>);
+
+impl PrepareReport {
+    /// The stats of the last prepare (`None`: none has run yet).
+    pub fn last(&self) -> Option<PrepareStats> {
+        *self
+            .0
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    fn set(&self, stats: PrepareStats) {
+        *self
+            .0
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(stats);
+    }
 }
 
 /// One frame's canvas: plain values only.
@@ -79,6 +122,7 @@ struct CanvasCallback {
     scene: Arc<Scene>,
     camera: Camera,
     rect: egui::Rect,
+    report: Option<Arc<PrepareReport>>,
 }
 
 impl CallbackTrait for CanvasCallback {
@@ -98,6 +142,9 @@ impl CallbackTrait for CanvasCallback {
                 screen.size_in_pixels,
             );
             renderer.prepare(device, queue, &self.scene, &camera, viewport);
+            if let Some(report) = &self.report {
+                report.set(renderer.stats());
+            }
         }
         Vec::new()
     }

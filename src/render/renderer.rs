@@ -1,5 +1,7 @@
 //! The [`Renderer`]: every layer's pipeline, built once, and the per-frame upload and draw.
 
+use std::time::{Duration, Instant};
+
 use super::camera::Camera;
 use super::distance_overlay::DistanceLayer;
 use super::gpu_util::{self, TargetConfig, ViewUniform, Viewport};
@@ -20,6 +22,11 @@ pub struct PrepareStats {
     pub candidate_segments: u32,
     /// Bytes the candidate instance buffer can hold (it only grows).
     pub candidate_capacity_bytes: u64,
+    /// Bytes of candidate segments this `prepare` built and wrote: 0 when the scene's
+    /// `candidates_revision` (non-zero) and line style were those of the last one.
+    pub candidate_upload_bytes: u64,
+    /// How long `prepare` took on the CPU (building and queueing the uploads).
+    pub prepare_time: Duration,
 }
 
 /// Draws [`Scene`]s into a render pass. Pipelines are built once in [`Renderer::new`]; each
@@ -107,6 +114,7 @@ impl Renderer {
         camera: &Camera,
         viewport: Viewport,
     ) {
+        let started = Instant::now();
         let view = ViewUniform::new(camera, viewport, self.target.format.is_srgb());
         queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view));
         let grid = scene.grid.as_deref();
@@ -114,8 +122,13 @@ impl Renderer {
         self.grid_lines.prepare(queue, grid, scene.grid_lines);
         self.distance
             .prepare(device, queue, scene.distance.as_deref());
-        self.trajectories
-            .prepare(device, queue, &scene.candidates, &scene.style);
+        self.trajectories.prepare(
+            device,
+            queue,
+            &scene.candidates,
+            scene.candidates_revision,
+            &scene.style,
+        );
         self.trail
             .prepare(device, queue, &scene.trails, &scene.style);
         self.markers.prepare(device, queue, scene);
@@ -124,6 +137,8 @@ impl Renderer {
             grid_upload: self.grid.last_upload(),
             candidate_segments: self.trajectories.segment_count(),
             candidate_capacity_bytes: self.trajectories.capacity_bytes(),
+            candidate_upload_bytes: self.trajectories.last_upload_bytes(),
+            prepare_time: started.elapsed(),
         };
     }
 

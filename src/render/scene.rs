@@ -267,6 +267,12 @@ pub struct Scene {
     pub distance: Option<Arc<DistanceImage>>,
     /// Candidate trajectories of the current cycle.
     pub candidates: Vec<CandidatePath>,
+    /// Identifies the contents of `candidates` (a [`next_revision`] number; keep it while the
+    /// paths are the same, take a new one when they change). The renderer rebuilds and
+    /// uploads the candidate segments only when this or the line style differs from its last
+    /// `prepare`: a dense cycle is 110 000 segments (3.5 MB). 0, the default, means "not
+    /// tracked": the segments are uploaded on every `prepare`.
+    pub candidates_revision: u64,
     /// Executed paths (one per robot in compare mode).
     pub trails: Vec<Trail>,
     /// Robot discs.
@@ -288,6 +294,7 @@ impl Default for Scene {
             grid_lines: true,
             distance: None,
             candidates: Vec::new(),
+            candidates_revision: 0,
             trails: Vec::new(),
             robots: Vec::new(),
             outlines: Vec::new(),

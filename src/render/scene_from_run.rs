@@ -139,9 +139,16 @@ fn point(p: &Pose) -> [f32; 2] {
     [p.x as f32, p.y as f32]
 }
 
-/// The candidates of one cycle as paths (each starting at the cycle's pose, then its predicted
-/// poses from `rollout`), with admissible scores rescaled to [0, 1] over the cycle. Empty when
-/// the cycle did not capture candidates.
+/// The candidates of one cycle as paths (each starting at the cycle's pose, then its
+/// predicted poses), with admissible scores rescaled to [0, 1] over the cycle. Empty when the
+/// cycle did not capture candidates.
+///
+/// The poses are those of [`rollout`] (Eq. 1, Euler with the old heading) to within f64
+/// rounding, far below the f32 the paths are drawn in, but computed without per-pose
+/// trigonometry: every command with the same ω turns through the same headings, so the
+/// offsets `dt·Σ(cos θ_j, sin θ_j)` are computed once per ω ([`RolloutShapes`]) and a
+/// candidate's poses are the cycle's pose plus v times them (a dense window has 3 700
+/// candidates but only about 90 distinct ω).
 pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePath> {
     let Some(candidates) = &record.candidates else {
         return Vec::new();
@@ -152,6 +159,8 @@ pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePa
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
             (lo.min(c.score), hi.max(c.score))
         });
+    let mut shapes = RolloutShapes::new(record.pose, params);
+    let start = point(&record.pose);
     candidates
         .iter()
         .enumerate()
@@ -172,10 +181,15 @@ pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePa
             } else {
                 0.0
             };
-            let poses = rollout(record.pose, c.twist, params);
-            let mut points_m = Vec::with_capacity(poses.len() + 1);
-            points_m.push(point(&record.pose));
-            points_m.extend(poses.iter().map(point));
+            let offsets = shapes.offsets(c.twist.omega_radps);
+            let (x0, y0, v) = (record.pose.x, record.pose.y, c.twist.v_mps);
+            let mut points_m = Vec::with_capacity(offsets.len() + 1);
+            points_m.push(start);
+            points_m.extend(
+                offsets
+                    .iter()
+                    .map(|&[dx, dy]| [(x0 + v * dx) as f32, (y0 + v * dy) as f32]),
+            );
             CandidatePath {
                 points_m,
                 kind,
@@ -183,6 +197,51 @@ pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePa
             }
         })
         .collect()
+}
+
+/// The per-ω part of the rollouts of one cycle: for a turn rate ω, the headings
+/// θ_k = θ_0 + k·ω·dt (accumulated step by step, as [`rollout`] does) and the offsets
+/// `dt·Σ_{j<k}(cos θ_j, sin θ_j)`, k = 1..=steps, that the position moves per m/s of v.
+struct RolloutShapes {
+    heading_rad: f64,
+    dt_s: f64,
+    steps: usize,
+    /// ω's bit pattern → index of its offsets in `offsets` (lookups only: no iteration).
+    index: std::collections::HashMap<u64, usize>,
+    offsets: Vec<[f64; 2]>,
+}
+
+impl RolloutShapes {
+    fn new(pose: Pose, params: &Params) -> Self {
+        Self {
+            heading_rad: pose.heading_rad,
+            dt_s: params.dt_s,
+            steps: params.predict_steps(),
+            index: std::collections::HashMap::new(),
+            offsets: Vec::new(),
+        }
+    }
+
+    /// The `steps` offsets of turn rate `omega_radps` (computed on first use).
+    fn offsets(&mut self, omega_radps: f64) -> &[[f64; 2]] {
+        let steps = self.steps;
+        let start = match self.index.get(&omega_radps.to_bits()) {
+            Some(&start) => start,
+            None => {
+                let start = self.offsets.len();
+                let (mut heading_rad, mut sum) = (self.heading_rad, [0.0f64; 2]);
+                for _ in 0..steps {
+                    let (sin, cos) = heading_rad.sin_cos();
+                    sum = [sum[0] + cos * self.dt_s, sum[1] + sin * self.dt_s];
+                    self.offsets.push(sum);
+                    heading_rad += omega_radps * self.dt_s;
+                }
+                self.index.insert(omega_radps.to_bits(), start);
+                start
+            }
+        };
+        &self.offsets[start..start + steps]
+    }
 }
 
 /// The executed trail of `run` in `color`.

@@ -17,6 +17,11 @@ pub(crate) struct TrajectoryLayer {
     batch: LineBatch,
     scratch: Vec<LineInstance>,
     order: Vec<usize>,
+    /// What the buffer holds: the scene's `candidates_revision` and the style it was built
+    /// with (`None`: unknown, rebuild at the next `prepare`).
+    uploaded: Option<(u64, LineStyle)>,
+    /// Bytes written by the last `prepare` (0 when it kept the buffer).
+    last_upload_bytes: u64,
 }
 
 impl TrajectoryLayer {
@@ -25,18 +30,37 @@ impl TrajectoryLayer {
             batch: LineBatch::new("candidate segments"),
             scratch: Vec::new(),
             order: Vec::new(),
+            uploaded: None,
+            last_upload_bytes: 0,
         }
     }
 
+    /// Builds and uploads the segments of `candidates`, unless `revision` (non-zero) and
+    /// `style` are those of the segments already in the buffer: then nothing is touched, so
+    /// showing the same cycle again (a paused run, ×1 playback between cycles, hovering)
+    /// costs no CPU work and no upload.
     pub(crate) fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         candidates: &[CandidatePath],
+        revision: u64,
         style: &LineStyle,
     ) {
+        let key = (revision != 0).then_some((revision, *style));
+        if key.is_some() && key == self.uploaded {
+            self.last_upload_bytes = 0;
+            return;
+        }
         build_instances(candidates, style, &mut self.order, &mut self.scratch);
         self.batch.upload(device, queue, &self.scratch);
+        self.last_upload_bytes = std::mem::size_of_val(self.scratch.as_slice()) as u64;
+        self.uploaded = key;
+    }
+
+    /// Bytes of segments the last `prepare` wrote (0: the buffer was already up to date).
+    pub(crate) fn last_upload_bytes(&self) -> u64 {
+        self.last_upload_bytes
     }
 
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {
