@@ -3,21 +3,39 @@
 //! The disc (the SPEC default) keeps its own fast path in the planner and never comes here.
 //! For any other footprint, the clearance at a pose is the exact distance between the placed
 //! convex polygon and the nearest obstacle square or the map border (0 when they touch or
-//! overlap), in `f64`:
+//! overlap), in `f64`. A query asks for `min(clearance, limit)`, exactly:
 //!
-//! - **Broad phase.** The [`DistanceField`] at the rotation centre gives the distance `D` to
-//!   the nearest obstacle boundary; every point of the polygon lies within its circumradius
-//!   `R` of the centre, so the clearance is at least `D − R`. When that already reaches the
-//!   cap the caller cares about, nothing else is computed.
-//! - **Upper bound.** The field at each vertex is an actual distance from a point of the
-//!   polygon to an obstacle, so their minimum `U` bounds the clearance from above; only
-//!   squares closer than `U` to the polygon's bounding box can be nearer.
+//! - **Border.** The map is a rectangle, so the polygon point nearest its outside is a
+//!   vertex.
+//! - **What a neighbour learnt.** A query records the squares that came within its threshold
+//!   `T` (every other square is at least `T` away). A neighbouring pose whose points are at
+//!   most `s` away inherits that list with threshold `T − s`: when a listed square (or the
+//!   border, or the limit) comes within it, that is the answer, with no scan.
+//! - **Scan.** Otherwise only squares within `T` (the limit, lowered by the border) of the
+//!   polygon's bounding box can be nearer; on coarse grids that box holds a few cells. When
+//!   it holds many (fine grids, large limits), the [`DistanceField`] lowers `T` first: at the
+//!   centre (`D − R ≥ T`, R the circumradius, proves the answer) and at each vertex (a
+//!   point of the polygon, so an upper bound).
 //! - **Narrow phase.** Convex polygon against axis-aligned square: 0 when they intersect
-//!   (separating-axis test), else the minimum over vertex-to-edge distances both ways. The map
-//!   border: the map is a rectangle, so the polygon point nearest its outside is a vertex.
+//!   (separating axes), else the smallest vertex-to-square distance and, for the square's
+//!   corners that can be nearest, corner-to-edge distance.
+//!
+//! The planner's rollouts (`Rollouts::evaluate`) bracket every pose's clearance from its
+//! neighbours (1-Lipschitz in how far the footprint's points move) and query only the poses
+//! that can still be a candidate's minimum, with the limit just above the candidate's
+//! running bound.
 //!
 //! [`naive_footprint_clearance_m`] is the brute force over every obstacle square that the
-//! tests hold the fast query to.
+//! tests hold the fast query to; the tests also hold it to parry2d's distance.
+//!
+//! # Why not parry2d in the narrow phase
+//! Measured (release, this machine, 20 000 random rectangle–square pairs at 0.5 m cells):
+//! `parry2d_f64::query::distance` ConvexPolygon–Cuboid ≈ 150 ns and Cuboid–Cuboid ≈ 100 ns
+//! a pair, `intersection_test` ≈ 100 and 64 ns; our own polygon–square distance was ≈ 100 ns
+//! with placement and trigonometry, ≈ 35 ns after pruning corners and edges, and the
+//! separating-axis test a few ns. The paper cycle makes about 500 such pair queries, so
+//! parry2d alone would cost 50–75 µs of the 40 µs budget. The results agree to 1.3e-15 m;
+//! parry2d-f64 is a dev-dependency and the tests' independent reference.
 
 use serde::{Deserialize, Serialize};
 
@@ -263,12 +281,6 @@ impl FootprintShape {
 
     /// `min(clearance, limit_m)` of the polygon placed at `centre` with heading sine and
     /// cosine `rot` (finite), exactly.
-    ///
-    /// The nearest obstacle square, if nearer than `best` (the limit, lowered by the border
-    /// distance), reaches within `best` of the polygon's bounding box, so only those cells
-    /// are scanned. When that box holds many cells (fine grids, large limits), the distance
-    /// field first lowers `best` cheaply: at the centre (`D − R ≥ best` proves the answer
-    /// without any scan) and at each vertex (a point of the polygon: an upper bound).
     pub(crate) fn clearance_below_m(
         &self,
         grid: &Grid,
@@ -278,6 +290,47 @@ impl FootprintShape {
         limit_m: f64,
         scratch: &mut Vec<[f64; 2]>,
     ) -> f64 {
+        let mut found = Near::NONE;
+        self.clearance_near_m(
+            grid,
+            field,
+            centre,
+            rot,
+            limit_m,
+            &Near::NONE,
+            &mut found,
+            scratch,
+        )
+    }
+
+    /// [`clearance_below_m`](Self::clearance_below_m), with what a nearby pose learnt.
+    ///
+    /// `known` lists squares such that every other obstacle square is at least `known.t_m`
+    /// from this polygon (a neighbour's list, its threshold lowered by how far the points
+    /// can have moved). When one of them, the border or the limit comes within that
+    /// threshold, it is the answer and nothing is scanned.
+    ///
+    /// Otherwise the nearest obstacle square, if nearer than `T` (the limit, lowered by the
+    /// border distance), reaches within `T` of the polygon's bounding box, so only those
+    /// cells are scanned. When that box holds many cells (fine grids, large limits), the
+    /// distance field first lowers `T` cheaply: at the centre (`D − R ≥ T` proves the answer
+    /// without any scan) and at each vertex (a point of the polygon: an upper bound).
+    ///
+    /// `found` receives this pose's list: the squares that came within `T` (all of them,
+    /// when they fit), with threshold `T`.
+    #[allow(clippy::too_many_arguments)]
+    fn clearance_near_m(
+        &self,
+        grid: &Grid,
+        field: &DistanceField,
+        centre: [f64; 2],
+        rot: [f64; 2],
+        limit_m: f64,
+        known: &Near,
+        found: &mut Near,
+        scratch: &mut Vec<[f64; 2]>,
+    ) -> f64 {
+        *found = Near::NONE;
         if limit_m <= 0.0 {
             return limit_m;
         }
@@ -292,6 +345,7 @@ impl FootprintShape {
             hi_x = hi_x.max(v[0]);
             hi_y = hi_y.max(v[1]);
         }
+        let bbox = [lo_x, lo_y, hi_x, hi_y];
         // The map border: the polygon point nearest the outside is a vertex (0 when one is
         // outside, which is then the clearance).
         let mut best = limit_m.min(border_distance(grid, packed.vertices));
@@ -299,11 +353,31 @@ impl FootprintShape {
             return 0.0;
         }
         let res = grid.resolution_m();
-        let [ox, oy] = grid.origin_m();
         let (w, h) = (grid.width(), grid.height());
+        if known.t_m > 0.0 {
+            let mut c = best;
+            for &[ix, iy] in &known.cells[..known.n as usize] {
+                let [sx, sy] = grid.cell_min_corner_m(usize::from(ix), usize::from(iy));
+                let sep = packed.separation(&bbox, sx, sy, res);
+                if sep >= c {
+                    continue;
+                }
+                if sep <= 0.0 {
+                    return 0.0;
+                }
+                c = c.min(packed.disjoint_square_distance(sx, sy, res));
+            }
+            if c <= known.t_m {
+                *found = *known;
+                return c;
+            }
+        }
+        let [ox, oy] = grid.origin_m();
+        // Cells [a, b) that overlap [lo, hi]; a conversion truncates toward 0 and saturates,
+        // which is the floor for the non-negative values that matter (no libm call).
         let span = |lo: f64, hi: f64, origin: f64, n: usize| -> (usize, usize) {
-            let a = ((lo - origin) / res).floor();
-            let b = ((hi - origin) / res).floor();
+            let a = (lo - origin) / res;
+            let b = (hi - origin) / res;
             let a = if a > 0.0 { (a as usize).min(n) } else { 0 };
             let b = if b >= 0.0 {
                 ((b as usize).saturating_add(1)).min(n)
@@ -331,6 +405,14 @@ impl FootprintShape {
             xs = span(lo_x - best, hi_x + best, ox, w);
             ys = span(lo_y - best, hi_y + best, oy, h);
         }
+        // Every square not measured below is at least `t` away.
+        let t = best;
+        let reach = t + r;
+        let mut list = Near {
+            t_m: t,
+            n: 0,
+            cells: [[0; 2]; NEAR],
+        };
         let cells = grid.cells();
         for iy in ys.0..ys.1 {
             let row = &cells[iy * w + xs.0..iy * w + xs.1];
@@ -343,35 +425,65 @@ impl FootprintShape {
                 let gx = (sx - hi_x).max(lo_x - (sx + res));
                 let gy = (sy - hi_y).max(lo_y - (sy + res));
                 let (gx0, gy0) = (gx.max(0.0), gy.max(0.0));
-                if gx0 * gx0 + gy0 * gy0 >= best * best {
+                if gx0 * gx0 + gy0 * gy0 >= t * t {
                     continue;
                 }
                 // Every point of the polygon is within R of the centre.
                 let cx = (sx - centre[0]).max(0.0).max(centre[0] - (sx + res));
                 let cy = (sy - centre[1]).max(0.0).max(centre[1] - (sy + res));
-                let reach = best + r;
                 if cx * cx + cy * cy >= reach * reach {
                     continue;
                 }
-                // Separating axes: the gap along each edge normal also bounds the distance
-                // from below; none positive means the two intersect.
-                let mut sep = gx.max(gy);
-                for (a, m) in packed.vertices.iter().zip(packed.normals) {
-                    let (px, py) = (sx - a[0], sy - a[1]);
-                    // The square's corner that reaches farthest against the normal.
-                    let reach = px * m[0] + py * m[1] + res * (m[0].min(0.0) + m[1].min(0.0));
-                    sep = sep.max(reach);
-                }
-                if sep >= best {
+                let sep = packed.separation(&bbox, sx, sy, res);
+                if sep >= t {
                     continue;
                 }
                 if sep <= 0.0 {
                     return 0.0;
                 }
                 best = best.min(packed.disjoint_square_distance(sx, sy, res));
+                if (list.n as usize) < NEAR {
+                    // Grid sides fit in u16 (the field's limit is 16 000 cells).
+                    list.cells[list.n as usize] = [ix as u16, iy as u16];
+                    list.n += 1;
+                } else {
+                    // Too many to keep: nothing is known for the neighbours.
+                    list.t_m = f64::NEG_INFINITY;
+                }
             }
         }
+        *found = list;
         best
+    }
+}
+
+/// Squares kept per pose for its neighbours.
+const NEAR: usize = 4;
+
+/// What one pose's query learnt, for its neighbours: every obstacle square not in `cells`
+/// (cell indices `[ix, iy]`) is at least `t_m` from the pose's polygon.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Near {
+    t_m: f64,
+    n: u32,
+    cells: [[u16; 2]; NEAR],
+}
+
+impl Near {
+    /// Nothing known.
+    const NONE: Self = Self {
+        t_m: f64::NEG_INFINITY,
+        n: 0,
+        cells: [[0; 2]; NEAR],
+    };
+
+    /// The same list for a pose whose points are at most `spread_m` from this one's.
+    #[inline]
+    fn moved(&self, spread_m: f64) -> Self {
+        Self {
+            t_m: self.t_m - spread_m,
+            ..*self
+        }
     }
 }
 
@@ -382,13 +494,15 @@ const SCAN_CELLS: usize = 48;
 /// inverse squared lengths: the packed layout of [`Packed`] without the normals.
 fn push_edges(out: &mut Vec<[f64; 2]>) {
     let n = out.len();
-    for i in 0..n {
-        let (a, b) = (out[i], out[(i + 1) % n]);
-        out.push([b[0] - a[0], b[1] - a[1]]);
-    }
-    for i in n..2 * n {
-        let [ex, ey] = out[i];
-        out.push([1.0 / (ex * ex + ey * ey), 0.0]);
+    out.resize(3 * n, [0.0; 2]);
+    let (vertices, rest) = out.split_at_mut(n);
+    let (edges, inv_len2) = rest.split_at_mut(n);
+    // Vertex i to i + 1, the last back to the first (no modulo in the loop).
+    let next = vertices[1..].iter().chain(&vertices[..1]);
+    for (((a, b), e), inv) in vertices.iter().zip(next).zip(edges).zip(inv_len2) {
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        *e = [ex, ey];
+        *inv = [1.0 / (ex * ex + ey * ey), 0.0];
     }
 }
 
@@ -415,27 +529,59 @@ impl<'a> Packed<'a> {
         }
     }
 
+    /// A lower bound of the distance to the square `[x0, x0+side] × [y0, y0+side]` by
+    /// separating axes (the bounding box `[lo_x, lo_y, hi_x, hi_y]` against the square's
+    /// axes, then each edge normal); at most 0 means the two intersect.
+    #[inline]
+    fn separation(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> f64 {
+        let gx = (x0 - bbox[2]).max(bbox[0] - (x0 + side));
+        let gy = (y0 - bbox[3]).max(bbox[1] - (y0 + side));
+        let mut sep = gx.max(gy);
+        for (a, m) in self.vertices.iter().zip(self.normals) {
+            let (px, py) = (x0 - a[0], y0 - a[1]);
+            // The square's corner that reaches farthest against the normal.
+            let reach = px * m[0] + py * m[1] + side * (m[0].min(0.0) + m[1].min(0.0));
+            sep = sep.max(reach);
+        }
+        sep
+    }
+
     /// Exact distance to the square `[x0, x0+side] × [y0, y0+side]`, known not to
-    /// intersect the polygon: the nearest pair of disjoint convex shapes involves a vertex of
-    /// one and an edge of the other. Squared distances, one square root at the end (the
-    /// root is monotonic and correctly rounded, so this is the minimum of the distances).
+    /// intersect the polygon. Every point of the square nearest to a polygon point `q` is
+    /// `q` clamped to the square, so the distance is the smallest of: a vertex's distance to
+    /// the square, and a corner's distance to the polygon for the corners that are the clamp
+    /// of some polygon point (the polygon's bounding box reaches that corner's quadrant).
+    /// A corner outside the polygon is nearest to an edge it lies outside of, so only those
+    /// edges are measured. Squared distances, one square root at the end (the root is
+    /// monotonic and correctly rounded, so this is the minimum of the distances).
     fn disjoint_square_distance(&self, x0: f64, y0: f64, side: f64) -> f64 {
-        let corners = [
-            [x0, y0],
-            [x0 + side, y0],
-            [x0 + side, y0 + side],
-            [x0, y0 + side],
-        ];
+        let (x1, y1) = (x0 + side, y0 + side);
+        let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
+        let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         let mut best2 = f64::INFINITY;
         for v in self.vertices {
-            let dx = (x0 - v[0]).max(0.0).max(v[0] - (x0 + side));
-            let dy = (y0 - v[1]).max(0.0).max(v[1] - (y0 + side));
+            let dx = (x0 - v[0]).max(0.0).max(v[0] - x1);
+            let dy = (y0 - v[1]).max(0.0).max(v[1] - y1);
             best2 = best2.min(dx * dx + dy * dy);
+            lo_x = lo_x.min(v[0]);
+            lo_y = lo_y.min(v[1]);
+            hi_x = hi_x.max(v[0]);
+            hi_y = hi_y.max(v[1]);
         }
-        for ((a, e), inv) in self.vertices.iter().zip(self.edges).zip(self.inv_len2) {
-            let [ex, ey] = *e;
-            for c in &corners {
+        let corners = [
+            (lo_x <= x0 && lo_y <= y0, [x0, y0]),
+            (hi_x >= x1 && lo_y <= y0, [x1, y0]),
+            (hi_x >= x1 && hi_y >= y1, [x1, y1]),
+            (lo_x <= x0 && hi_y >= y1, [x0, y1]),
+        ];
+        for (_, c) in corners.iter().filter(|(reached, _)| *reached) {
+            for ((a, e), inv) in self.vertices.iter().zip(self.edges).zip(self.inv_len2) {
+                let [ex, ey] = *e;
                 let (px, py) = (c[0] - a[0], c[1] - a[1]);
+                // Counter-clockwise: outside the edge's line when the corner is to its right.
+                if px * ey - py * ex <= 0.0 {
+                    continue;
+                }
                 let t = ((px * ex + py * ey) * inv[0]).clamp(0.0, 1.0);
                 let (dx, dy) = (px - t * ex, py - t * ey);
                 best2 = best2.min(dx * dx + dy * dy);
@@ -574,6 +720,29 @@ pub struct Scratch {
     /// `(sin, cos)` of the heading of pose k of ω sample iw (`iw * steps + k`), NaN until
     /// first needed: every v shares the headings, so each is computed once per cycle.
     rot: Vec<[f64; 2]>,
+    /// What each pose's query learnt (current and previous v row, like the brackets).
+    near: Vec<Near>,
+    prev_near: Vec<Near>,
+}
+
+/// `max` for numbers known not to be NaN (one instruction, no NaN handling).
+#[inline]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `min` for numbers known not to be NaN.
+#[inline]
+fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 /// A pose is skipped only if its lower bracket is above the bound by this much (metres).
@@ -631,6 +800,10 @@ impl Rollouts<'_> {
         scratch.near_hi.resize(steps, 0.0);
         scratch.rot.clear();
         scratch.rot.resize(m, [f64::NAN; 2]);
+        for buffer in [&mut scratch.near, &mut scratch.prev_near] {
+            buffer.clear();
+            buffer.resize(m, Near::NONE);
+        }
         // One cap for every query of the cycle, above what any candidate needs (with
         // headroom).
         let query_cap = match (
@@ -673,24 +846,67 @@ impl Rollouts<'_> {
                     0.0
                 };
                 let base = iw * steps;
-                let mut best_hi = f64::INFINITY;
-                for k in 0..steps {
+                // How far pose k's points can be from pose k of each neighbour.
+                let spread_v = |k: usize| dv * (k + 1) as f64;
+                let spread_w = |k: usize| {
                     let kf = (k + 1) as f64;
-                    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+                    (vdt.abs() * dw * kf * (kf - 1.0) * 0.5 + r * kf * dw) * WIDEN
+                };
+                {
+                    // Branch-free passes over plain slices (brackets are never NaN).
+                    let near_lo = &mut scratch.near_lo[..steps];
+                    let near_hi = &mut scratch.near_hi[..steps];
                     if iv > 0 {
-                        let spread = dv * kf;
-                        lo = scratch.prev_lo[base + k] - spread;
-                        hi = scratch.prev_hi[base + k] + spread;
+                        let prev_lo = &scratch.prev_lo[base..base + steps];
+                        let prev_hi = &scratch.prev_hi[base..base + steps];
+                        for (k, (((lo, hi), &plo), &phi)) in near_lo
+                            .iter_mut()
+                            .zip(near_hi.iter_mut())
+                            .zip(prev_lo)
+                            .zip(prev_hi)
+                            .enumerate()
+                        {
+                            let spread = spread_v(k);
+                            *lo = plo - spread;
+                            *hi = phi + spread;
+                        }
+                    } else {
+                        near_lo.fill(f64::NEG_INFINITY);
+                        near_hi.fill(f64::INFINITY);
                     }
                     if iw > 0 {
-                        let spread = (vdt.abs() * dw * kf * (kf - 1.0) * 0.5 + r * kf * dw) * WIDEN;
-                        lo = lo.max(scratch.lo[base - steps + k] - spread);
-                        hi = hi.min(scratch.hi[base - steps + k] + spread);
+                        let left_lo = &scratch.lo[base - steps..base];
+                        let left_hi = &scratch.hi[base - steps..base];
+                        for (k, (((lo, hi), &llo), &lhi)) in near_lo
+                            .iter_mut()
+                            .zip(near_hi.iter_mut())
+                            .zip(left_lo)
+                            .zip(left_hi)
+                            .enumerate()
+                        {
+                            let spread = spread_w(k);
+                            *lo = fmax(*lo, llo - spread);
+                            *hi = fmin(*hi, lhi + spread);
+                        }
                     }
-                    scratch.near_lo[k] = lo;
-                    scratch.near_hi[k] = hi;
-                    best_hi = best_hi.min(hi);
                 }
+                let best_hi = scratch.near_hi[..steps]
+                    .iter()
+                    .fold(f64::INFINITY, |a, &b| fmin(a, b));
+                // What pose k inherits from its neighbours' queries (computed when queried).
+                let inherit = |prev_near: &[Near], near: &[Near], k: usize| {
+                    let mut known = Near::NONE;
+                    if iv > 0 {
+                        known = prev_near[base + k].moved(spread_v(k));
+                    }
+                    if iw > 0 {
+                        let other = near[base - steps + k].moved(spread_w(k));
+                        if other.t_m > known.t_m {
+                            known = other;
+                        }
+                    }
+                    known
+                };
                 let step = (vdt.abs() + r * (omega * dt).abs()) * WIDEN;
                 let mut bound = need.min(best_hi);
                 let mut min_c = f64::INFINITY;
@@ -700,6 +916,8 @@ impl Rollouts<'_> {
                 let mut collided = best_hi <= 0.0;
                 let mut too_fast = best_hi < too_fast_below;
                 let limit = |bound: f64| ((bound + QUERY_HEADROOM_M) * WIDEN).min(query_cap);
+                // The pose queried before the pass below (its list is its own).
+                let mut first = usize::MAX;
                 // The pose with the lowest upper bracket first: most likely the minimum, its
                 // value lets most others be skipped.
                 if best_hi.is_finite() && !collided && !too_fast {
@@ -716,12 +934,16 @@ impl Rollouts<'_> {
                         queries += 1;
                         // Its upper bracket is below the limit, so this is exact.
                         let lim = limit(bound);
-                        let c = self.shape.clearance_below_m(
+                        first = k;
+                        let known = inherit(&scratch.prev_near, &scratch.near, k);
+                        let c = self.shape.clearance_near_m(
                             self.grid,
                             self.field,
                             centre,
                             rot,
                             lim,
+                            &known,
+                            &mut scratch.near[base + k],
                             &mut scratch.vertices,
                         );
                         // The pass below finds an exact bracket closed.
@@ -747,6 +969,9 @@ impl Rollouts<'_> {
                     if lo - BRACKET_MARGIN_M > bound || lo == hi {
                         scratch.lo[base + k] = lo;
                         scratch.hi[base + k] = hi;
+                        if k != first {
+                            scratch.near[base + k].t_m = f64::NEG_INFINITY;
+                        }
                         own_lo -= step;
                         k += 1;
                         continue;
@@ -759,12 +984,15 @@ impl Rollouts<'_> {
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
-                    let c = self.shape.clearance_below_m(
+                    let known = inherit(&scratch.prev_near, &scratch.near, k);
+                    let c = self.shape.clearance_near_m(
                         self.grid,
                         self.field,
                         centre,
                         rot,
                         lim,
+                        &known,
+                        &mut scratch.near[base + k],
                         &mut scratch.vertices,
                     );
                     if c < lim {
@@ -786,6 +1014,9 @@ impl Rollouts<'_> {
                 for k in k..steps {
                     scratch.lo[base + k] = scratch.near_lo[k];
                     scratch.hi[base + k] = scratch.near_hi[k];
+                    if k != first {
+                        scratch.near[base + k].t_m = f64::NEG_INFINITY;
+                    }
                 }
                 let clearance = min_c.min(best_hi).min(need);
                 out.clearance[i] = clearance;
@@ -798,6 +1029,7 @@ impl Rollouts<'_> {
             }
             std::mem::swap(&mut scratch.lo, &mut scratch.prev_lo);
             std::mem::swap(&mut scratch.hi, &mut scratch.prev_hi);
+            std::mem::swap(&mut scratch.near, &mut scratch.prev_near);
             vdt_prev = vdt;
         }
         (admissible_count, queries)
