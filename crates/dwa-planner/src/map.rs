@@ -22,7 +22,6 @@
 //! where there is one.
 
 use std::fmt;
-use std::io::Write;
 use std::path::Path;
 
 use serde::Deserialize;
@@ -159,12 +158,16 @@ pub fn load_map(path: &Path) -> Result<Map, MapError> {
 /// Reads a text file, with errors for a missing, unreadable, empty or non-UTF-8 file.
 fn read_text(path: &Path) -> Result<String, MapError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| {
-        let what = match e.kind() {
-            std::io::ErrorKind::NotFound => "file not found".to_string(),
-            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
-            _ if path.is_dir() => "is a directory, not a map file".to_string(),
-            _ => format!("cannot read the file: {e}"),
+    use crate::formats::ReadError;
+    let bytes = crate::formats::read_whole_file(path).map_err(|error| {
+        let what = match error {
+            ReadError::TooLarge(bytes) => crate::formats::too_large_message(bytes),
+            ReadError::Io(e) => match e.kind() {
+                std::io::ErrorKind::NotFound => "file not found".to_string(),
+                std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+                _ if path.is_dir() => "is a directory, not a map file".to_string(),
+                _ => format!("cannot read the file: {e}"),
+            },
         };
         MapError::new(&file, what)
     })?;
@@ -388,43 +391,17 @@ fn heading_deg_for_file(heading_rad: f64) -> f64 {
 
 /// Writes a map atomically: a temporary file beside the target is written, flushed and
 /// synced, then renamed over the target, so a crash or a full disk never leaves a
-/// half-written map. The format follows the extension: `.ron`, or ROS map_server
-/// `.yaml`/`.yml` with its PGM beside it ([`crate::formats::save_map_as_ros`]).
+/// half-written map; a symbolic link is followed and the old file's permissions are kept
+/// ([`crate::formats::write_atomic`]). The format follows the extension: `.ron`, or ROS
+/// map_server `.yaml`/`.yml` with its PGM beside it ([`crate::formats::save_map_as_ros`]).
 pub fn save_map(path: &Path, map: &Map) -> Result<(), MapError> {
     if crate::formats::Format::from_path(path) == Some(crate::formats::Format::RosYaml) {
         return crate::formats::save_map_as_ros(path, map);
     }
-    let file = path.display().to_string();
     let text = match MapFormat::of_path(path)? {
         MapFormat::Ron => map_to_ron_string(map),
     };
-    write_atomically(path, text.as_bytes()).map_err(|e| MapError::new(&file, e))
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| "the path names no file".to_string())?;
-    let temp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&temp)?;
-        f.write_all(bytes)?;
-        f.flush()?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&temp, path)
-    })();
-    result.map_err(|e| {
-        // Leave no temporary file behind; the target is untouched.
-        let _ = std::fs::remove_file(&temp);
-        format!("cannot save the map: {e}")
-    })
+    crate::formats::write_atomic(path, text.as_bytes())
 }
 
 /// The built-in default map (Map 1 of the paper, `maps/map1-dense.ron`).

@@ -233,10 +233,16 @@ impl Params {
             return err("dt_s", format!("must be positive, got {}", self.dt_s));
         }
         if self.v_resolution_mps <= 0.0 {
-            return err("v_resolution_mps", "must be positive");
+            return err(
+                "v_resolution_mps",
+                format!("must be positive, got {}", self.v_resolution_mps),
+            );
         }
         if self.omega_resolution_radps <= 0.0 {
-            return err("omega_resolution_radps", "must be positive");
+            return err(
+                "omega_resolution_radps",
+                format!("must be positive, got {}", self.omega_resolution_radps),
+            );
         }
         if self.v_min_mps > self.v_max_mps {
             return err(
@@ -248,19 +254,34 @@ impl Params {
             );
         }
         if self.omega_min_radps > self.omega_max_radps {
-            return err("omega_min_radps", "must not exceed omega_max_radps");
+            return err(
+                "omega_min_radps",
+                format!(
+                    "must not exceed omega_max_radps ({} > {})",
+                    self.omega_min_radps, self.omega_max_radps
+                ),
+            );
         }
         if self.v_max_mps <= 0.0 {
             return err(
                 "v_max_mps",
-                "must be positive (the velocity terms divide by it)",
+                format!(
+                    "must be positive (the velocity terms divide by it), got {}",
+                    self.v_max_mps
+                ),
             );
         }
         if self.accel_v_mps2 < 0.0 {
-            return err("accel_v_mps2", "must not be negative");
+            return err(
+                "accel_v_mps2",
+                format!("must not be negative, got {}", self.accel_v_mps2),
+            );
         }
         if self.accel_omega_radps2 < 0.0 {
-            return err("accel_omega_radps2", "must not be negative");
+            return err(
+                "accel_omega_radps2",
+                format!("must not be negative, got {}", self.accel_omega_radps2),
+            );
         }
         if self.predict_time_s < self.dt_s {
             return err(
@@ -274,24 +295,40 @@ impl Params {
         if self.predict_steps() > MAX_PREDICT_STEPS {
             return err(
                 "predict_time_s",
-                format!("gives more than {MAX_PREDICT_STEPS} predicted poses"),
+                format!(
+                    "gives more than {MAX_PREDICT_STEPS} predicted poses \
+                     ({} s at dt_s {} s)",
+                    self.predict_time_s, self.dt_s
+                ),
             );
         }
         if self.robot_radius_m < 0.0 {
-            return err("robot_radius_m", "must not be negative");
+            return err(
+                "robot_radius_m",
+                format!("must not be negative, got {}", self.robot_radius_m),
+            );
         }
         if let Err(message) = self.footprint.validate() {
             return err("footprint", message);
         }
         if self.goal_tolerance_m <= 0.0 {
-            return err("goal_tolerance_m", "must be positive");
+            return err(
+                "goal_tolerance_m",
+                format!("must be positive, got {}", self.goal_tolerance_m),
+            );
         }
         if self.max_steps == 0 {
-            return err("max_steps", "must be at least 1");
+            return err(
+                "max_steps",
+                format!("must be at least 1, got {}", self.max_steps),
+            );
         }
         if let Some(range) = self.sensor_range_m {
             if range <= 0.0 {
-                return err("sensor_range_m", "must be positive when set");
+                return err(
+                    "sensor_range_m",
+                    format!("must be positive when set, got {range}"),
+                );
             }
         }
         for (name, weight) in [
@@ -301,8 +338,19 @@ impl Params {
             ("theta", self.theta),
         ] {
             if weight < 0.0 {
-                return err(name, "weights must not be negative");
+                return err(name, format!("weights must not be negative, got {weight}"));
             }
+        }
+        // Eq. (8) has k > 0: a negative k turns the goal term into "move away from the goal".
+        // 0 is allowed (the term then counts for nothing, like a zero weight).
+        if self.k_goal < 0.0 {
+            return err(
+                "k_goal",
+                format!(
+                    "must not be negative (a negative k rewards moving away from the goal), got {}",
+                    self.k_goal
+                ),
+            );
         }
         if !(0.0..1.0).contains(&self.l_penalty) {
             return err(
@@ -314,7 +362,10 @@ impl Params {
             );
         }
         if self.dist_cap_m <= 0.0 {
-            return err("dist_cap_m", "must be positive");
+            return err(
+                "dist_cap_m",
+                format!("must be positive, got {}", self.dist_cap_m),
+            );
         }
         let v_span = 2.0 * self.accel_v_mps2 * self.dt_s;
         let w_span = 2.0 * self.accel_omega_radps2 * self.dt_s;
@@ -323,20 +374,28 @@ impl Params {
         if v_samples > MAX_SAMPLES_PER_AXIS as f64 {
             return err(
                 "v_resolution_mps",
-                format!("too fine: more than {MAX_SAMPLES_PER_AXIS} samples per window"),
+                format!(
+                    "too fine: more than {MAX_SAMPLES_PER_AXIS} samples per window, got {}",
+                    self.v_resolution_mps
+                ),
             );
         }
         if w_samples > MAX_SAMPLES_PER_AXIS as f64 {
             return err(
                 "omega_resolution_radps",
-                format!("too fine: more than {MAX_SAMPLES_PER_AXIS} samples per window"),
+                format!(
+                    "too fine: more than {MAX_SAMPLES_PER_AXIS} samples per window, got {}",
+                    self.omega_resolution_radps
+                ),
             );
         }
         if v_samples * w_samples > MAX_CANDIDATES as f64 {
             return err(
                 "omega_resolution_radps",
                 format!(
-                    "together with v_resolution_mps gives more than {MAX_CANDIDATES} candidates"
+                    "together with v_resolution_mps ({}) gives more than {MAX_CANDIDATES} \
+                     candidates, got {}",
+                    self.v_resolution_mps, self.omega_resolution_radps
                 ),
             );
         }
@@ -353,6 +412,193 @@ mod tests {
         assert_eq!(Params::paper_improved().validate(), Ok(()));
         assert_eq!(Params::paper_original(0.8, 0.3).validate(), Ok(()));
         assert_eq!(Params::paper_improved().predict_steps(), 30);
+    }
+
+    #[test]
+    fn every_refusal_names_the_parameter_and_its_value() {
+        let d = Params::default;
+        let cases: Vec<(&str, Params, &str)> = vec![
+            (
+                "k_goal",
+                Params {
+                    k_goal: -1.0,
+                    ..d()
+                },
+                "-1",
+            ),
+            (
+                "k_goal",
+                Params {
+                    k_goal: -0.25,
+                    ..d()
+                },
+                "-0.25",
+            ),
+            (
+                "k_goal",
+                Params {
+                    k_goal: f64::NAN,
+                    ..d()
+                },
+                "NaN",
+            ),
+            ("dt_s", Params { dt_s: -0.1, ..d() }, "-0.1"),
+            (
+                "v_resolution_mps",
+                Params {
+                    v_resolution_mps: -0.01,
+                    ..d()
+                },
+                "-0.01",
+            ),
+            (
+                "omega_resolution_radps",
+                Params {
+                    omega_resolution_radps: -0.5,
+                    ..d()
+                },
+                "-0.5",
+            ),
+            (
+                "v_min_mps",
+                Params {
+                    v_min_mps: 2.0,
+                    ..d()
+                },
+                "2",
+            ),
+            (
+                "omega_min_radps",
+                Params {
+                    omega_min_radps: 1.5,
+                    omega_max_radps: 1.0,
+                    ..d()
+                },
+                "1.5",
+            ),
+            (
+                "v_max_mps",
+                Params {
+                    v_max_mps: -0.5,
+                    v_min_mps: -1.0,
+                    ..d()
+                },
+                "-0.5",
+            ),
+            (
+                "accel_v_mps2",
+                Params {
+                    accel_v_mps2: -0.2,
+                    ..d()
+                },
+                "-0.2",
+            ),
+            (
+                "accel_omega_radps2",
+                Params {
+                    accel_omega_radps2: -0.3,
+                    ..d()
+                },
+                "-0.3",
+            ),
+            (
+                "predict_time_s",
+                Params {
+                    predict_time_s: 0.05,
+                    ..d()
+                },
+                "0.05",
+            ),
+            (
+                "predict_time_s",
+                Params {
+                    predict_time_s: 1e6,
+                    ..d()
+                },
+                "1000000",
+            ),
+            (
+                "robot_radius_m",
+                Params {
+                    robot_radius_m: -0.2,
+                    ..d()
+                },
+                "-0.2",
+            ),
+            (
+                "goal_tolerance_m",
+                Params {
+                    goal_tolerance_m: 0.0,
+                    ..d()
+                },
+                "got 0",
+            ),
+            (
+                "max_steps",
+                Params {
+                    max_steps: 0,
+                    ..d()
+                },
+                "got 0",
+            ),
+            (
+                "sensor_range_m",
+                Params {
+                    sensor_range_m: Some(-3.0),
+                    ..d()
+                },
+                "-3",
+            ),
+            ("alpha", Params { alpha: -0.5, ..d() }, "-0.5"),
+            ("beta", Params { beta: -0.1, ..d() }, "-0.1"),
+            ("gamma", Params { gamma: -2.0, ..d() }, "-2"),
+            ("theta", Params { theta: -0.7, ..d() }, "-0.7"),
+            (
+                "l_penalty",
+                Params {
+                    l_penalty: -0.1,
+                    ..d()
+                },
+                "-0.1",
+            ),
+            (
+                "l_penalty",
+                Params {
+                    l_penalty: 1.0,
+                    ..d()
+                },
+                "got 1",
+            ),
+            (
+                "dist_cap_m",
+                Params {
+                    dist_cap_m: -2.0,
+                    ..d()
+                },
+                "-2",
+            ),
+            (
+                "v_resolution_mps",
+                Params {
+                    v_resolution_mps: 1e-12,
+                    ..d()
+                },
+                "0.000000000001",
+            ),
+        ];
+        for (name, params, value) in cases {
+            let error = params.validate().expect_err(name);
+            assert_eq!(error.parameter, name, "{error}");
+            let shown = error.to_string();
+            assert!(shown.contains(&format!("`{name}`")), "{shown}");
+            assert!(
+                shown.contains(value),
+                "{name}: the value {value} is shown: {shown}"
+            );
+        }
+        // Zero is allowed for k (the goal term then counts for nothing), as for the weights.
+        assert_eq!(Params { k_goal: 0.0, ..d() }.validate(), Ok(()));
+        assert_eq!(Params { theta: 0.0, ..d() }.validate(), Ok(()));
     }
 
     #[test]

@@ -608,13 +608,16 @@ fn bad_files_in_the_other_formats_name_the_file_and_place() {
         check_refusal(case, &path, &error, at, says);
     }
 
-    // A YAML whose image is missing names the image; one whose PGM claims 5000 × 5000
-    // pixels is refused by size before anything that big is allocated.
+    // A YAML whose image is missing names the YAML (at its `image:` line) and the image;
+    // one whose PGM claims 5000 × 5000 pixels is refused by size before anything that big
+    // is allocated.
     let yaml = "image: IMAGE\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
     let path = dir.join("missing-image.yaml");
     std::fs::write(&path, yaml.replace("IMAGE", "nowhere.pgm")).expect("write");
     let error = load_map(&path).expect_err("missing image");
-    assert!(error.file.ends_with("nowhere.pgm"), "{error}");
+    assert!(error.file.ends_with("missing-image.yaml"), "{error}");
+    assert_eq!(error.line, Some(1), "{error}");
+    assert!(error.message.contains("its image nowhere.pgm"), "{error}");
     assert!(!error.to_string().contains('\n'));
     for (name, pgm, says) in [
         ("huge.pgm", b"P5\n5000 5000\n255\n".to_vec(), "5000 x 5000"),
@@ -626,7 +629,11 @@ fn bad_files_in_the_other_formats_name_the_file_and_place() {
         let path = dir.join(&format!("{name}.yaml"));
         std::fs::write(&path, yaml.replace("IMAGE", name)).expect("write yaml");
         let error = load_map(&path).expect_err(name);
-        assert!(error.file.ends_with(name), "{name}: {error}");
+        assert!(
+            error.file.ends_with(&format!("{name}.yaml")),
+            "{name}: {error}"
+        );
+        assert!(error.message.contains(name), "{name}: {error}");
         assert!(error.message.contains(says), "{name}: {error}");
         assert!(!error.to_string().contains('\n'), "{name}: {error}");
     }
@@ -779,11 +786,16 @@ fn big_map() -> Map {
     map
 }
 
-/// Whether a save error names the target `name`, or for a YAML target the PGM that is
-/// written beside it first.
+/// Whether a save error is about the target `name` the user chose (`…/name: …`); for a
+/// YAML target whose PGM (written first) failed, the PGM is named in the message.
 fn names_target(shown: &str, name: &str) -> bool {
-    let pgm = name.strip_suffix(".yaml").map(|stem| format!("{stem}.pgm"));
-    shown.contains(&format!("/{name}")) || pgm.is_some_and(|pgm| shown.contains(&format!("/{pgm}")))
+    let names_file = shown.contains(&format!("/{name}: "));
+    match name.strip_suffix(".yaml") {
+        Some(stem) if shown.contains(".pgm") => {
+            names_file && shown.contains(&format!("its image {stem}.pgm"))
+        }
+        _ => names_file,
+    }
 }
 
 #[test]
@@ -801,8 +813,7 @@ fn saving_into_a_read_only_directory_fails_cleanly_and_keeps_the_old_file() {
         let error = save_map(&path, &big_map()).expect_err("a read-only directory");
         make_writable(&dir.0);
         let shown = error.to_string();
-        // A YAML save writes its PGM first, and the error names that (see
-        // reliability-findings.md: it should name the YAML the user chose).
+        // A YAML save writes its PGM first; the error still names the YAML the user chose.
         assert!(names_target(&shown, name), "{shown}");
         assert!(!shown.contains('\n'), "{shown}");
         assert!(
@@ -1299,4 +1310,115 @@ fn unvalidated_grids_end_at_once_without_a_panic() {
         assert_eq!(checked.outcome, Outcome::Collided, "{label}");
         assert_eq!(checked.metrics.steps, 0, "{label}");
     }
+}
+
+#[test]
+fn saving_through_a_symlink_updates_the_real_file_and_keeps_its_mode() {
+    for (name, image) in [("map.ron", None), ("map.yaml", Some("map.pgm"))] {
+        // dir/real/map.* (mode 0600) and dir/link.* -> real/map.*
+        let dir = TempDir::new("symlink");
+        std::fs::create_dir_all(dir.join("real")).expect("mkdir");
+        let real = dir.join("real").join(name);
+        save_map(&real, &small_map()).expect("first save");
+        std::fs::set_permissions(&real, std::fs::Permissions::from_mode(0o600)).expect("chmod");
+        let extension = name.rsplit('.').next().expect("extension");
+        let link = dir.join(&format!("link.{extension}"));
+        std::os::unix::fs::symlink(Path::new("real").join(name), &link).expect("symlink");
+
+        save_map(&link, &big_map()).expect("save through the link");
+
+        let link_kind = std::fs::symlink_metadata(&link).expect("lstat").file_type();
+        assert!(link_kind.is_symlink(), "{name}: the link stays a link");
+        assert_eq!(
+            load_map(&real).expect("real").grid,
+            big_map().grid,
+            "{name}"
+        );
+        assert_eq!(
+            load_map(&link).expect("link").grid,
+            big_map().grid,
+            "{name}"
+        );
+        let mode = std::fs::metadata(&real).expect("stat").permissions().mode();
+        assert_eq!(mode & 0o777, 0o600, "{name}: the mode is kept");
+        // Nothing but the link beside it; the image (for a YAML) beside the real file.
+        assert_eq!(
+            dir.names(),
+            vec![format!("link.{extension}"), "real".to_string()]
+        );
+        let mut beside_real: Vec<String> = std::fs::read_dir(dir.join("real"))
+            .expect("list")
+            .map(|entry| {
+                entry
+                    .expect("entry")
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        beside_real.sort();
+        let mut expected = vec![name.to_string()];
+        expected.extend(image.map(str::to_string));
+        expected.sort();
+        assert_eq!(beside_real, expected, "{name}: no temporary file left");
+    }
+}
+
+#[test]
+fn a_link_to_a_missing_file_gets_the_file_and_stays_a_link() {
+    let dir = TempDir::new("dangling");
+    std::fs::create_dir_all(dir.join("real")).expect("mkdir");
+    let link = dir.join("link.ron");
+    std::os::unix::fs::symlink("real/new.ron", &link).expect("symlink");
+    save_map(&link, &small_map()).expect("save through a dangling link");
+    assert!(std::fs::symlink_metadata(&link)
+        .expect("lstat")
+        .file_type()
+        .is_symlink());
+    let real = dir.join("real").join("new.ron");
+    assert_eq!(load_map(&real).expect("real").grid, small_map().grid);
+}
+
+#[test]
+fn a_file_too_large_to_be_a_map_is_refused_before_it_is_read() {
+    // Sparse files: 200 MiB on paper, nothing on disk; a reader that read them whole would
+    // allocate 200 MiB before the cell limit could refuse them.
+    let dir = TempDir::new("oversize");
+    let size: u64 = 200 * 1024 * 1024;
+    for name in ["huge.ron", "huge.map", "huge.png", "huge.yaml"] {
+        let path = dir.join(name);
+        std::fs::File::create(&path)
+            .and_then(|file| file.set_len(size))
+            .expect("sparse file");
+        let error = load_map(&path).expect_err(name);
+        let shown = error.to_string();
+        assert!(error.file.ends_with(name), "{name}: {shown}");
+        assert!(shown.contains("too large"), "{name}: {shown}");
+        assert!(
+            shown.contains("200.0 MiB"),
+            "{name}: the size is named: {shown}"
+        );
+        assert!(!shown.contains('\n'), "{name}: {shown}");
+    }
+    // A YAML naming an oversized image: the YAML is the file, the image in the message.
+    std::fs::File::create(dir.join("huge.pgm"))
+        .and_then(|file| file.set_len(size))
+        .expect("sparse image");
+    let yaml = dir.join("image.yaml");
+    std::fs::write(
+        &yaml,
+        "image: huge.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .expect("yaml");
+    let error = load_map(&yaml).expect_err("oversized image");
+    assert!(error.file.ends_with("image.yaml"), "{error}");
+    assert!(error.message.contains("huge.pgm"), "{error}");
+    assert!(error.message.contains("too large"), "{error}");
+    // Just under the limit is read (and refused for what it holds, not for its size).
+    let path = dir.join("big-but-allowed.ron");
+    std::fs::File::create(&path)
+        .and_then(|file| file.set_len(dwa_planner::formats::MAX_MAP_FILE_BYTES))
+        .expect("sparse file");
+    let error = load_map(&path).expect_err("zeros are no map");
+    assert!(!error.message.contains("too large"), "{error}");
 }

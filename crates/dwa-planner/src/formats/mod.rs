@@ -362,29 +362,119 @@ pub(crate) fn stem_name(path: &Path) -> String {
         .unwrap_or_else(|| "Untitled".to_string())
 }
 
-/// Reads a whole file, with an error naming it.
-pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
-    std::fs::read(path)
-        .map_err(|error| file_error(&path.display().to_string(), format!("cannot read: {error}")))
+/// The largest map or map image file read, in bytes. A full 4096 × 4096 RON map is about
+/// 17 MiB and a text (`P2`) PGM of that size about 64 MiB; the limit keeps a mistaken
+/// multi-gigabyte file from being read into memory before the cell limit could refuse it.
+pub const MAX_MAP_FILE_BYTES: u64 = 128 * 1024 * 1024;
+
+/// Why a whole-file read failed.
+#[derive(Debug)]
+pub(crate) enum ReadError {
+    /// Opening or reading failed.
+    Io(std::io::Error),
+    /// The file holds more than [`MAX_MAP_FILE_BYTES`]: its size in bytes (at least).
+    TooLarge(u64),
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, flushed and synced, then
-/// renamed over `path`, so that a crash never leaves half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FormatError> {
+/// Reads a whole file of at most [`MAX_MAP_FILE_BYTES`]. The size is checked before
+/// reading, and the read itself stops past the limit (a file that grows, or a device that
+/// reports no size, cannot make it read more).
+pub(crate) fn read_whole_file(path: &Path) -> Result<Vec<u8>, ReadError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(ReadError::Io)?;
+    let reported = file.metadata().map_err(ReadError::Io)?.len();
+    if reported > MAX_MAP_FILE_BYTES {
+        return Err(ReadError::TooLarge(reported));
+    }
+    let mut bytes = Vec::with_capacity(usize::try_from(reported).unwrap_or(0));
+    file.take(MAX_MAP_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(ReadError::Io)?;
+    let read = bytes.len() as u64;
+    if read > MAX_MAP_FILE_BYTES {
+        return Err(ReadError::TooLarge(read));
+    }
+    Ok(bytes)
+}
+
+/// The message for a file over [`MAX_MAP_FILE_BYTES`] of `bytes` bytes.
+pub(crate) fn too_large_message(bytes: u64) -> String {
+    const MIB: f64 = 1024.0 * 1024.0;
+    format!(
+        "the file is too large to be a map: {:.1} MiB; map files are at most {} MiB \
+         (maps are at most {MAX_MAP_SIDE_CELLS} x {MAX_MAP_SIDE_CELLS} cells)",
+        bytes as f64 / MIB,
+        MAX_MAP_FILE_BYTES / (1024 * 1024)
+    )
+}
+
+/// Reads a whole file (at most [`MAX_MAP_FILE_BYTES`]), with an error naming it.
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
     let file = path.display().to_string();
-    let fail = |what: &str, error: std::io::Error| file_error(&file, format!("{what}: {error}"));
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| file_error(&file, "not a file name"))?;
+    read_whole_file(path).map_err(|error| match error {
+        ReadError::Io(error) => file_error(&file, format!("cannot read: {error}")),
+        ReadError::TooLarge(bytes) => file_error(&file, too_large_message(bytes)),
+    })
+}
+
+/// The file a save to `path` must replace: `path` itself, or where it leads when it is a
+/// symbolic link, so that the link stays a link and the real file gets the save. A link
+/// whose target does not exist yet is followed one step.
+pub fn save_target(path: &Path) -> std::path::PathBuf {
+    if let Ok(real) = std::fs::canonicalize(path) {
+        return real;
+    }
+    match std::fs::read_link(path) {
+        Ok(target) => path
+            .parent()
+            .map_or_else(|| target.clone(), |folder| folder.join(&target)),
+        Err(_) => path.to_path_buf(),
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside the real file, flushed and
+/// synced, then renamed over it, so that a crash or a full disk never leaves half a file.
+/// A symbolic link is followed (the file it leads to is replaced, the link stays), and the
+/// replaced file's permissions are kept. Errors name `path` as given.
+///
+/// This is the one atomic writer of the project: maps in every format, settings and exports.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FormatError> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    // Two saves from one process (say an autosave and a save on another thread) must not
+    // share a temporary file.
+    static SAVES: AtomicUsize = AtomicUsize::new(0);
+
+    let file = path.display().to_string();
+    let fail = |what: &str, error: std::io::Error| {
+        file_error(&file, format!("cannot save ({what}): {error}"))
+    };
+    if path.file_name().is_none() {
+        return Err(file_error(&file, "not a file name"));
+    }
+    let target = save_target(path);
+    let Some(target_name) = target.file_name() else {
+        return Err(file_error(&file, "not a file name"));
+    };
     let mut temp_name = std::ffi::OsString::from(".");
-    temp_name.push(file_name);
-    temp_name.push(format!(".{}.tmp", std::process::id()));
-    let temp_path = path.with_file_name(temp_name);
+    temp_name.push(target_name);
+    temp_name.push(format!(
+        ".{}-{}.tmp",
+        std::process::id(),
+        SAVES.fetch_add(1, Ordering::Relaxed)
+    ));
+    let temp_path = target.with_file_name(temp_name);
+    let old_permissions = std::fs::metadata(&target).ok().map(|m| m.permissions());
     let result = (|| {
-        let mut temp = std::fs::File::create(&temp_path).map_err(|e| fail("cannot create", e))?;
-        temp.write_all(bytes).map_err(|e| fail("cannot write", e))?;
-        temp.sync_all().map_err(|e| fail("cannot write", e))?;
-        std::fs::rename(&temp_path, path).map_err(|e| fail("cannot replace", e))
+        let mut temp = std::fs::File::create(&temp_path)
+            .map_err(|e| fail("creating a temporary file beside it", e))?;
+        temp.write_all(bytes).map_err(|e| fail("writing", e))?;
+        temp.sync_all().map_err(|e| fail("writing", e))?;
+        drop(temp);
+        if let Some(permissions) = old_permissions {
+            std::fs::set_permissions(&temp_path, permissions)
+                .map_err(|e| fail("keeping its permissions", e))?;
+        }
+        std::fs::rename(&temp_path, &target).map_err(|e| fail("replacing it", e))
     })();
     if result.is_err() {
         // The temporary file is ours; a failed write should not leave it behind.

@@ -50,6 +50,8 @@ pub enum RosMode {
 pub struct RosMapYaml {
     /// The image file as written in the YAML.
     pub image: String,
+    /// The 1-based line of `image:` (for errors about the image).
+    pub image_line: usize,
     /// Metres per pixel.
     pub resolution_m: f64,
     /// World pose of the lower-left pixel: `[x_m, y_m, yaw_rad]`.
@@ -224,6 +226,7 @@ pub fn parse_ros_yaml(text: &str, file: &str) -> Result<RosMapYaml, FormatError>
 
     Ok(RosMapYaml {
         image,
+        image_line: image_entry.line,
         resolution_m,
         origin,
         negate,
@@ -319,7 +322,9 @@ pub fn load_ros_map(path: &Path) -> Result<ImportedMap, FormatError> {
     let text = String::from_utf8(bytes)
         .map_err(|_| file_error(&file, "the map_server YAML is not UTF-8 text"))?;
     let yaml = parse_ros_yaml(&text, &file)?;
-    let raster = read_image(&image_path(path, &yaml.image))?;
+    // A relative image is beside the real YAML: through a link, the pair a save wrote.
+    let raster = read_image(&image_path(&super::save_target(path), &yaml.image))
+        .map_err(|error| image_error_on_yaml(error, &file, &yaml))?;
     let grid = grid_from_raster(&yaml, &raster);
     Ok(ImportedMap {
         name: yaml.name.clone().unwrap_or_else(|| stem_name(path)),
@@ -327,6 +332,27 @@ pub fn load_ros_map(path: &Path) -> Result<ImportedMap, FormatError> {
         start: yaml.start,
         goal: yaml.goal,
     })
+}
+
+/// An error about the image a YAML names, turned into one about the YAML the user opened:
+/// the YAML is the file, the `image:` line the place, and the image (with its own line and
+/// column, where the image had them) is named in the message.
+fn image_error_on_yaml(error: FormatError, yaml_file: &str, yaml: &RosMapYaml) -> FormatError {
+    let mut place = String::new();
+    if let Some(line) = error.line {
+        place.push_str(&format!(":{line}"));
+        if let Some(column) = error.column {
+            place.push_str(&format!(":{column}"));
+        }
+    }
+    line_error(
+        yaml_file,
+        yaml.image_line,
+        format!(
+            "its image {}{place} (from `image:`): {}",
+            yaml.image, error.message
+        ),
+    )
 }
 
 /// `text` as a YAML double-quoted scalar.
@@ -399,7 +425,9 @@ pub fn ros_pgm_bytes(grid: &Grid) -> Vec<u8> {
 }
 
 /// Writes `yaml_path` and, beside it, its PGM image (the YAML's stem + `.pgm`); each file
-/// atomically, the image first so that the YAML never names a missing image.
+/// atomically, the image first so that the YAML never names a missing image. When
+/// `yaml_path` is a symbolic link, the image goes beside the real YAML (which names it) and
+/// takes the real YAML's stem. Errors name `yaml_path`, with the image in the message.
 pub fn save_ros_map(
     yaml_path: &Path,
     name: &str,
@@ -409,14 +437,23 @@ pub fn save_ros_map(
 ) -> Result<(), FormatError> {
     let file = yaml_path.display().to_string();
     super::check_size(grid.width(), grid.height(), &file)?;
-    let stem = yaml_path
+    let real_yaml = super::save_target(yaml_path);
+    let stem = real_yaml
         .file_stem()
         .map(|stem| stem.to_string_lossy().into_owned())
         .filter(|stem| !stem.is_empty())
         .ok_or_else(|| file_error(&file, "the YAML file needs a name"))?;
     let image_name = format!("{stem}.pgm");
-    let image = yaml_path.with_file_name(&image_name);
-    write_atomic(&image, &ros_pgm_bytes(grid))?;
+    let image = real_yaml.with_file_name(&image_name);
+    write_atomic(&image, &ros_pgm_bytes(grid)).map_err(|error| {
+        // "cannot save (why): cause" about the image becomes the same about the YAML.
+        let message = error.message.replacen(
+            "cannot save",
+            &format!("cannot save its image {image_name}"),
+            1,
+        );
+        file_error(&file, message)
+    })?;
     write_atomic(
         yaml_path,
         ros_yaml_string(&image_name, name, grid, start, goal).as_bytes(),
@@ -619,10 +656,22 @@ mod tests {
         let dir = TempDir::new("ros-missing");
         let path = dir.join("room.yaml");
         std::fs::write(&path, YAML).expect("yaml");
+        // The error is about the YAML the user opened, at its `image:` line, and names the
+        // image and the cause.
         let error = load_ros_map(&path).unwrap_err();
-        assert!(error.file.ends_with("room.pgm"), "{error}");
+        assert!(error.file.ends_with("room.yaml"), "{error}");
+        assert_eq!(error.line, Some(1), "{error}");
+        assert!(error.message.contains("room.pgm"), "{error}");
+        assert!(error.message.contains("No such file"), "{error}");
         std::fs::write(dir.join("room.pgm"), b"GIF89a").expect("junk");
         let error = load_ros_map(&path).unwrap_err();
+        assert!(error.file.ends_with("room.yaml"), "{error}");
+        assert!(error.message.contains("room.pgm"), "{error}");
         assert!(error.message.contains("PGM"), "{error}");
+        // A text PGM broken on its line 2: the image's own place is kept in the message.
+        std::fs::write(dir.join("room.pgm"), b"P2\n3 x\n255\n").expect("broken");
+        let error = load_ros_map(&path).unwrap_err();
+        assert!(error.file.ends_with("room.yaml"), "{error}");
+        assert!(error.message.contains("room.pgm:2"), "{error}");
     }
 }
