@@ -271,6 +271,7 @@ fn plan_loop(seconds: f64) {
     };
     let mut planner = Planner::new(params, &fuzzy).expect("valid");
     let t = Instant::now();
+    let cpu0 = thread_cpu_ns();
     let mut cycles = 0u64;
     while t.elapsed().as_secs_f64() < seconds {
         for _ in 0..1000 {
@@ -278,10 +279,18 @@ fn plan_loop(seconds: f64) {
         }
         cycles += 1000;
     }
+    let cpu_us = thread_cpu_ns().zip(cpu0).map(|(b, a)| (b - a) as f64 / 1e3);
     println!(
-        "{cycles} paper cycles, {:.3} us each",
-        t.elapsed().as_secs_f64() * 1e6 / cycles as f64
+        "{cycles} paper cycles, {:.3} us each (wall), {:.3} us on CPU",
+        t.elapsed().as_secs_f64() * 1e6 / cycles as f64,
+        cpu_us.map_or(f64::NAN, |us| us / cycles as f64)
     );
+}
+
+/// Nanoseconds this thread has run on a CPU (Linux), to see through preemption.
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
 }
 
 fn main() {

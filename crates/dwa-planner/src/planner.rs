@@ -136,14 +136,6 @@ struct Workspace {
     /// Per step k and ω sample (`k * nw + iw`): the path shape S_k.
     shape_x: Vec<f64>,
     shape_y: Vec<f64>,
-    /// Per ω sample: the running sums of the shape.
-    acc_x: Vec<f64>,
-    acc_y: Vec<f64>,
-    /// Per ω sample: cos and sin of ω·dt, and the heading vector of the recurrence.
-    rot_cos: Vec<f64>,
-    rot_sin: Vec<f64>,
-    head_cos: Vec<f64>,
-    head_sin: Vec<f64>,
     /// Per step: the spread factors of neighbouring candidates (see `plan`).
     spread_v: Vec<f64>,
     spread_omega: Vec<f64>,
@@ -362,61 +354,26 @@ impl Planner {
         // recurrence, and the endpoint heading, summed exactly as step_pose does. The loops
         // run over ω innermost (independent lanes, k-major storage `k * nw + iw`).
         let steps = self.steps;
-        let (c0, s0) = (pose.heading_rad.cos(), pose.heading_rad.sin());
         let m = nw * steps;
         resize(&mut ws.shape_x, m);
         resize(&mut ws.shape_y, m);
-        resize(&mut ws.rot_cos, nw);
-        resize(&mut ws.rot_sin, nw);
-        resize(&mut ws.head_cos, nw);
-        resize(&mut ws.head_sin, nw);
         resize(&mut ws.end_heading, nw);
         resize(&mut ws.end_cos, nw);
         resize(&mut ws.end_sin, nw);
-        for iw in 0..nw {
-            let (sw, cw) = (ws.omega[iw] * dt).sin_cos();
-            ws.rot_cos[iw] = cw;
-            ws.rot_sin[iw] = sw;
-            ws.end_heading[iw] = pose.heading_rad;
-        }
-        ws.head_cos.fill(c0);
-        ws.head_sin.fill(s0);
-        resize(&mut ws.acc_x, nw);
-        resize(&mut ws.acc_y, nw);
-        ws.acc_x.fill(0.0);
-        ws.acc_y.fill(0.0);
-        {
-            let rc = &ws.rot_cos[..nw];
-            let rs = &ws.rot_sin[..nw];
-            let hc = &mut ws.head_cos[..nw];
-            let hs = &mut ws.head_sin[..nw];
-            let ax = &mut ws.acc_x[..nw];
-            let ay = &mut ws.acc_y[..nw];
-            let omega = &ws.omega[..nw];
-            let heading = &mut ws.end_heading[..nw];
-            for (row_x, row_y) in ws
-                .shape_x
-                .chunks_exact_mut(nw)
-                .zip(ws.shape_y.chunks_exact_mut(nw))
-                .take(steps)
-            {
-                let (row_x, row_y) = (&mut row_x[..nw], &mut row_y[..nw]);
-                for iw in 0..nw {
-                    let (c, s) = (hc[iw], hs[iw]);
-                    ax[iw] += c;
-                    ay[iw] += s;
-                    row_x[iw] = ax[iw];
-                    row_y[iw] = ay[iw];
-                    hc[iw] = c * rc[iw] - s * rs[iw];
-                    hs[iw] = s * rc[iw] + c * rs[iw];
-                    heading[iw] += omega[iw] * dt;
-                }
-            }
-        }
         // The endpoint heading vector is the recurrence's (within ~1e-15 of the cosine and
         // sine of the summed heading, without two more trigonometric calls per ω).
-        ws.end_cos.copy_from_slice(&ws.head_cos[..nw]);
-        ws.end_sin.copy_from_slice(&ws.head_sin[..nw]);
+        path_shapes(
+            &mut ws.shape_x[..m],
+            &mut ws.shape_y[..m],
+            &ws.omega[..nw],
+            pose.heading_rad,
+            dt,
+            ShapeEnds {
+                heading: &mut ws.end_heading[..nw],
+                cos: &mut ws.end_cos[..nw],
+                sin: &mut ws.end_sin[..nw],
+            },
+        );
         // How far apart pose k of two neighbouring candidates can be, per unit of scale:
         // k for a change of v (the path is at most k steps long), k(k−1)/2 for a change of ω
         // (heading j differs by j·Δω·dt, and a chord is shorter than its arc).
@@ -477,6 +434,20 @@ impl Planner {
                 req.field.distance_capped_m(x, y, distance_cap)
             }
         };
+        // Per candidate: the clearance beyond which nothing changes, and the clearance below
+        // which it is certainly inadmissible (Va), so that its exact value no longer matters
+        // (except when captured).
+        let row_limits = |v: f64, omega: f64| {
+            if capture {
+                (f64::INFINITY, f64::NEG_INFINITY)
+            } else {
+                (
+                    cost::clearance_that_matters_m(v, omega, p),
+                    cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9,
+                )
+            }
+        };
+        let per_omega = p.angular_admissibility;
         // A polygon footprint takes its own (slower) rollouts below; the disc runs these.
         let disc_rows = if polygon.is_some() { 0 } else { nv };
         for iv in 0..disc_rows {
@@ -484,22 +455,13 @@ impl Planner {
             let vdt = v * dt;
             let own_step = vdt.abs() * WIDEN;
             let dv_scale = (vdt - vdt_prev).abs() * WIDEN;
+            // Without the angular part of Va, neither limit depends on ω: once per row.
+            let row = row_limits(v, 0.0);
             for iw in 0..nw {
                 let i = iv * nw + iw;
                 let omega = ws.omega[iw];
                 let base = iw * steps;
-                let need = if capture {
-                    f64::INFINITY
-                } else {
-                    cost::clearance_that_matters_m(v, omega, p)
-                };
-                // A clearance certainly below this makes the candidate inadmissible (Va),
-                // and then its exact value no longer matters (except when captured).
-                let too_fast_below = if capture {
-                    f64::NEG_INFINITY
-                } else {
-                    cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9
-                };
+                let (need, too_fast_below) = if per_omega { row_limits(v, omega) } else { row };
                 let mut known_inadmissible = false;
                 let shape_x = &ws.shape_x[iw..];
                 let shape_y = &ws.shape_y[iw..];
@@ -624,10 +586,13 @@ impl Planner {
                     } else {
                         0
                     };
+                    // A pose found lower lowers the bar for the poses after it.
+                    let mut threshold = threshold;
                     for k in 0..rest {
                         if lo[k] <= threshold && k != first {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = min_c.min(c);
+                                threshold = threshold.min(c + BRACKET_MARGIN_M);
                             }
                         }
                     }
@@ -741,6 +706,90 @@ impl Planner {
     }
 }
 
+/// ω samples whose path shapes are computed together, in registers.
+const SHAPE_LANES: usize = 8;
+
+/// Where [`path_shapes`] leaves the endpoint heading of each ω and its heading vector.
+struct ShapeEnds<'a> {
+    heading: &'a mut [f64],
+    cos: &'a mut [f64],
+    sin: &'a mut [f64],
+}
+
+/// The path shapes `S_k = Σ_{j<k} (cos θ_j, sin θ_j)` of every ω sample (k-major: `S_k` of
+/// sample `iw` at `k * nw + iw`) by a rotation recurrence: the heading vector, starting at
+/// `heading_rad`, is turned by `cos/sin(ω·dt)` each step. The endpoint heading is summed
+/// exactly as [`crate::robot::step_pose`] does. The samples go in blocks of
+/// [`SHAPE_LANES`] independent lanes kept in registers; the last block overlaps the one
+/// before (its lanes are computed twice, to the same bits) so that every store is a whole
+/// block.
+fn path_shapes(
+    shape_x: &mut [f64],
+    shape_y: &mut [f64],
+    omega: &[f64],
+    heading_rad: f64,
+    dt: f64,
+    mut ends: ShapeEnds<'_>,
+) {
+    let nw = omega.len();
+    if nw >= SHAPE_LANES {
+        let mut b = 0;
+        while b < nw {
+            let start = b.min(nw - SHAPE_LANES);
+            shape_block::<SHAPE_LANES>(shape_x, shape_y, omega, start, heading_rad, dt, &mut ends);
+            b = start + SHAPE_LANES;
+        }
+    } else {
+        for iw in 0..nw {
+            shape_block::<1>(shape_x, shape_y, omega, iw, heading_rad, dt, &mut ends);
+        }
+    }
+}
+
+/// [`path_shapes`] for the `L` samples from `b`.
+#[inline(always)]
+fn shape_block<const L: usize>(
+    shape_x: &mut [f64],
+    shape_y: &mut [f64],
+    omega: &[f64],
+    b: usize,
+    heading_rad: f64,
+    dt: f64,
+    ends: &mut ShapeEnds<'_>,
+) {
+    let nw = omega.len();
+    let steps = shape_x.len() / nw;
+    let om: [f64; L] = std::array::from_fn(|l| omega[b + l]);
+    let mut rc = [0.0f64; L];
+    let mut rs = [0.0f64; L];
+    for l in 0..L {
+        let (sw, cw) = (om[l] * dt).sin_cos();
+        rc[l] = cw;
+        rs[l] = sw;
+    }
+    let mut c = [heading_rad.cos(); L];
+    let mut s = [heading_rad.sin(); L];
+    let mut heading = [heading_rad; L];
+    let mut ax = [0.0f64; L];
+    let mut ay = [0.0f64; L];
+    for k in 0..steps {
+        for l in 0..L {
+            let (cl, sl) = (c[l], s[l]);
+            ax[l] += cl;
+            ay[l] += sl;
+            c[l] = cl * rc[l] - sl * rs[l];
+            s[l] = sl * rc[l] + cl * rs[l];
+            heading[l] += om[l] * dt;
+        }
+        let row = k * nw + b;
+        shape_x[row..row + L].copy_from_slice(&ax);
+        shape_y[row..row + L].copy_from_slice(&ay);
+    }
+    ends.heading[b..b + L].copy_from_slice(&heading);
+    ends.cos[b..b + L].copy_from_slice(&c);
+    ends.sin[b..b + L].copy_from_slice(&s);
+}
+
 /// Relative widening of step lengths and pose distances, so that rounding can only make the
 /// brackets looser.
 const WIDEN: f64 = 1.0 + 1e-12;
@@ -815,7 +864,18 @@ fn min_of(values: &[f64]) -> f64 {
     for &h in chunks.remainder() {
         best[0] = if h < best[0] { h } else { best[0] };
     }
-    best[0].min(best[1]).min(best[2].min(best[3]))
+    select_min(select_min(best[0], best[1]), select_min(best[2], best[3]))
+}
+
+/// The smaller of two numbers that are not NaN: one `minsd`, a shorter dependency than
+/// [`f64::min`] (which also handles NaN) on the path from one candidate to the next.
+#[inline(always)]
+fn select_min(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
 }
 
 /// What a candidate needs to resolve the clearance of one of its poses.
