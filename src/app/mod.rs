@@ -17,6 +17,7 @@ pub mod recovery;
 pub mod settings;
 pub mod shell;
 pub mod state;
+pub mod surface;
 
 use std::path::PathBuf;
 use std::time::Duration;

@@ -1,12 +1,15 @@
 //! The winit shell: the window, the wgpu surface and device, egui-winit input and the
 //! egui-wgpu renderer. It knows nothing of maps or planners: it drives any [`ShellApp`].
 //!
-//! What windows do and how the shell answers:
-//! - minimised (a zero-size surface): nothing is rendered until the window has a size again;
-//! - resized: the surface is reconfigured to the new size;
-//! - surface `Outdated` / `Suboptimal`: reconfigured; `Lost`: recreated from the window;
-//! - device lost or an uncaptured GPU error: the loop ends with a clear message, no hang;
-//! - no display: refused before any window is tried, with a message that says what to do.
+//! What windows do and how the shell answers is decided in [`super::surface`] (pure, unit
+//! tested): minimised, resized, surface `Outdated` / `Suboptimal` / `Lost` / `Timeout` /
+//! `Occluded`, device lost. An uncaptured GPU error also ends the loop with a clear message,
+//! no hang; no display is refused before any window is tried, with a message that says what
+//! to do.
+//!
+//! With `DWA_STUDIO_TRACE_FRAMES=1` in the environment the shell prints one line per
+//! presented frame on stderr (`dwa-studio: frame presented WxH`), for the end-to-end window
+//! test; it is not a user feature.
 
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -15,6 +18,8 @@ use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
+
+use super::surface::{self, Acquired, FrameAction, Prepare, SizePx};
 
 /// What the shell needs from the app it runs.
 pub trait ShellApp {
@@ -84,6 +89,7 @@ pub fn run_shell<A: ShellApp>(app: A) -> Result<(), String> {
         fatal: None,
         next_repaint: None,
         title: String::new(),
+        trace_frames: std::env::var_os("DWA_STUDIO_TRACE_FRAMES").is_some_and(|v| v == "1"),
     };
     event_loop
         .run_app(&mut shell)
@@ -98,6 +104,10 @@ pub fn run_shell<A: ShellApp>(app: A) -> Result<(), String> {
 struct Gpu {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
+    /// The size the surface was last configured to (`None`: never, e.g. started minimised).
+    configured_px: Option<SizePx>,
+    /// Set by the device-lost callback: the message to end with.
+    device_lost: Arc<Mutex<Option<String>>>,
     /// Instance, adapter, device, queue and the egui renderer, shared with paint callbacks.
     render_state: egui_wgpu::RenderState,
 }
@@ -115,6 +125,8 @@ struct Shell<A: ShellApp> {
     next_repaint: Option<Instant>,
     /// The title last given to the window.
     title: String,
+    /// Print a line per presented frame (`DWA_STUDIO_TRACE_FRAMES=1`, for tests).
+    trace_frames: bool,
 }
 
 /// The message for "no adapter", with what to install on Linux.
@@ -153,11 +165,18 @@ fn create_gpu(
     .map_err(|e| format!("the graphics adapter refused a device: {e}"))?;
 
     // A lost device cannot be recovered in place here; end the loop with a clear message.
+    // The flag stops drawing at once (the event may queue behind a redraw); `Destroyed` is
+    // the device being dropped at a normal exit and is not an error.
+    let device_lost = Arc::new(Mutex::new(None));
+    let lost_flag = device_lost.clone();
     let lost_proxy = proxy.clone();
-    device.set_device_lost_callback(move |reason, message| {
-        let _ = lost_proxy.send_event(ShellEvent::GpuFatal(format!(
-            "the graphics device was lost ({reason:?}): {message}"
-        )));
+    device.set_device_lost_callback(move |reason, detail| {
+        if let Some(message) = surface::device_lost_message(reason, &detail) {
+            if let Ok(mut flag) = lost_flag.lock() {
+                flag.get_or_insert_with(|| message.clone());
+            }
+            let _ = lost_proxy.send_event(ShellEvent::GpuFatal(message));
+        }
     });
     // wgpu's default handler panics; an error the app cannot fix becomes a clean exit.
     let error_proxy = Mutex::new(proxy);
@@ -176,13 +195,17 @@ fn create_gpu(
         .ok_or_else(|| "the window surface is not supported by the adapter".to_string())?;
     config.format = format;
     config.present_mode = wgpu::PresentMode::AutoVsync;
-    if size.width > 0 && size.height > 0 {
+    let mut configured_px = None;
+    if surface::has_area([size.width, size.height]) {
         surface.configure(&device, &config);
+        configured_px = Some([config.width, config.height]);
     }
     let renderer = egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
     Ok(Gpu {
         surface,
         config,
+        configured_px,
+        device_lost,
         render_state: egui_wgpu::RenderState {
             available_adapters: vec![adapter.clone()],
             adapter,
@@ -195,6 +218,27 @@ fn create_gpu(
     })
 }
 
+impl Gpu {
+    /// Configures the surface to `size_px` (which must have an area) and remembers it.
+    fn configure(&mut self, size_px: SizePx) {
+        self.config.width = size_px[0];
+        self.config.height = size_px[1];
+        self.surface
+            .configure(&self.render_state.device, &self.config);
+        self.configured_px = Some(size_px);
+    }
+
+    /// Configures the surface again at its current size.
+    fn reconfigure(&mut self) {
+        self.configure([self.config.width, self.config.height]);
+    }
+
+    /// The message of a lost device, once the callback has set it.
+    fn device_lost(&self) -> Option<String> {
+        self.device_lost.lock().ok().and_then(|flag| flag.clone())
+    }
+}
+
 impl<A: ShellApp> Shell<A> {
     fn fail(&mut self, event_loop: &ActiveEventLoop, message: String) {
         if self.fatal.is_none() {
@@ -205,16 +249,15 @@ impl<A: ShellApp> Shell<A> {
     }
 
     fn resize(&mut self, width: u32, height: u32) {
-        if let Some(gpu) = &mut self.gpu {
-            if width > 0 && height > 0 {
-                gpu.config.width = width;
-                gpu.config.height = height;
-                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        if let (Some(gpu), Some(size_px)) = (&mut self.gpu, surface::on_resized([width, height])) {
+            if gpu.device_lost().is_none() {
+                gpu.configure(size_px);
             }
         }
     }
 
-    /// Recreates the surface after `Lost`.
+    /// Recreates the surface after `Lost`; it is configured when the window has an area
+    /// (otherwise at the next frame that has one).
     fn recreate_surface(&mut self) -> Result<(), String> {
         let (Some(gpu), Some(window)) = (&mut self.gpu, &self.window) else {
             return Ok(());
@@ -224,11 +267,10 @@ impl<A: ShellApp> Shell<A> {
             .instance
             .create_surface(window.clone())
             .map_err(|e| format!("cannot recreate the window surface: {e}"))?;
+        gpu.configured_px = None;
         let size = window.inner_size();
-        gpu.config.width = size.width.max(1);
-        gpu.config.height = size.height.max(1);
-        if size.width > 0 && size.height > 0 {
-            gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        if let Some(size_px) = surface::on_resized([size.width, size.height]) {
+            gpu.configure(size_px);
         }
         Ok(())
     }
@@ -238,10 +280,22 @@ impl<A: ShellApp> Shell<A> {
         else {
             return;
         };
-        let size = window.inner_size();
-        if size.width == 0 || size.height == 0 {
-            // Minimised: nothing to draw into. Input still reaches egui on the next frame.
+        let Some(gpu) = self.gpu.as_ref() else {
             return;
+        };
+        let size = window.inner_size();
+        let window_px = [size.width, size.height];
+        let prepare =
+            surface::prepare_frame(window_px, gpu.configured_px, gpu.device_lost().as_deref());
+        match &prepare {
+            Prepare::Exit(message) => {
+                let message = message.clone();
+                self.fail(event_loop, message);
+                return;
+            }
+            // Minimised: nothing to draw into. Input still reaches egui on the next frame.
+            Prepare::Skip => return,
+            Prepare::ConfigureThenAcquire(_) | Prepare::Acquire => {}
         }
         let work_start = Instant::now();
         let raw_input = egui_state.take_egui_input(&window);
@@ -277,43 +331,38 @@ impl<A: ShellApp> Shell<A> {
             }
         }
 
-        if gpu.config.width != size.width || gpu.config.height != size.height {
-            gpu.config.width = size.width;
-            gpu.config.height = size.height;
-            gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        if let Prepare::ConfigureThenAcquire(size_px) = prepare {
+            gpu.configure(size_px);
         }
+        let answer = gpu.surface.get_current_texture();
+        let action = surface::after_acquire(Acquired::of(&answer));
+        let frame = match answer {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => Some(frame),
+            _ => None,
+        };
         let mut reconfigure_after_present = false;
-        let frame = match gpu.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(frame) => Some(frame),
-            wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
-                // Still drawable. wgpu refuses `configure` while a frame from
-                // `get_current_texture` is held (a validation error that ended the app on a
-                // quick resize), so the surface is reconfigured once this frame is presented.
-                reconfigure_after_present = true;
-                Some(frame)
-            }
-            wgpu::CurrentSurfaceTexture::Outdated => {
-                gpu.surface.configure(&gpu.render_state.device, &gpu.config);
+        match action {
+            FrameAction::Draw => {}
+            FrameAction::DrawThenReconfigure => reconfigure_after_present = true,
+            FrameAction::ReconfigureAndRetry => {
+                gpu.reconfigure();
                 window.request_redraw();
-                None
             }
-            wgpu::CurrentSurfaceTexture::Lost => {
+            FrameAction::RecreateAndRetry => {
                 if let Err(message) = self.recreate_surface() {
                     self.fail(event_loop, message);
                     return;
                 }
                 window.request_redraw();
-                None
             }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
-            wgpu::CurrentSurfaceTexture::Validation => {
-                self.fail(
-                    event_loop,
-                    "the window surface raised a validation error".to_string(),
-                );
+            FrameAction::SkipAndRetry => window.request_redraw(),
+            FrameAction::Skip => {}
+            FrameAction::Exit(message) => {
+                self.fail(event_loop, message);
                 return;
             }
-        };
+        }
         let Some(gpu) = self.gpu.as_mut() else {
             return;
         };
@@ -359,8 +408,15 @@ impl<A: ShellApp> Shell<A> {
             );
             window.pre_present_notify();
             rs.queue.present(frame);
+            drop(renderer);
+            if self.trace_frames {
+                eprintln!(
+                    "dwa-studio: frame presented {}x{}",
+                    gpu.config.width, gpu.config.height
+                );
+            }
             if reconfigure_after_present {
-                gpu.surface.configure(&rs.device, &gpu.config);
+                gpu.reconfigure();
             }
         }
         let mut renderer = gpu.render_state.renderer.write();
@@ -428,6 +484,16 @@ impl<A: ShellApp> ApplicationHandler<ShellEvent> for Shell<A> {
         let Some(window) = self.window.clone() else {
             return;
         };
+        if matches!(event, WindowEvent::Destroyed) {
+            // Destroyed from outside (another X client, a session ending): nothing is left
+            // to draw into, and waiting would hang without a window. The window must not be
+            // asked anything now (winit panics on a size query), so no egui input either.
+            // End as a close does; unsaved edits go to the recovery file.
+            self.window = None;
+            self.app.exiting();
+            event_loop.exit();
+            return;
+        }
         if let Some(state) = self.egui_state.as_mut() {
             let response = state.on_window_event(&window, &event);
             if response.repaint {
