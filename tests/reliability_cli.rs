@@ -200,8 +200,8 @@ fn bad_maps() -> Vec<(&'static str, &'static str, Vec<u8>, Place, &'static str)>
             "YAML without its image",
             "no-image.yaml",
             b"image: nowhere.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n".to_vec(),
-            None,
-            "nowhere.pgm",
+            Some((1, None)),
+            "its image nowhere.pgm",
         ),
         (
             "unsupported extension",
@@ -223,12 +223,8 @@ fn every_bad_map_file_is_one_line_with_file_line_and_column_and_exit_2() {
         let path = dir.join(name);
         fs::write(&path, &bytes).expect("write case");
         let file = path.display().to_string();
-        // A YAML whose image is missing is named by its image (see reliability-findings.md).
-        let mut mentions = if name.ends_with(".yaml") {
-            vec![says]
-        } else {
-            vec![name, says]
-        };
+        // The file the user named is named first (a YAML's image is named in the message).
+        let mut mentions = vec![name, says];
         let located = match place {
             None => String::new(),
             Some((line, None)) => format!("{file}:{line}:"),
@@ -570,6 +566,124 @@ fn a_short_soak_runs_clean_and_counts_outcomes() {
             .sum();
         assert_eq!(total, 4, "{line}");
     }
+}
+
+/// A violation found by the soak (here put in on purpose by the hidden `--inject-fault`)
+/// exits 1, counts it, and names the run and the cycle in the report.
+#[test]
+fn a_soak_violation_exits_1_with_the_report_lines() {
+    for (fault, says) in [
+        ("window", "cycle 0: chosen (v, ω)"),
+        ("nan", "cycle 0: clearance_m is NaN"),
+        ("panic", "panic: fault injected by --inject-fault panic"),
+    ] {
+        let output = dwa(&[
+            "soak",
+            "--maps",
+            "2",
+            "--seed",
+            "5",
+            "--max-steps",
+            "40",
+            "--inject-fault",
+            fault,
+        ]);
+        let out = stdout(&output);
+        let err = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{fault}: {out}{err}");
+        let count: usize = out
+            .lines()
+            .find_map(|line| line.strip_prefix("violations: "))
+            .and_then(|n| n.trim().parse().ok())
+            .unwrap_or_else(|| panic!("{fault}: a violation count: {out}"));
+        assert!(count >= 1, "{fault}: {out}");
+        // Every violation is a line naming map 0's improved run (fewer than 5: all shown),
+        // and no other run failed.
+        let lines: Vec<&str> = out
+            .lines()
+            .filter(|line| line.starts_with("  map "))
+            .collect();
+        assert_eq!(lines.len(), count, "{fault}: {out}");
+        assert!(
+            lines
+                .iter()
+                .all(|line| line.starts_with("  map 0 (improved): ")),
+            "{fault}: {out}"
+        );
+        assert!(
+            lines.iter().any(|line| line.contains(says)),
+            "{fault}: {out}"
+        );
+        assert!(
+            err.contains(&format!("soak failed: {count} violations in 1 of 4 runs")),
+            "{fault}: {err}"
+        );
+    }
+    // The flag is hidden from --help.
+    let help = stdout(&dwa(&["soak", "--help"]));
+    assert!(!help.contains("inject"), "{help}");
+}
+
+/// `run --log FILE` that cannot be written fails before the run, with exit 2 naming the
+/// file; a good one gets the whole CSV, written through a temporary file.
+#[test]
+fn run_log_into_a_missing_or_read_only_folder_fails_fast_naming_the_file() {
+    let dir = test_dir("run-log");
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/map1-dense.ron");
+    let map = map.display().to_string();
+    let missing = dir.join("no such folder").join("run.csv");
+    let output = dwa(&[
+        "run",
+        "--map",
+        &map,
+        "--log",
+        &missing.display().to_string(),
+    ]);
+    assert_bad_input(
+        "missing folder",
+        &output,
+        &["no such folder/run.csv", "cannot create"],
+    );
+    let folder = dir.join("folder.csv");
+    fs::create_dir_all(&folder).expect("mkdir");
+    let output = dwa(&["run", "--map", &map, "--log", &folder.display().to_string()]);
+    assert_bad_input("a folder", &output, &["folder.csv", "folder"]);
+
+    // A read-only folder with an old log: refused, the old log kept whole, no probe left.
+    let locked = dir.join("locked");
+    fs::create_dir_all(&locked).expect("mkdir");
+    let old_log = locked.join("run.csv");
+    fs::write(&old_log, "old\n").expect("old log");
+    make_read_only(&locked);
+    let output = dwa(&[
+        "run",
+        "--map",
+        &map,
+        "--log",
+        &old_log.display().to_string(),
+    ]);
+    let before = names(&locked);
+    make_writable(&locked);
+    assert_bad_input("read-only folder", &output, &["locked/run.csv"]);
+    assert_eq!(
+        before,
+        vec!["run.csv".to_string()],
+        "nothing left beside it"
+    );
+    assert_eq!(fs::read_to_string(&old_log).expect("read"), "old\n");
+
+    // A good path: the report on stdout and a CSV with a header and one row per cycle.
+    let log = dir.join("run.csv");
+    let output = dwa(&["run", "--map", &map, "--log", &log.display().to_string()]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let steps: usize = stdout(&output)
+        .lines()
+        .find_map(|line| line.strip_prefix("steps"))
+        .and_then(|n| n.trim().parse().ok())
+        .expect("steps in the report");
+    let csv = fs::read_to_string(&log).expect("the log");
+    assert_eq!(csv.lines().count(), steps + 1, "header + one row per cycle");
+    assert_eq!(names(&dir), vec!["folder.csv", "locked", "run.csv"]);
 }
 
 /// CI runs a short soak of the binary (issue 6).

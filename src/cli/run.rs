@@ -1,8 +1,6 @@
 //! `dwa-studio run`: one headless run; prints the metrics (SPEC section 8).
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use dwa_planner::{FuzzySystem, Metrics, ParamError, Params, Run, PAPER_PAIRS};
@@ -269,13 +267,13 @@ pub fn run_once(map: &Map, setup: &PlannerSetup) -> Result<(Run, RunReport), Cli
 pub fn run(arguments: &RunArgs) -> Result<(), CliError> {
     let map = arguments.map.load()?;
     let setup = planner_setup(&arguments.planner)?;
+    // A log that cannot be written is refused before the run, not after thousands of cycles.
+    if let Some(path) = &arguments.log {
+        check_log_target(path)?;
+    }
     let (run, report) = run_once(&map, &setup)?;
     if let Some(path) = &arguments.log {
-        let file = File::create(path).map_err(|error| CliError::file(path, "create", &error))?;
-        let mut writer = BufWriter::new(file);
-        trace_csv::write_trace_csv(&mut writer, run.trace())
-            .and_then(|()| writer.flush())
-            .map_err(|error| CliError::file(path, "write", &error))?;
+        write_log(path, &run)?;
     }
     if arguments.json {
         let json = serde_json::to_string_pretty(&report)
@@ -285,4 +283,40 @@ pub fn run(arguments: &RunArgs) -> Result<(), CliError> {
         print_stdout(&report.text())?;
     }
     Ok(())
+}
+
+/// Checks that `--log` can be written: not a folder, and a file can be created where the
+/// log will go (beside the real file when `path` is a link). A probe file is created and
+/// removed at once; a missing or read-only folder is reported naming `path` (exit code 2).
+fn check_log_target(path: &Path) -> Result<(), CliError> {
+    if path.is_dir() {
+        return Err(CliError::bad_input(format!(
+            "{}: cannot write the log: it is a folder",
+            path.display()
+        )));
+    }
+    let target = dwa_planner::formats::save_target(path);
+    let Some(name) = target.file_name() else {
+        return Err(CliError::bad_input(format!(
+            "{}: cannot write the log: the path names no file",
+            path.display()
+        )));
+    };
+    let mut probe_name = std::ffi::OsString::from(".");
+    probe_name.push(name);
+    probe_name.push(format!(".{}.probe", std::process::id()));
+    let probe = target.with_file_name(probe_name);
+    std::fs::File::create(&probe).map_err(|error| CliError::file(path, "create", &error))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Writes the run's trace CSV to `path` atomically (a temporary file beside it, renamed
+/// over it), so that an interrupted run or a full disk leaves no half log.
+fn write_log(path: &Path, run: &Run) -> Result<(), CliError> {
+    let mut bytes = Vec::new();
+    trace_csv::write_trace_csv(&mut bytes, run.trace())
+        .map_err(|error| CliError::file(path, "write", &error))?;
+    dwa_planner::formats::write_atomic(path, &bytes)
+        .map_err(|error| CliError::bad_input(error.to_string()))
 }

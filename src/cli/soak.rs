@@ -19,7 +19,7 @@
 use std::fmt::Write as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use dwa_planner::{CycleRecord, FuzzySystem, Metrics, Outcome, Params, Twist, PAPER_PAIRS};
 use rayon::prelude::*;
 
@@ -45,6 +45,34 @@ pub struct SoakArgs {
     /// Print the RON text of the map of each failing run.
     #[arg(long)]
     pub show_failing_maps: bool,
+
+    /// For tests of the soak itself: break the improved run of map 0 on purpose, to show
+    /// that a violation is reported and exits 1. Not a user feature, hidden from --help.
+    #[arg(long, value_enum, hide = true, value_name = "FAULT")]
+    pub inject_fault: Option<Fault>,
+}
+
+/// A fault `--inject-fault` puts into the improved run of map 0, at its first cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Fault {
+    /// The recorded command is moved 1 m/s above the dynamic window.
+    Window,
+    /// The recorded clearance becomes NaN.
+    Nan,
+    /// The run panics.
+    Panic,
+}
+
+/// The first-cycle record as `fault` spoils it (the planner's own record is left alone, so
+/// the next cycle's window is computed from the real command and only one cycle fails).
+fn inject(fault: Fault, record: &CycleRecord) -> CycleRecord {
+    let mut spoiled = record.clone();
+    match fault {
+        Fault::Window => spoiled.twist.v_mps += 1.0,
+        Fault::Nan => spoiled.clearance_m = f64::NAN,
+        Fault::Panic => panic!("fault injected by --inject-fault panic"),
+    }
+    spoiled
 }
 
 /// Tolerance of the window check: the planner's samples are `lo + i·res` and `hi`, exact up to
@@ -248,7 +276,12 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
     let fuzzy = FuzzySystem::paper();
     let mut results: Vec<RunResult> = jobs
         .into_par_iter()
-        .map(|(index, planner)| soak_one(seed, index, planner, max_steps, &fuzzy))
+        .map(|(index, planner)| {
+            let fault = arguments
+                .inject_fault
+                .filter(|_| index == 0 && planner == SoakPlanner::Improved);
+            soak_one(seed, index, planner, max_steps, &fuzzy, fault)
+        })
         .collect();
     results.sort_by_key(|result| (result.map_index, result.planner.name()));
 
@@ -324,6 +357,7 @@ fn soak_one(
     planner: SoakPlanner,
     max_steps: Option<usize>,
     fuzzy: &FuzzySystem,
+    fault: Option<Fault>,
 ) -> RunResult {
     let mut result = RunResult {
         map_index: index,
@@ -350,7 +384,7 @@ fn soak_one(
     }
     let repeat = index.is_multiple_of(5);
     let checked = catch_unwind(AssertUnwindSafe(|| {
-        drive_and_check(&map, params, fuzzy.clone(), repeat)
+        drive_and_check(&map, params, fuzzy.clone(), repeat, fault)
     }));
     match checked {
         Ok((outcome, violations)) => {
@@ -370,12 +404,14 @@ fn soak_one(
 }
 
 /// Runs to the end with candidate capture on, checking each cycle as it is made; with
-/// `repeat`, runs again without capture and compares.
+/// `repeat`, runs again without capture and compares. `fault` spoils the first cycle's
+/// record before it is checked (`--inject-fault`).
 fn drive_and_check(
     map: &Map,
     params: Params,
     fuzzy: FuzzySystem,
     repeat: bool,
+    fault: Option<Fault>,
 ) -> (Option<Outcome>, Vec<String>) {
     let mut violations = Vec::new();
     let sensor_on = params.sensor_range_m.is_some();
@@ -400,9 +436,12 @@ fn drive_and_check(
         let trace = run.trace();
         while checked_cycles < trace.len() {
             let record = &trace[checked_cycles];
+            let spoiled = fault
+                .filter(|_| checked_cycles == 0)
+                .map(|fault| inject(fault, record));
             check_cycle(
                 checked_cycles,
-                record,
+                spoiled.as_ref().unwrap_or(record),
                 previous,
                 &checked_params,
                 &mut violations,
