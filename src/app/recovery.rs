@@ -69,8 +69,9 @@ impl Recovery {
             .and_then(|()| dwa_planner::save_map(&self.map_path(), map).map_err(|e| e.to_string()))
             .and_then(|()| {
                 let text = origin.map(|p| p.display().to_string()).unwrap_or_default();
-                std::fs::write(self.origin_path(), text)
-                    .map_err(|e| format!("{}: {e}", self.origin_path().display()))
+                // Atomic like the map, so that a crash never leaves half a path.
+                dwa_planner::formats::write_atomic(&self.origin_path(), text.as_bytes())
+                    .map_err(|e| e.to_string())
             });
         match result {
             Ok(()) => {
