@@ -538,7 +538,7 @@ impl Planner {
                             [dv_scale, omega_scale],
                         )
                     };
-                    bound = bound.min(best_hi);
+                    bound = select_min(bound, best_hi);
                     let probe = Probe {
                         field: req.field,
                         capture,
@@ -560,7 +560,7 @@ impl Planner {
                         if let Some(k) = hi.iter().position(|&h| h == best_hi) {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = c;
-                                bound = bound.min(c);
+                                bound = select_min(bound, c);
                                 known_inadmissible = c < too_fast_below;
                             }
                             first = Some(k);
@@ -569,8 +569,10 @@ impl Planner {
                     // Then every other pose that can still reach below the bound (a rarely
                     // taken, well predicted branch per pose).
                     let threshold = bound + BRACKET_MARGIN_M;
-                    // Most often none is left: one vectorised minimum says so.
+                    // Most often none is left: one vectorised minimum says so (not needed
+                    // once the candidate is known to be inadmissible).
                     let lowest_other = match first {
+                        _ if known_inadmissible => f64::INFINITY,
                         Some(k) => {
                             let kept = lo[k];
                             lo[k] = f64::INFINITY;
@@ -581,18 +583,14 @@ impl Planner {
                         None => min_of(lo),
                     };
                     let first = first.unwrap_or(usize::MAX);
-                    let rest = if lowest_other <= threshold && !known_inadmissible {
-                        steps
-                    } else {
-                        0
-                    };
+                    let rest = if lowest_other <= threshold { steps } else { 0 };
                     // A pose found lower lowers the bar for the poses after it.
                     let mut threshold = threshold;
                     for k in 0..rest {
                         if lo[k] <= threshold && k != first {
                             if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
                                 min_c = min_c.min(c);
-                                threshold = threshold.min(c + BRACKET_MARGIN_M);
+                                threshold = select_min(threshold, c + BRACKET_MARGIN_M);
                             }
                         }
                     }
