@@ -127,6 +127,10 @@ pub struct FootprintShape {
     vertices: Vec<[f64; 2]>,
     /// Unit outward normal of edge i (from vertex i to i + 1), robot frame.
     normals: Vec<[f64; 2]>,
+    /// Edge i (vertex i to i + 1), robot frame, and `(1/|edge|², 0)`: rotated, not
+    /// recomputed, when placed.
+    edges: Vec<[f64; 2]>,
+    inv_len2: Vec<[f64; 2]>,
     circumradius_m: f64,
 }
 
@@ -193,6 +197,10 @@ impl FootprintShape {
             .iter()
             .map(|v| v[0].hypot(v[1]))
             .fold(0.0, f64::max);
+        let mut edges = vertices.clone();
+        push_edges(&mut edges);
+        let inv_len2 = edges.split_off(2 * n);
+        let edges = edges.split_off(n);
         let normals = (0..n)
             .map(|i| {
                 let (a, b) = (vertices[i], vertices[(i + 1) % n]);
@@ -204,6 +212,8 @@ impl FootprintShape {
         Ok(Self {
             vertices,
             normals,
+            edges,
+            inv_len2,
             circumradius_m,
         })
     }
@@ -265,18 +275,22 @@ impl FootprintShape {
     /// packed layout of [`Packed`].
     fn place_packed(&self, centre: [f64; 2], rot: [f64; 2], out: &mut Vec<[f64; 2]>) {
         let ([x, y], [s, c]) = (centre, rot);
-        out.clear();
-        out.extend(
-            self.vertices
-                .iter()
-                .map(|v| [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]]),
-        );
-        push_edges(out);
-        out.extend(
-            self.normals
-                .iter()
-                .map(|m| [c * m[0] - s * m[1], s * m[0] + c * m[1]]),
-        );
+        let n = self.vertices.len();
+        out.resize(4 * n, [0.0; 2]);
+        let (vertices, rest) = out.split_at_mut(n);
+        let (edges, rest) = rest.split_at_mut(n);
+        let (inv_len2, normals) = rest.split_at_mut(n);
+        for (out, v) in vertices.iter_mut().zip(&self.vertices) {
+            *out = [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]];
+        }
+        // A rotation keeps lengths: the robot frame's inverse squared lengths hold.
+        for (out, e) in edges.iter_mut().zip(&self.edges) {
+            *out = [c * e[0] - s * e[1], s * e[0] + c * e[1]];
+        }
+        inv_len2.copy_from_slice(&self.inv_len2);
+        for (out, m) in normals.iter_mut().zip(&self.normals) {
+            *out = [c * m[0] - s * m[1], s * m[0] + c * m[1]];
+        }
     }
 
     /// `min(clearance, limit_m)` of the polygon placed at `centre` with heading sine and
@@ -348,7 +362,11 @@ impl FootprintShape {
         let bbox = [lo_x, lo_y, hi_x, hi_y];
         // The map border: the polygon point nearest the outside is a vertex (0 when one is
         // outside, which is then the clearance).
-        let mut best = limit_m.min(border_distance(grid, packed.vertices));
+        // The smallest border distance of a vertex, from the bounding box (the same numbers
+        // as [`border_distance`]).
+        let ([x0, y0], [x1, y1]) = (grid.origin_m(), grid.max_corner_m());
+        let border = (lo_x - x0).min(x1 - hi_x).min(lo_y - y0).min(y1 - hi_y);
+        let mut best = limit_m.min(border.max(0.0));
         if best <= 0.0 {
             return 0.0;
         }
@@ -659,10 +677,10 @@ pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Po
     if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
         return 0.0;
     }
-    let mut buf = shape.placed(pose);
-    let n = buf.len();
-    push_edges(&mut buf);
-    let polygon = Packed::new(&buf, n);
+    let (s, c) = pose.heading_rad.sin_cos();
+    let mut buf = Vec::new();
+    shape.place_packed([pose.x, pose.y], [s, c], &mut buf);
+    let polygon = Packed::new(&buf, shape.vertices.len());
     let res = grid.resolution_m();
     let mut best = border_distance(grid, polygon.vertices);
     for iy in 0..grid.height() {
@@ -752,7 +770,7 @@ const WIDEN: f64 = 1.0 + 1e-12;
 /// How far above a candidate's running bound a query still looks for the exact value
 /// (metres): a pose proved only "above the limit" gives its neighbours that limit as lower
 /// bracket, and their bounds differ a little from this candidate's.
-const QUERY_HEADROOM_M: f64 = 0.05;
+const QUERY_HEADROOM_M: f64 = 0.1;
 
 impl Rollouts<'_> {
     /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle).
