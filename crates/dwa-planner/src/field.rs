@@ -23,6 +23,14 @@
 //! lists come from two sweeps per row that keep each side's staircases as stacks (amortised
 //! O(1) per cell; both ways give the same squares, tested). Integer arithmetic throughout.
 //!
+//! Put another way, a cell's candidates are the obstacle squares whose bounding box with the
+//! cell holds no other obstacle, and `U²` is the squared distance from the cell's centre to
+//! the nearest obstacle centre. On dense grids that gives the fastest build: where an obstacle
+//! is within three cells (`U² ≤ 9`), the whole list lies in the 7 × 7 cells around the cell,
+//! which the build keeps as a 49-bit mask sliding along the row and turns into the list with a
+//! few dozen bit operations (`window_list`); the rest take the outward scan (tested to agree
+//! cell by cell).
+//!
 //! A query is one cell lookup and a branch-free min over four slots (longer lists, rare,
 //! continue in a side table); obstacle cells hold themselves and give 0.
 //!
@@ -53,66 +61,105 @@ type Square = [i16; 2];
 
 /// Slots per cell in the inline list.
 const SLOTS: usize = 4;
-/// Slot value of a cell with no obstacle within the radius: far enough to exceed any radius.
-const FAR: f32 = 1.0e6;
-/// Value of the last slot when the list continues in the side table (also far away).
-const OVERFLOW: f32 = -1.0e6;
 
-/// The candidate squares of one cell (cell indices, exact in `f32`, which the query widens in
-/// one instruction per two slots), as a structure of arrays; unused slots repeat slot 0.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
-struct CellList {
-    a: [f32; SLOTS],
-    b: [f32; SLOTS],
+/// How the inline part of a cell's list is stored ([`WideList`]; a trait, so that another
+/// layout can be measured against it). Unused slots repeat slot 0.
+trait Slots: Copy + Default {
+    /// The list of a cell with no obstacle within the radius.
+    const EMPTY: Self;
+    /// The list of cell (i, j) with `squares` in its slots (`overflows`: the last slot marks
+    /// a list that continues in the side table).
+    fn from_squares(squares: &[Square; SLOTS], overflows: bool, i: i32, j: i32) -> Self;
+    /// The list of cell (i, j) holding the squares at `offsets` from it (at most three
+    /// cells away).
+    fn from_offsets(offsets: &[[i8; 2]; SLOTS], i: i32, j: i32) -> Self;
+    /// Whether the list continues in the side table.
+    fn overflows(&self) -> bool;
+    /// The squares held inline by the list of cell (i, j), with repeats.
+    fn inline_squares(&self, i: i32, j: i32) -> Vec<Square>;
 }
 
-impl CellList {
-    const EMPTY: Self = Self {
-        a: [FAR; SLOTS],
-        b: [FAR; SLOTS],
+/// The inline part of `list` for cell (i, j), and the rest when it does not fit.
+fn pack<P: Slots>(list: &[Square], i: i32, j: i32) -> (P, Option<Box<[Square]>>) {
+    let Some(&first) = list.first() else {
+        return (P::EMPTY, None);
     };
+    let mut slots = [first; SLOTS];
+    let overflows = list.len() > SLOTS;
+    let inline = if overflows { SLOTS - 1 } else { list.len() };
+    slots[..inline].copy_from_slice(&list[..inline]);
+    let packed = P::from_squares(&slots, overflows, i, j);
+    (packed, overflows.then(|| list[inline..].into()))
+}
 
-    /// The inline part of `list`, and the rest when it does not fit.
-    fn pack(list: &[Square]) -> (Self, Option<Box<[Square]>>) {
-        let Some(&first) = list.first() else {
-            return (Self::EMPTY, None);
-        };
-        let mut packed = Self {
-            a: [f32::from(first[0]); SLOTS],
-            b: [f32::from(first[1]); SLOTS],
-        };
-        let inline = if list.len() > SLOTS {
+/// Number of distinct squares held inline.
+fn inline_len<P: Slots>(list: &P, i: i32, j: i32) -> usize {
+    let mut squares = list.inline_squares(i, j);
+    squares.sort_unstable();
+    squares.dedup();
+    squares.len()
+}
+
+/// The candidate squares of one cell by cell index, interleaved (`a0, b0, a1, b1, …`, which
+/// the query widens to `f64` pairs with three vector instructions a slot). 16 bytes a cell,
+/// half of an `f32` layout (64 MB for a 2000² grid instead of 128 MB). 8-bit offsets from the
+/// cell would halve it again, but SSE2 has no cheap widening of bytes to `f64` and the query
+/// measured 1–2 ns slower, so the planner's cycles would pay for the smaller build.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(16))]
+struct WideList([i16; 2 * SLOTS]);
+
+/// Slot value of a wide list with no obstacle within the radius. Queries have u, v ≥ 0, so a
+/// slot here is at least 32 767 cells away on each axis (squared: ≥ 2.1e9), farther than any
+/// radius² (≤ 2.6e8: the side is at most [`MAX_SIDE_CELLS`]) and than any listed square from
+/// any point of its cell.
+const WIDE_FAR: i16 = i16::MIN;
+/// Value of the last slot of a wide list that continues in the side table.
+const WIDE_OVERFLOW: i16 = i16::MIN + 1;
+
+impl Slots for WideList {
+    const EMPTY: Self = Self([WIDE_FAR; 2 * SLOTS]);
+
+    #[inline(always)]
+    fn from_offsets(offsets: &[[i8; 2]; SLOTS], i: i32, j: i32) -> Self {
+        let mut s = [0; 2 * SLOTS];
+        for (k, &[a, b]) in offsets.iter().enumerate() {
+            s[2 * k] = (i + i32::from(a)) as i16;
+            s[2 * k + 1] = (j + i32::from(b)) as i16;
+        }
+        Self(s)
+    }
+
+    #[inline(always)]
+    fn from_squares(squares: &[Square; SLOTS], overflows: bool, _i: i32, _j: i32) -> Self {
+        let mut s = [0; 2 * SLOTS];
+        for (k, &[a, b]) in squares.iter().enumerate() {
+            s[2 * k] = a;
+            s[2 * k + 1] = b;
+        }
+        if overflows {
+            s[2 * SLOTS - 2] = WIDE_OVERFLOW;
+            s[2 * SLOTS - 1] = WIDE_OVERFLOW;
+        }
+        Self(s)
+    }
+
+    #[inline(always)]
+    fn overflows(&self) -> bool {
+        self.0[2 * SLOTS - 2] == WIDE_OVERFLOW
+    }
+
+    fn inline_squares(&self, _i: i32, _j: i32) -> Vec<Square> {
+        let used = if self.0[0] == WIDE_FAR {
+            0
+        } else if self.overflows() {
             SLOTS - 1
         } else {
-            list.len()
+            SLOTS
         };
-        for (k, sq) in list[..inline].iter().enumerate() {
-            packed.a[k] = f32::from(sq[0]);
-            packed.b[k] = f32::from(sq[1]);
-        }
-        if list.len() > SLOTS {
-            packed.a[SLOTS - 1] = OVERFLOW;
-            packed.b[SLOTS - 1] = OVERFLOW;
-            (packed, Some(list[inline..].into()))
-        } else {
-            (packed, None)
-        }
-    }
-
-    fn overflows(&self) -> bool {
-        self.a[SLOTS - 1] == OVERFLOW
-    }
-
-    /// Number of distinct squares held inline.
-    fn inline_len(&self) -> usize {
-        if self.a[0] == FAR {
-            return 0;
-        }
-        let used = if self.overflows() { SLOTS - 1 } else { SLOTS };
-        1 + (1..used)
-            .filter(|&k| (self.a[k], self.b[k]) != (self.a[0], self.b[0]))
-            .count()
+        (0..used)
+            .map(|k| [self.0[2 * k], self.0[2 * k + 1]])
+            .collect()
     }
 }
 
@@ -153,7 +200,7 @@ pub struct DistanceField {
     /// `radius_cells²` in cell units².
     radius2_cells: f64,
     /// Per cell (`iy * width + ix`).
-    lists: Vec<CellList>,
+    lists: Vec<WideList>,
     /// The rest of the lists longer than the inline slots, by cell index.
     overflow: BTreeMap<u32, Box<[Square]>>,
     /// Per cell: 1 + row of the nearest obstacle at or below it in its column, 0 = none.
@@ -174,12 +221,8 @@ impl DistanceField {
     /// of computing them may order them differently).
     #[cfg(test)]
     fn squares_of(&self, cell: usize) -> Vec<Square> {
-        let list = &self.lists[cell];
-        let used = if list.overflows() { SLOTS - 1 } else { SLOTS };
-        let mut squares: Vec<Square> = (0..used)
-            .filter(|_| list.a[0] != FAR)
-            .map(|k| [list.a[k] as i16, list.b[k] as i16])
-            .collect();
+        let (i, j) = ((cell % self.width) as i32, (cell / self.width) as i32);
+        let mut squares = self.lists[cell].inline_squares(i, j);
         if let Some(rest) = self.overflow.get(&(cell as u32)) {
             squares.extend_from_slice(rest);
         }
@@ -236,7 +279,7 @@ impl DistanceField {
             height_f: height as f64,
             radius_cells,
             radius2_cells: f64::from(radius_cells) * f64::from(radius_cells),
-            // Filled in order by the build below.
+            // Grown a row at a time by the build below (each cell written once, in order).
             lists: Vec::with_capacity(cells),
             overflow: BTreeMap::new(),
             below: vec![0; cells],
@@ -294,7 +337,7 @@ impl DistanceField {
         }
         // In range, so the narrow conversion is exact (and cheaper than to usize).
         let (i, j) = (u as i32 as usize, v as i32 as usize);
-        let d2 = self.list_min2(j * self.width + i, u, v);
+        let d2 = self.list_min2(i, j, u, v);
         let d2 = if d2 <= self.radius2_cells {
             d2
         } else {
@@ -315,7 +358,7 @@ impl DistanceField {
         }
         // In range, so the narrow conversion is exact (and cheaper than to usize).
         let (i, j) = (u as i32 as usize, v as i32 as usize);
-        let d2 = self.list_min2(j * self.width + i, u, v);
+        let d2 = self.list_min2(i, j, u, v);
         if d2 <= self.radius2_cells {
             return (d2.sqrt() * self.resolution_m).min(cap_m);
         }
@@ -344,20 +387,22 @@ impl DistanceField {
 
     /// Size figures (entries, longest list, far and overflowing cells).
     pub fn stats(&self) -> FieldStats {
+        let cells = self.width * self.height;
         let mut stats = FieldStats {
-            cells: self.lists.len(),
+            cells,
             entries: 0,
             max_list_len: 0,
             far_cells: 0,
             overflow_cells: self.overflow.len(),
             histogram: [0; 8],
         };
-        for (cell, list) in self.lists.iter().enumerate() {
+        for cell in 0..cells {
             let extra = self
                 .overflow
                 .get(&(cell as u32))
                 .map_or(0, |rest| rest.len());
-            let len = list.inline_len() + extra;
+            let (i, j) = ((cell % self.width) as i32, (cell / self.width) as i32);
+            let len = extra + inline_len(&self.lists[cell], i, j);
             stats.entries += len;
             stats.max_list_len = stats.max_list_len.max(len);
             stats.far_cells += usize::from(len == 0);
@@ -366,22 +411,15 @@ impl DistanceField {
         stats
     }
 
-    /// Minimum squared distance (cell units²) from (u, v) to the squares in the list of
-    /// `cell`; above any radius for a cell with no list.
+    /// Minimum squared distance (cell units²) from (u, v), in cell (i, j), to the squares in
+    /// its list; above any radius for a cell with no list.
     #[inline(always)]
-    fn list_min2(&self, cell: usize, u: f64, v: f64) -> f64 {
+    fn list_min2(&self, i: usize, j: usize, u: f64, v: f64) -> f64 {
+        let cell = j * self.width + i;
         let list = &self.lists[cell];
-        let (u1, v1) = (u - 1.0, v - 1.0);
-        let mut d2 = [0.0; SLOTS];
-        for (k, d) in d2.iter_mut().enumerate() {
-            let (a, b) = (f64::from(list.a[k]), f64::from(list.b[k]));
-            // Gap to the interval [a, a + 1]: max(a − u, u − a − 1, 0).
-            let gx = max(max(a - u, u1 - a), 0.0);
-            let gy = max(max(b - v, v1 - b), 0.0);
-            *d = gx * gx + gy * gy;
-        }
-        let best = min(min(d2[0], d2[1]), min(d2[2], d2[3]));
-        if list.overflows() {
+        let best = slots_min2(list.0.map(i32::from), u, v);
+        let overflows = list.overflows();
+        if overflows {
             return min(best, self.overflow_min2(cell, u, v));
         }
         best
@@ -501,34 +539,280 @@ impl DistanceField {
             height: self.height as i32,
             radius: self.radius_cells,
         };
-        let lists = &mut self.lists;
-        let overflow = &mut self.overflow;
-        let mut store = |cell: usize, list: &[Square]| {
-            let (packed, rest) = CellList::pack(list);
-            if cell == lists.len() {
-                lists.push(packed);
-            } else {
-                if lists[cell].overflows() {
-                    overflow.remove(&(cell as u32));
-                }
-                lists[cell] = packed;
-            }
+        builder.rebuild_into(region, self.scan_cells, &mut self.lists, &mut self.overflow);
+    }
+}
+
+impl<'f> ListBuilder<'f> {
+    /// The lists of the cells in `region` into `lists` (which a full build grows a row at a
+    /// time) and `overflow`.
+    fn rebuild_into<P: Slots>(
+        &self,
+        region: CellRect,
+        scan_cells: bool,
+        lists: &mut Vec<P>,
+        overflow: &mut BTreeMap<u32, Box<[Square]>>,
+    ) {
+        let width = self.width as usize;
+        fn store<P: Slots>(
+            lists: &mut [P],
+            overflow: &mut BTreeMap<u32, Box<[Square]>>,
+            cell: usize,
+            i: i32,
+            j: i32,
+            list: &[Square],
+        ) {
+            let (packed, rest) = pack(list, i, j);
+            lists[cell] = packed;
             if let Some(rest) = rest {
                 overflow.insert(cell as u32, rest);
             }
-        };
+        }
         let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
         let mut scratch = RowScratch::default();
+        // The window scan needs the 7 × 7 cells around a cell inside the padded grid, and
+        // a radius of at least three cells (it never stops early for the radius).
+        let (w, h) = (self.width, self.height);
+        let fast = scan_cells && self.radius >= WINDOW_REACH && w >= 6 && h >= 6;
+        let (f0, f1) = (x0.max(WINDOW_REACH - 1), x1.min(w - WINDOW_REACH + 1));
         for j in region.min_iy..region.max_iy {
-            let row = j * self.width;
-            let emit = |i: i32, list: &[Square]| store(row + i as usize, list);
-            if self.scan_cells {
-                builder.row_scan(j as i32, x0, x1, &mut scratch.list, emit);
+            let row = j * width;
+            let jj = j as i32;
+            if lists.len() < row + width {
+                // A full build: this row's lists come next.
+                lists.resize(row + width, P::default());
+            }
+            // Lists that continued in the side table are replaced: drop their rest first
+            // (the window scan writes lists without looking at the table).
+            let span = row + region.min_ix..row + region.max_ix;
+            for (cell, list) in span.clone().zip(&lists[span]) {
+                if list.overflows() {
+                    overflow.remove(&(cell as u32));
+                }
+            }
+            let mut emit =
+                |i: i32, list: &[Square]| store(lists, overflow, row + i as usize, i, jj, list);
+            let fast_row = fast && jj >= WINDOW_REACH - 1 && jj <= h - WINDOW_REACH && f0 < f1;
+            if !scan_cells {
+                self.row_lists(jj, x0, x1, &mut scratch, emit);
+            } else if !fast_row {
+                self.row_scan(jj, x0, x1, &mut scratch.list, emit);
             } else {
-                builder.row_lists(j as i32, x0, x1, &mut scratch, emit);
+                self.row_scan(jj, x0, f0, &mut scratch.list, &mut emit);
+                self.row_scan(jj, f1, x1, &mut scratch.list, &mut emit);
+                scratch.slow.clear();
+                self.row_window(jj, f0, f1, &mut lists[row..row + width], &mut scratch.slow);
+                // The cells the window could not settle (lists longer than the slots, or no
+                // obstacle within three cells): the exact per-cell scan.
+                let mut emit = |i: i32, list: &[Square]| {
+                    store(lists, overflow, row + i as usize, i, jj, list);
+                };
+                for k in 0..scratch.slow.len() {
+                    let i = scratch.slow[k];
+                    self.row_scan(jj, i, i + 1, &mut scratch.list, &mut emit);
+                }
             }
         }
     }
+
+    /// The lists of the cells `[x0, x1)` of row `j` (`2 ≤ j ≤ height − 3`, `2 ≤ x0`,
+    /// `x1 ≤ width − 2`) that fit the inline slots and have an obstacle within three cells,
+    /// written into `row_lists` (the row's lists); the other cells go to `slow`.
+    ///
+    /// The same squares as [`row_scan`](Self::row_scan) (see the module docs): the list of a
+    /// free cell is the obstacle squares whose bounding box with the cell holds no other
+    /// obstacle, with a gap to the cell below U, where U² (the smallest farthest-distance of
+    /// those squares) is the squared distance between the cell's centre and the nearest
+    /// obstacle centre. With an obstacle within three cells (U² ≤ 9) all of that lies in the
+    /// 7 × 7 cells around the cell, which this keeps as a 49-bit mask while it moves along
+    /// the row, and answers with a few dozen bit operations and no data-dependent branch.
+    fn row_window<P: Slots>(
+        &self,
+        j: i32,
+        x0: i32,
+        x1: i32,
+        row_lists: &mut [P],
+        slow: &mut Vec<i32>,
+    ) {
+        let stride = self.width as usize + 2;
+        // Padded rows j − 3 … j + 3 (the ring is obstacles, so it needs no special case).
+        let rows: [&[bool]; 7] = std::array::from_fn(|r| {
+            let start = (j as usize + r - 2) * stride;
+            &self.padded[start..start + stride]
+        });
+        // The window of the cell before x0 (grid columns x0 − 4 … x0 + 2, padded x0 − 3 …),
+        // less its column 0, which the first slide drops anyway (and which may lie
+        // outside the ring).
+        let mut window = 0u64;
+        for (r, row) in rows.iter().enumerate() {
+            for c in 1..7 {
+                window |= u64::from(row[x0 as usize + c - 3]) << (7 * r + c);
+            }
+        }
+        for i in x0..x1 {
+            // Slide one column: drop column 0, add the new column 6 (padded i + 4).
+            window = (window >> 1) & !WINDOW_COLUMN[6];
+            let p = i as usize + 4;
+            for (r, row) in rows.iter().enumerate() {
+                window |= u64::from(row[p]) << (7 * r + 6);
+            }
+            let kept = window_list(window);
+            // At most four squares, or the exact scan decides.
+            let mut rest = kept;
+            for _ in 0..SLOTS {
+                rest &= rest.wrapping_sub(1);
+            }
+            if kept == 0 || rest != 0 {
+                slow.push(i);
+                continue;
+            }
+            let mut rest = kept;
+            let first = WINDOW_OFFSETS[kept.trailing_zeros() as usize];
+            let mut offsets = [first; SLOTS];
+            for offset in &mut offsets {
+                if rest != 0 {
+                    *offset = WINDOW_OFFSETS[rest.trailing_zeros() as usize];
+                }
+                rest &= rest.wrapping_sub(1);
+            }
+            row_lists[i as usize] = P::from_offsets(&offsets, i, j);
+        }
+    }
+}
+
+/// Cells each way of the window of [`ListBuilder::row_window`].
+const WINDOW_REACH: i32 = 3;
+
+/// The window's columns (dx + 3), as masks.
+const WINDOW_COLUMN: [u64; 7] = {
+    let mut masks = [0u64; 7];
+    let mut c = 0;
+    while c < 7 {
+        let mut r = 0;
+        while r < 7 {
+            masks[c] |= 1 << (7 * r + c);
+            r += 1;
+        }
+        c += 1;
+    }
+    masks
+};
+
+/// The window's rows (dy + 3), as masks.
+const WINDOW_ROW: [u64; 7] = {
+    let mut masks = [0u64; 7];
+    let mut r = 0;
+    while r < 7 {
+        masks[r] = 0x7F << (7 * r);
+        r += 1;
+    }
+    masks
+};
+
+/// The offset (dx, dy) of each window bit.
+const WINDOW_OFFSETS: [[i8; 2]; 49] = {
+    let mut offsets = [[0i8; 2]; 49];
+    let mut k = 0;
+    while k < 49 {
+        offsets[k] = [(k % 7) as i8 - 3, (k / 7) as i8 - 3];
+        k += 1;
+    }
+    offsets
+};
+
+/// Per squared centre distance `d2` (0 ..= 9): the window cells at exactly that distance
+/// from the centre, and the cells whose squared gap to the centre cell is below `d2` (for
+/// `d2 = 0`, an obstacle cell, the cell itself).
+const WINDOW_RINGS: [(u64, u64); 10] = {
+    let mut rings = [(0u64, 0u64); 10];
+    let mut d2 = 0;
+    while d2 < 10 {
+        let mut k: i32 = 0;
+        while k < 49 {
+            let (dx, dy) = (k % 7 - 3, k / 7 - 3);
+            if dx * dx + dy * dy == d2 {
+                rings[d2 as usize].0 |= 1 << k;
+            }
+            let gx = if dx.abs() > 1 { dx.abs() - 1 } else { 0 };
+            let gy = if dy.abs() > 1 { dy.abs() - 1 } else { 0 };
+            if gx * gx + gy * gy < d2 || (d2 == 0 && k == 24) {
+                rings[d2 as usize].1 |= 1 << k;
+            }
+            k += 1;
+        }
+        d2 += 1;
+    }
+    rings
+};
+
+/// The list of the window's centre cell as a mask of window cells: the obstacles whose
+/// bounding box with the centre holds no other obstacle and whose gap is below U (U² = the
+/// squared distance to the nearest obstacle centre); 0 when no obstacle is within a squared
+/// centre distance of 9 (the list may then reach beyond the window).
+#[inline(always)]
+fn window_list(window: u64) -> u64 {
+    let col = WINDOW_COLUMN;
+    let row = WINDOW_ROW;
+    let right = col[3] | col[4] | col[5] | col[6];
+    let left = col[0] | col[1] | col[2] | col[3];
+    let up = row[3] | row[4] | row[5] | row[6];
+    let down = row[0] | row[1] | row[2] | row[3];
+    let outer_r = col[4] | col[5] | col[6];
+    let outer_l = col[0] | col[1] | col[2];
+    let outer_u = row[4] | row[5] | row[6];
+    let outer_d = row[0] | row[1] | row[2];
+    // Per quadrant, `filled` = whether the box from the centre to a cell holds an obstacle:
+    // prefix ORs outward from the centre column, then outward from the centre row.
+    let mut xr = window & right;
+    xr |= (xr << 1) & outer_r;
+    xr |= (xr << 2) & (col[5] | col[6]);
+    let mut xl = window & left;
+    xl |= (xl >> 1) & outer_l;
+    xl |= (xl >> 2) & (col[0] | col[1]);
+    let smear_up = |x: u64| {
+        let y = x & up;
+        let y = y | ((y << 7) & outer_u);
+        y | ((y << 14) & (row[5] | row[6]))
+    };
+    let smear_down = |x: u64| {
+        let y = x & down;
+        let y = y | ((y >> 7) & outer_d);
+        y | ((y >> 14) & (row[0] | row[1]))
+    };
+    let (f_ur, f_ul) = (smear_up(xr), smear_up(xl));
+    let (f_dr, f_dl) = (smear_down(xr), smear_down(xl));
+    // A cell's box less the cell is the union of the boxes of its neighbours toward the
+    // centre; a cell whose box (in the quadrant, or either quadrant for a cell on an axis:
+    // both give the same answer there) holds another obstacle is not a candidate.
+    let blocked = (right & up & (((f_ur << 1) & outer_r) | ((f_ur << 7) & outer_u)))
+        | (left & up & (((f_ul >> 1) & outer_l) | ((f_ul << 7) & outer_u)))
+        | (right & down & (((f_dr << 1) & outer_r) | ((f_dr >> 7) & outer_d)))
+        | (left & down & (((f_dl >> 1) & outer_l) | ((f_dl >> 7) & outer_d)));
+    let candidates = window & !blocked;
+    // The nearest ring holding an obstacle gives U², hence which gaps are below U.
+    let mut reach = 0u64;
+    let mut d2 = WINDOW_RINGS.len();
+    while d2 > 0 {
+        d2 -= 1;
+        let (ring, below_u) = WINDOW_RINGS[d2];
+        reach = if window & ring != 0 { below_u } else { reach };
+    }
+    candidates & reach
+}
+
+/// Minimum squared distance (cell units²) from (u, v) to the four interleaved slots `s`.
+#[inline(always)]
+fn slots_min2(s: [i32; 2 * SLOTS], u: f64, v: f64) -> f64 {
+    let (u1, v1) = (u - 1.0, v - 1.0);
+    let mut d2 = [0.0; SLOTS];
+    for (k, d) in d2.iter_mut().enumerate() {
+        let (a, b) = (f64::from(s[2 * k]), f64::from(s[2 * k + 1]));
+        // Gap to the interval [a, a + 1]: max(a − u, u − a − 1, 0).
+        let gx = max(max(a - u, u1 - a), 0.0);
+        let gy = max(max(b - v, v1 - b), 0.0);
+        *d = gx * gx + gy * gy;
+    }
+    min(min(d2[0], d2[1]), min(d2[2], d2[3]))
 }
 
 /// The smaller of two numbers that are never NaN here (compiles to one instruction).
@@ -884,6 +1168,8 @@ struct RowScratch {
     right: Vec<Square>,
     right_spans: Vec<(u32, u32)>,
     list: Vec<Square>,
+    /// The cells of a row left to the exact per-cell scan by [`ListBuilder::row_window`].
+    slow: Vec<i32>,
 }
 
 impl<'f> ListBuilder<'f> {
@@ -1355,6 +1641,41 @@ mod tests {
                     );
                 });
                 assert_eq!(visited, x1.max(x0) as i32);
+            }
+        }
+    }
+
+    /// A full build (the 7 × 7 window where it applies, the per-cell scan elsewhere) holds,
+    /// cell by cell, the squares of the direct per-cell reference scan.
+    #[test]
+    fn built_lists_match_the_per_cell_reference() {
+        let mut rng = Rng(45);
+        for case in 0..60 {
+            let (w, h) = (1 + rng.below(45), 1 + rng.below(45));
+            let density = [0.05, 0.1, 0.2, 0.4, 0.7, 0.06][case % 6];
+            let grid = random_grid(&mut rng, w, h, density);
+            let radius_m = [0.2, 0.7, 3.0, 50.0][rng.below(4)];
+            let field = DistanceField::with_exact_radius_m(&grid, radius_m);
+            let builder = ListBuilder {
+                padded: &field.padded,
+                below: &field.below,
+                above: &field.above,
+                width: w as i32,
+                height: h as i32,
+                radius: field.radius_cells,
+            };
+            let mut reference = Vec::new();
+            for j in 0..h {
+                for i in 0..w {
+                    builder.cell_list(i as i32, j as i32, &mut reference);
+                    reference.sort_unstable();
+                    reference.dedup();
+                    assert_eq!(
+                        field.squares_of(j * w + i),
+                        reference,
+                        "cell ({i}, {j}) of {w}x{h}, density {density}, case {case}"
+                    );
+                }
             }
         }
     }
