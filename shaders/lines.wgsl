@@ -1,15 +1,25 @@
-// Layers: candidate trajectories and executed trails. Each instance is one segment of a
-// polyline, expanded in the vertex shader to a screen-aligned quad a few pixels wide; the
-// fragment shader gives it round caps (so consecutive segments join cleanly), anti-aliased
-// edges and, optionally, dashes measured along the polyline.
+// Layers: candidate trajectories, executed trails and footprint outlines. Polylines come as
+// a stream of points; instance i is the segment from point i to point i + 1 (the same buffer
+// bound a second time one point further on), expanded in the vertex shader to a
+// screen-aligned quad a few pixels wide; the fragment shader gives it round caps (so
+// consecutive segments join cleanly), anti-aliased edges and, optionally, dashes measured
+// along the polyline. A point whose width is NO_SEGMENT starts no segment (the last point of
+// a polyline: the next point belongs to the next polyline).
+
+// Widths and dash periods are in 1/256 point.
+const WIDTH_UNITS_PER_PT: f32 = 256.0;
+const NO_SEGMENT: u32 = 65535u;
 
 struct SegmentIn {
-    // Segment ends, world metres: (x0, y0, x1, y1).
-    @location(0) ends_m: vec4<f32>,
+    // First end, world metres, and the style of the segment starting there.
+    @location(0) a_m: vec2<f32>,
     @location(1) color: vec4<f32>,
-    // (width in points, distance along the polyline at the first end in metres,
-    //  dash period in points or 0 for a solid line).
-    @location(2) params: vec3<f32>,
+    // Distance along the polyline at the first end, metres.
+    @location(2) along_m: f32,
+    // (width, dash period or 0 for a solid line), 1/256 point.
+    @location(3) width_dash: vec2<u32>,
+    // Second end (the next point), world metres.
+    @location(4) b_m: vec2<f32>,
 };
 
 struct SegmentOut {
@@ -30,8 +40,20 @@ fn px_from_world(p: vec2<f32>) -> vec2<f32> {
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, seg: SegmentIn) -> SegmentOut {
-    let a = px_from_world(seg.ends_m.xy);
-    let b = px_from_world(seg.ends_m.zw);
+    var out: SegmentOut;
+    if seg.width_dash.x == NO_SEGMENT {
+        // No segment: all six corners at one point outside the clip volume, nothing drawn.
+        out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+        out.color = vec4<f32>(0.0);
+        out.local_px = vec2<f32>(0.0);
+        out.shape_px = vec2<f32>(0.0);
+        out.dash_px = vec2<f32>(0.0);
+        return out;
+    }
+    let width_pt = f32(seg.width_dash.x) / WIDTH_UNITS_PER_PT;
+    let dash_pt = f32(seg.width_dash.y) / WIDTH_UNITS_PER_PT;
+    let a = px_from_world(seg.a_m);
+    let b = px_from_world(seg.b_m);
     let delta = b - a;
     let len = length(delta);
     var dir = vec2<f32>(1.0, 0.0);
@@ -39,7 +61,7 @@ fn vs_main(@builtin(vertex_index) index: u32, seg: SegmentIn) -> SegmentOut {
         dir = delta / len;
     }
     let normal = vec2<f32>(-dir.y, dir.x);
-    let half_width = 0.5 * seg.params.x * view.px_per_point;
+    let half_width = 0.5 * width_pt * view.px_per_point;
     // One pixel of margin for the anti-aliased edge.
     let reach = half_width + 1.0;
 
@@ -52,12 +74,11 @@ fn vs_main(@builtin(vertex_index) index: u32, seg: SegmentIn) -> SegmentOut {
     let across = side * reach;
     let pos = a + dir * along + normal * across;
 
-    var out: SegmentOut;
     out.clip = vec4<f32>(pos / (view.viewport_px * 0.5), 0.0, 1.0);
     out.color = seg.color;
     out.local_px = vec2<f32>(along, across);
     out.shape_px = vec2<f32>(len, half_width);
-    out.dash_px = vec2<f32>(seg.params.y * view.px_per_m, seg.params.z * view.px_per_point);
+    out.dash_px = vec2<f32>(seg.along_m * view.px_per_m, dash_pt * view.px_per_point);
     return out;
 }
 

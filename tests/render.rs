@@ -427,12 +427,14 @@ fn candidate_segments_are_uploaded_once_per_revision() {
         path(100, CandidateKind::Admissible, 1.0),
     ];
     scene.candidates_revision = next_revision();
-    let segment_bytes = 32;
     let uploaded =
         |off: &dwa_studio::render::Offscreen| off.renderer().stats().candidate_upload_bytes;
 
     let first = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(uploaded(&off), 6 * segment_bytes, "first prepare uploads");
+    // Both paths' points (the size of a point is the renderer's business).
+    let both = uploaded(&off);
+    assert!(both > 0, "first prepare uploads");
+    let one = both / 2;
     assert_eq!(first.get_pixel(100, 60).0, score_color(0.0));
     assert_eq!(first.get_pixel(100, 100).0, score_color(1.0));
 
@@ -447,7 +449,7 @@ fn candidate_segments_are_uploaded_once_per_revision() {
     scene.candidates.truncate(1);
     scene.candidates_revision = next_revision();
     let changed = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(uploaded(&off), 3 * segment_bytes, "new revision uploads");
+    assert_eq!(uploaded(&off), one, "new revision uploads");
     assert_eq!(changed.get_pixel(100, 60).0, score_color(1.0));
     assert_eq!(
         changed.get_pixel(100, 100).0,
@@ -458,7 +460,7 @@ fn candidate_segments_are_uploaded_once_per_revision() {
     // The same revision with another line width is drawn differently: uploaded.
     scene.style.candidate_width_pt = 5.0;
     let wide = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(uploaded(&off), 3 * segment_bytes, "new style uploads");
+    assert_eq!(uploaded(&off), one, "new style uploads");
     assert_eq!(wide.get_pixel(100, 62).0, score_color(1.0), "wider line");
     off.render(&scene, &cam, W, H).expect("render");
     assert_eq!(uploaded(&off), 0);
@@ -472,18 +474,14 @@ fn candidate_segments_are_uploaded_once_per_revision() {
     scene.candidates = shown;
     scene.candidates_revision = revision;
     let back = off.render(&scene, &cam, W, H).expect("render");
-    assert_eq!(uploaded(&off), 3 * segment_bytes);
+    assert_eq!(uploaded(&off), one);
     assert_eq!(back.get_pixel(100, 62).0, score_color(1.0));
 
     // Revision 0 means untracked: every prepare uploads.
     scene.candidates_revision = 0;
     for _ in 0..2 {
         off.render(&scene, &cam, W, H).expect("render");
-        assert_eq!(
-            uploaded(&off),
-            3 * segment_bytes,
-            "untracked: always uploaded"
-        );
+        assert_eq!(uploaded(&off), one, "untracked: always uploaded");
     }
 }
 

@@ -740,12 +740,18 @@ mod tests {
         let (revision, paths) = (first.candidates_revision, first.candidates.clone());
         drop(first);
         let again = canvas.scene(&state);
-        assert_eq!(again.candidates_revision, revision, "same cycle, same revision");
+        assert_eq!(
+            again.candidates_revision, revision,
+            "same cycle, same revision"
+        );
         assert_eq!(again.candidates, paths);
         drop(again);
         state.step_once();
         let next = canvas.scene(&state);
-        assert_ne!(next.candidates_revision, revision, "a new cycle, a new revision");
+        assert_ne!(
+            next.candidates_revision, revision,
+            "a new cycle, a new revision"
+        );
         assert_ne!(next.candidates, paths);
         drop(next);
         canvas.view.candidates = false;

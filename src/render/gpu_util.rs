@@ -254,10 +254,17 @@ impl GrowBuffer {
         if bytes.is_empty() {
             return;
         }
-        let needed = bytes.len() as u64;
-        let too_small = self.buffer.as_ref().is_none_or(|b| b.size() < needed);
-        if too_small {
-            let size = needed.next_power_of_two().max(4096);
+        if let Some(buffer) = self.reserve(device, bytes.len() as u64) {
+            queue.write_buffer(buffer, 0, bytes);
+        }
+    }
+
+    /// The buffer, grown (to a power of two, contents lost) if it holds fewer than `bytes`;
+    /// `None` for 0 bytes before anything was written.
+    fn reserve(&mut self, device: &wgpu::Device, bytes: u64) -> Option<&wgpu::Buffer> {
+        let too_small = self.buffer.as_ref().is_none_or(|b| b.size() < bytes);
+        if too_small && bytes > 0 {
+            let size = bytes.next_power_of_two().max(4096);
             self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(self.label),
                 size,
@@ -265,9 +272,7 @@ impl GrowBuffer {
                 mapped_at_creation: false,
             }));
         }
-        if let Some(buffer) = &self.buffer {
-            queue.write_buffer(buffer, 0, bytes);
-        }
+        self.buffer.as_ref()
     }
 
     pub(crate) fn buffer(&self) -> Option<&wgpu::Buffer> {

@@ -1,26 +1,35 @@
-//! The line primitive shared by the trajectory and trail layers: one instance per polyline
-//! segment, expanded on the GPU into an anti-aliased quad with round caps (`shaders/lines.wgsl`).
+//! The line primitive shared by the trajectory, trail and outline layers: polylines as a
+//! stream of points, one instance per segment, expanded on the GPU into an anti-aliased quad
+//! with round caps (`shaders/lines.wgsl`).
 //!
-//! Instances are 32 bytes; 3 700 candidates × 30 segments upload about 3.5 MB per frame into a
-//! buffer that only grows.
+//! Segment i joins point i and point i + 1: the same buffer is bound twice, the second time
+//! one point further on, so each point is stored once (20 bytes) instead of twice per
+//! 32-byte segment. A point whose segment must not be drawn (the last point of a polyline,
+//! or a break at a non-finite point) carries [`NO_SEGMENT`] as its width. 3 700 candidates
+//! of 31 points upload about 2.3 MB into a buffer that only grows.
 
 use super::gpu_util::{self, GrowBuffer, TargetConfig};
 use super::palette::{self, Rgba8};
 
-/// One segment as the GPU sees it.
+/// Width (in [`WIDTH_UNITS_PER_PT`]) of a point that starts no segment.
+pub(crate) const NO_SEGMENT: u16 = u16::MAX;
+/// Widths and dash periods are stored in 1/256 of a point: every width the app uses
+/// (1, 1.25, 2, 2.5, 3.5, 6.5 pt) and the 7 pt dash are exact.
+pub(crate) const WIDTH_UNITS_PER_PT: f32 = 256.0;
+
+/// One polyline point as the GPU sees it.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub(crate) struct LineInstance {
-    /// (x0, y0, x1, y1), world metres.
-    ends_m: [f32; 4],
-    /// sRGB, straight alpha, packed R, G, B, A.
-    color: u32,
-    /// Width in points.
-    width_pt: f32,
-    /// Distance along the polyline at the first end, metres (for dashes).
-    along_m: f32,
-    /// Dash period in points, 0 for a solid line.
-    dash_pt: f32,
+pub(crate) struct LinePoint {
+    /// World metres.
+    pub(crate) pos_m: [f32; 2],
+    /// sRGB, straight alpha, packed R, G, B, A (of the segment starting here).
+    pub(crate) color: u32,
+    /// Distance along the polyline at this point, metres (for dashes).
+    pub(crate) along_m: f32,
+    /// Width and dash period (0: solid) of the segment starting here, in 1/256 pt; a width
+    /// of [`NO_SEGMENT`] draws no segment from this point.
+    pub(crate) width_dash: [u16; 2],
 }
 
 /// How one polyline is drawn.
@@ -31,24 +40,56 @@ pub(crate) struct Stroke {
     pub(crate) dash_pt: f32,
 }
 
-/// Appends the segments of `points_m` to `out`. Non-finite points break the polyline.
-pub(crate) fn push_polyline(out: &mut Vec<LineInstance>, points_m: &[[f32; 2]], stroke: Stroke) {
+fn units(pt: f32) -> u16 {
+    // NaN and negatives become 0; NO_SEGMENT stays reserved.
+    (pt * WIDTH_UNITS_PER_PT)
+        .round()
+        .clamp(0.0, f32::from(NO_SEGMENT - 1)) as u16
+}
+
+/// Calls `emit` with the points of `points_m` as the GPU draws them, one per input point
+/// (non-finite points break the polyline: no segment touches them). Returns the number of
+/// segments that will be drawn.
+fn polyline_points(points_m: &[[f32; 2]], stroke: Stroke, mut emit: impl FnMut(LinePoint)) -> u32 {
     let color = palette::pack(stroke.color);
+    let width_dash = [units(stroke.width_pt), units(stroke.dash_pt)];
+    let finite = |p: &[f32; 2]| p[0].is_finite() && p[1].is_finite();
     let mut along_m = 0.0f32;
-    for pair in points_m.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        if !(a[0].is_finite() && a[1].is_finite() && b[0].is_finite() && b[1].is_finite()) {
-            continue;
+    let mut segments = 0;
+    for (i, p) in points_m.iter().enumerate() {
+        let this_ok = finite(p);
+        let next = points_m.get(i + 1).filter(|q| this_ok && finite(q));
+        if next.is_some() {
+            segments += 1;
         }
-        out.push(LineInstance {
-            ends_m: [a[0], a[1], b[0], b[1]],
+        emit(LinePoint {
+            pos_m: if this_ok { *p } else { [0.0, 0.0] },
             color,
-            width_pt: stroke.width_pt,
             along_m,
-            dash_pt: stroke.dash_pt,
+            width_dash: [
+                if next.is_some() {
+                    width_dash[0]
+                } else {
+                    NO_SEGMENT
+                },
+                width_dash[1],
+            ],
         });
-        along_m += ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        if let Some(q) = next {
+            along_m += ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+        }
     }
+    segments
+}
+
+/// Appends the points of `points_m` to `out`; returns the segments they draw.
+pub(crate) fn push_polyline(
+    out: &mut Vec<LinePoint>,
+    points_m: &[[f32; 2]],
+    stroke: Stroke,
+) -> u32 {
+    out.reserve(points_m.len());
+    polyline_points(points_m, stroke, |p| out.push(p))
 }
 
 /// The pipeline, built once and shared by both line layers.
@@ -63,67 +104,91 @@ impl LinePipeline {
         target: TargetConfig,
     ) -> Self {
         let module = gpu_util::shader_module(device, "lines.wgsl");
-        let attributes = wgpu::vertex_attr_array![
-            0 => Float32x4,
+        // The first end of a segment with its style, then the second end: the same points
+        // seen one point further on.
+        let first = wgpu::vertex_attr_array![
+            0 => Float32x2,
             1 => Unorm8x4,
-            2 => Float32x3,
+            2 => Float32,
+            3 => Uint16x2,
         ];
-        let instance_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<LineInstance>() as u64,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &attributes,
-        };
+        let second = wgpu::vertex_attr_array![4 => Float32x2];
+        let stride = std::mem::size_of::<LinePoint>() as u64;
+        let layouts = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: stride,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &first,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: stride,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &second,
+            }),
+        ];
         let pipeline = gpu_util::layer_pipeline(
             device,
             "line layer",
             &module,
             &[Some(view_layout)],
-            &[Some(instance_layout)],
+            &layouts,
             target,
         );
         Self { pipeline }
     }
 }
 
-/// A batch of segments with its own grow-only instance buffer.
+/// A batch of polylines with its own grow-only point buffer.
 pub(crate) struct LineBatch {
     buffer: GrowBuffer,
-    count: u32,
+    /// Points in the buffer.
+    points: u32,
+    /// Segments they draw.
+    segments: u32,
 }
+
+/// Bytes of one point.
+const POINT_BYTES: u64 = std::mem::size_of::<LinePoint>() as u64;
 
 impl LineBatch {
     pub(crate) fn new(label: &'static str) -> Self {
         Self {
             buffer: GrowBuffer::new(label, wgpu::BufferUsages::VERTEX),
-            count: 0,
+            points: 0,
+            segments: 0,
         }
     }
 
+    /// Uploads `points` (drawing `segments` segments).
     pub(crate) fn upload(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        lines: &[LineInstance],
+        points: &[LinePoint],
+        segments: u32,
     ) {
         self.buffer
-            .write(device, queue, bytemuck::cast_slice(lines));
-        self.count = lines.len() as u32;
+            .write(device, queue, bytemuck::cast_slice(points));
+        self.points = points.len() as u32;
+        self.segments = segments;
     }
 
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {
         let Some(buffer) = self.buffer.buffer() else {
             return;
         };
-        if self.count == 0 {
+        if self.points < 2 || self.segments == 0 {
             return;
         }
         pass.set_pipeline(&pipeline.pipeline);
         pass.set_vertex_buffer(0, buffer.slice(..));
-        pass.draw(0..6, 0..self.count);
+        pass.set_vertex_buffer(1, buffer.slice(POINT_BYTES..));
+        pass.draw(0..6, 0..self.points - 1);
     }
 
+    /// Segments drawn.
     pub(crate) fn count(&self) -> u32 {
-        self.count
+        self.segments
     }
 
     pub(crate) fn capacity_bytes(&self) -> u64 {
@@ -136,20 +201,40 @@ mod tests {
     use super::*;
 
     #[test]
-    fn polyline_segments_carry_distance_along() {
+    fn polyline_points_carry_distance_along_and_mark_where_no_segment_starts() {
         let mut out = Vec::new();
         let stroke = Stroke {
             color: [1, 2, 3, 4],
             width_pt: 2.0,
-            dash_pt: 0.0,
+            dash_pt: 7.0,
         };
-        push_polyline(&mut out, &[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]], stroke);
-        assert_eq!(out.len(), 2);
-        assert_eq!(out[0].ends_m, [0.0, 0.0, 3.0, 4.0]);
+        let segments = push_polyline(&mut out, &[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]], stroke);
+        assert_eq!(segments, 2);
+        assert_eq!(out.len(), 3);
+        assert_eq!(out[1].pos_m, [3.0, 4.0]);
         assert_eq!(out[1].along_m, 5.0);
-        assert_eq!(std::mem::size_of::<LineInstance>(), 32);
-        push_polyline(&mut out, &[[0.0, 0.0]], stroke);
-        push_polyline(&mut out, &[[0.0, f32::NAN], [1.0, 1.0]], stroke);
-        assert_eq!(out.len(), 2, "single points and NaN segments draw nothing");
+        assert_eq!(out[2].along_m, 6.0);
+        assert_eq!(out[0].width_dash, [512, 1792]);
+        assert_eq!(
+            out[2].width_dash[0], NO_SEGMENT,
+            "the last point starts nothing"
+        );
+        assert_eq!(std::mem::size_of::<LinePoint>(), 20);
+        assert_eq!(push_polyline(&mut out, &[[0.0, 0.0]], stroke), 0);
+        assert_eq!(out[3].width_dash[0], NO_SEGMENT);
+        // A NaN point: neither the segment into it nor the one out of it is drawn.
+        out.clear();
+        let pts = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [f32::NAN, 1.0],
+            [2.0, 0.0],
+            [3.0, 0.0],
+        ];
+        assert_eq!(push_polyline(&mut out, &pts, stroke), 2);
+        let widths: Vec<u16> = out.iter().map(|p| p.width_dash[0]).collect();
+        assert_eq!(widths, vec![512, NO_SEGMENT, NO_SEGMENT, 512, NO_SEGMENT]);
+        assert!(out.iter().all(|p| p.pos_m[0].is_finite()));
+        assert_eq!(out[4].along_m, 2.0, "the gap adds no length");
     }
 }

@@ -1,13 +1,13 @@
 //! Layer: the executed trail of each robot (two in compare mode), solid lines in the robot's
 //! colour, drawn over the candidates.
 
-use super::lines::{push_polyline, LineBatch, LineInstance, LinePipeline, Stroke};
+use super::lines::{push_polyline, LineBatch, LinePipeline, LinePoint, Stroke};
 use super::scene::{LineStyle, Outline, Trail};
 
 /// GPU state of the trail layer.
 pub(crate) struct TrailLayer {
     batch: LineBatch,
-    scratch: Vec<LineInstance>,
+    scratch: Vec<LinePoint>,
 }
 
 impl TrailLayer {
@@ -26,15 +26,16 @@ impl TrailLayer {
         style: &LineStyle,
     ) {
         self.scratch.clear();
+        let mut segments = 0;
         for trail in trails {
             let stroke = Stroke {
                 color: trail.color,
                 width_pt: style.trail_width_pt,
                 dash_pt: 0.0,
             };
-            push_polyline(&mut self.scratch, &trail.points_m, stroke);
+            segments += push_polyline(&mut self.scratch, &trail.points_m, stroke);
         }
-        self.batch.upload(device, queue, &self.scratch);
+        self.batch.upload(device, queue, &self.scratch, segments);
     }
 
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {
@@ -46,7 +47,7 @@ impl TrailLayer {
 /// through the same line pipeline as the trails.
 pub(crate) struct OutlineLayer {
     batch: LineBatch,
-    scratch: Vec<LineInstance>,
+    scratch: Vec<LinePoint>,
     closed: Vec<[f32; 2]>,
 }
 
@@ -66,6 +67,7 @@ impl OutlineLayer {
         outlines: &[Outline],
     ) {
         self.scratch.clear();
+        let mut segments = 0;
         for outline in outlines {
             let Some(&first) = outline.points_m.first() else {
                 continue;
@@ -78,9 +80,9 @@ impl OutlineLayer {
                 width_pt: outline.width_pt,
                 dash_pt: 0.0,
             };
-            push_polyline(&mut self.scratch, &self.closed, stroke);
+            segments += push_polyline(&mut self.scratch, &self.closed, stroke);
         }
-        self.batch.upload(device, queue, &self.scratch);
+        self.batch.upload(device, queue, &self.scratch, segments);
     }
 
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &LinePipeline) {

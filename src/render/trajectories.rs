@@ -5,7 +5,7 @@
 //! dashed), then the chosen one (orange on a white outline, thick), so the best ones are never
 //! hidden under worse ones.
 
-use super::lines::{push_polyline, LineBatch, LineInstance, LinePipeline, Stroke};
+use super::lines::{push_polyline, LineBatch, LinePipeline, LinePoint, Stroke};
 use super::palette;
 use super::scene::{CandidateKind, CandidatePath, LineStyle};
 
@@ -15,7 +15,7 @@ const COLLIDING_DASH_PT: f32 = 7.0;
 /// GPU state of the trajectory layer.
 pub(crate) struct TrajectoryLayer {
     batch: LineBatch,
-    scratch: Vec<LineInstance>,
+    scratch: Vec<LinePoint>,
     order: Vec<usize>,
     /// What the buffer holds: the scene's `candidates_revision` and the style it was built
     /// with (`None`: unknown, rebuild at the next `prepare`).
@@ -52,8 +52,14 @@ impl TrajectoryLayer {
             self.last_upload_bytes = 0;
             return;
         }
-        build_instances(candidates, style, &mut self.order, &mut self.scratch);
-        self.batch.upload(device, queue, &self.scratch);
+        sort_draw_order(candidates, &mut self.order);
+        self.scratch.clear();
+        let mut segments = 0;
+        let scratch = &mut self.scratch;
+        for_each_stroke(candidates, style, &self.order, |points, stroke| {
+            segments += push_polyline(scratch, points, stroke);
+        });
+        self.batch.upload(device, queue, &self.scratch, segments);
         self.last_upload_bytes = std::mem::size_of_val(self.scratch.as_slice()) as u64;
         self.uploaded = key;
     }
@@ -118,16 +124,11 @@ fn strokes(c: &CandidatePath, style: &LineStyle) -> [Option<Stroke>; 2] {
     }
 }
 
-/// Fills `out` with the segments of all candidates in draw order (`order` is scratch space).
-pub(crate) fn build_instances(
-    candidates: &[CandidatePath],
-    style: &LineStyle,
-    order: &mut Vec<usize>,
-    out: &mut Vec<LineInstance>,
-) {
+/// Fills `order` with the indices of `candidates` in draw order: by kind, then by score
+/// (stable: ties keep the planner's lattice order; NaN scores sort as 0).
+pub(crate) fn sort_draw_order(candidates: &[CandidatePath], order: &mut Vec<usize>) {
     order.clear();
     order.extend(0..candidates.len());
-    // Stable sort: ties keep the planner's lattice order. NaN scores sort as 0.
     let key = |c: &CandidatePath| {
         let s = if c.score.is_nan() { 0.0 } else { c.score };
         (c.kind, s)
@@ -137,21 +138,30 @@ pub(crate) fn build_instances(
         let (kb, sb) = key(&candidates[b]);
         ka.cmp(&kb).then(sa.total_cmp(&sb))
     });
-    out.clear();
+}
+
+/// Calls `f` with each polyline to draw and its stroke, bottom first, for `candidates` in
+/// `order` (from [`sort_draw_order`]).
+pub(crate) fn for_each_stroke(
+    candidates: &[CandidatePath],
+    style: &LineStyle,
+    order: &[usize],
+    mut f: impl FnMut(&[[f32; 2]], Stroke),
+) {
     let chosen_start = order
         .iter()
         .position(|&i| candidates[i].kind == CandidateKind::Chosen)
         .unwrap_or(order.len());
     for &i in &order[..chosen_start] {
         if let [Some(s), _] = strokes(&candidates[i], style) {
-            push_polyline(out, &candidates[i].points_m, s);
+            f(&candidates[i].points_m, s);
         }
     }
     // All chosen outlines first, then all chosen colours, so an outline never covers a colour.
     for pass in 0..2 {
         for &i in &order[chosen_start..] {
             if let Some(s) = strokes(&candidates[i], style)[pass] {
-                push_polyline(out, &candidates[i].points_m, s);
+                f(&candidates[i].points_m, s);
             }
         }
     }
@@ -179,15 +189,19 @@ mod tests {
             path(CandidateKind::NonAdmissible, 0.0, 4.0),
         ];
         let (mut order, mut out) = (Vec::new(), Vec::new());
-        build_instances(&candidates, &LineStyle::default(), &mut order, &mut out);
-        let ys: Vec<f32> = out
-            .iter()
-            .map(|l| bytemuck::cast::<_, [f32; 8]>(*l)[1])
-            .collect();
+        sort_draw_order(&candidates, &mut order);
+        for_each_stroke(
+            &candidates,
+            &LineStyle::default(),
+            &order,
+            |points, stroke| {
+                crate::render::lines::push_polyline(&mut out, points, stroke);
+            },
+        );
+        // Two points per path.
+        let ys: Vec<f32> = out.iter().step_by(2).map(|p| p.pos_m[1]).collect();
         assert_eq!(ys, vec![4.0, 3.0, 1.0, 2.0, 0.0, 0.0]);
-        let last: [u32; 8] = bytemuck::cast(out[5]);
-        assert_eq!(last[4], palette::pack(palette::CHOSEN));
-        let outline: [u32; 8] = bytemuck::cast(out[4]);
-        assert_eq!(outline[4], palette::pack(palette::CHOSEN_OUTLINE));
+        assert_eq!(out[10].color, palette::pack(palette::CHOSEN));
+        assert_eq!(out[8].color, palette::pack(palette::CHOSEN_OUTLINE));
     }
 }
