@@ -374,9 +374,17 @@ impl FootprintShape {
         let (w, h) = (grid.width(), grid.height());
         if known.t_m > 0.0 {
             let mut c = best;
-            for &[ix, iy] in &known.cells[..known.n as usize] {
+            let mut list = Near {
+                border_m: border,
+                centre,
+                turn_rad: 0.0,
+                ..*known
+            };
+            for (i, &[ix, iy]) in known.cells[..known.n as usize].iter().enumerate() {
                 let [sx, sy] = grid.cell_min_corner_m(usize::from(ix), usize::from(iy));
-                let sep = packed.separation(&bbox, sx, sy, res);
+                let (sep, axis) = packed.separation(&bbox, sx, sy, res);
+                list.gap[i] = sep;
+                list.axis[i] = axis;
                 if sep >= c {
                     continue;
                 }
@@ -386,7 +394,7 @@ impl FootprintShape {
                 c = c.min(packed.disjoint_square_distance(sx, sy, res));
             }
             if c <= known.t_m {
-                *found = *known;
+                *found = list;
                 return c;
             }
         }
@@ -428,8 +436,9 @@ impl FootprintShape {
         let reach = t + r;
         let mut list = Near {
             t_m: t,
-            n: 0,
-            cells: [[0; 2]; NEAR],
+            border_m: border,
+            centre,
+            ..Near::NONE
         };
         let cells = grid.cells();
         for iy in ys.0..ys.1 {
@@ -452,7 +461,7 @@ impl FootprintShape {
                 if cx * cx + cy * cy >= reach * reach {
                     continue;
                 }
-                let sep = packed.separation(&bbox, sx, sy, res);
+                let (sep, axis) = packed.separation(&bbox, sx, sy, res);
                 if sep >= t {
                     continue;
                 }
@@ -461,8 +470,11 @@ impl FootprintShape {
                 }
                 best = best.min(packed.disjoint_square_distance(sx, sy, res));
                 if (list.n as usize) < NEAR {
+                    let i = list.n as usize;
                     // Grid sides fit in u16 (the field's limit is 16 000 cells).
-                    list.cells[list.n as usize] = [ix as u16, iy as u16];
+                    list.cells[i] = [ix as u16, iy as u16];
+                    list.gap[i] = sep;
+                    list.axis[i] = axis;
                     list.n += 1;
                 } else {
                     // Too many to keep: nothing is known for the neighbours.
@@ -476,34 +488,75 @@ impl FootprintShape {
 }
 
 /// Squares kept per pose for its neighbours.
-const NEAR: usize = 4;
+const NEAR: usize = 2;
 
 /// What one pose's query learnt, for its neighbours: every obstacle square not in `cells`
-/// (cell indices `[ix, iy]`) is at least `t_m` from the pose's polygon.
+/// (cell indices `[ix, iy]`) is at least `t_m` from the pose's polygon; the polygon is
+/// `border_m` from the map's outside; and listed square i is at least `gap[i]` away along
+/// the unit axis `axis[i]` (see [`Packed::separation`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Near {
     t_m: f64,
+    border_m: f64,
+    /// The rotation centre of the pose that measured the gaps.
+    centre: [f64; 2],
+    /// How far (radians) the pose this describes may be turned from that one.
+    turn_rad: f64,
     n: u32,
     cells: [[u16; 2]; NEAR],
+    gap: [f64; NEAR],
+    axis: [[f64; 2]; NEAR],
 }
 
 impl Near {
     /// Nothing known.
     const NONE: Self = Self {
         t_m: f64::NEG_INFINITY,
+        border_m: f64::NEG_INFINITY,
+        centre: [0.0; 2],
+        turn_rad: 0.0,
         n: 0,
         cells: [[0; 2]; NEAR],
+        gap: [0.0; NEAR],
+        axis: [[0.0; 2]; NEAR],
     };
 
-    /// The same list for a pose whose points are at most `spread_m` from this one's.
+    /// The same knowledge for a pose whose points are at most `spread_m` from this one's
+    /// and whose heading is at most `turn_rad` from it (the clearance to any set is
+    /// 1-Lipschitz in how far the points move).
     #[inline]
-    fn moved(&self, spread_m: f64) -> Self {
+    fn moved(&self, spread_m: f64, turn_rad: f64) -> Self {
         Self {
             t_m: self.t_m - spread_m,
+            border_m: self.border_m - spread_m,
+            turn_rad: self.turn_rad + turn_rad,
             ..*self
         }
     }
+
+    /// A lower bound of the clearance of the pose this describes, its rotation centre at
+    /// `centre`, for a footprint of circumradius `r_m`: along listed square i's axis `u`, the
+    /// polygon moved by `d` (the centres' offset) and turned by at most `turn` has every
+    /// point's `p·u` changed by at least `d·u − r·turn`, so the gap stays at least
+    /// `gap[i] + d·u − r·turn`; every other square is at least `t_m` away and the outside
+    /// `border_m`. `-∞` when nothing is known. A pose moving along a wall keeps its gap to
+    /// it, which the isotropic spreads cannot see.
+    /// `moved(spread_m, turn_rad).lower_bound_m(..)` without the copy.
+    #[inline]
+    fn lower_bound_m(&self, spread_m: f64, turn_rad: f64, centre: [f64; 2], r_m: f64) -> f64 {
+        let rot = r_m * (self.turn_rad + turn_rad);
+        let (dx, dy) = (centre[0] - self.centre[0], centre[1] - self.centre[1]);
+        let mut lo = fmin(self.t_m, self.border_m) - spread_m;
+        for (gap, axis) in self.gap.iter().zip(&self.axis).take(self.n as usize) {
+            lo = fmin(lo, gap + dx * axis[0] + dy * axis[1] - rot);
+        }
+        // Rounding in the gaps and offsets (map coordinates ≤ 10⁴ m: far below this).
+        lo - DIRECTIONAL_MARGIN_M
+    }
 }
+
+/// Subtracted from directional lower bounds against rounding (metres).
+const DIRECTIONAL_MARGIN_M: f64 = 1e-10;
 
 /// Above this many cells in the scan box, the distance field lowers the scan limit first.
 const SCAN_CELLS: usize = 48;
@@ -549,19 +602,31 @@ impl<'a> Packed<'a> {
 
     /// A lower bound of the distance to the square `[x0, x0+side] × [y0, y0+side]` by
     /// separating axes (the bounding box `[lo_x, lo_y, hi_x, hi_y]` against the square's
-    /// axes, then each edge normal); at most 0 means the two intersect.
+    /// axes, then each edge normal); at most 0 means the two intersect. With it, the axis
+    /// `u` (unit, from the square toward the polygon) it was found along: the bound is
+    /// `min over the polygon of p·u − max over the square of s·u`.
     #[inline]
-    fn separation(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> f64 {
-        let gx = (x0 - bbox[2]).max(bbox[0] - (x0 + side));
-        let gy = (y0 - bbox[3]).max(bbox[1] - (y0 + side));
-        let mut sep = gx.max(gy);
+    fn separation(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> (f64, [f64; 2]) {
+        let mut best = (x0 - bbox[2], [-1.0, 0.0]);
+        for (gap, axis) in [
+            (bbox[0] - (x0 + side), [1.0, 0.0]),
+            (y0 - bbox[3], [0.0, -1.0]),
+            (bbox[1] - (y0 + side), [0.0, 1.0]),
+        ] {
+            if gap > best.0 {
+                best = (gap, axis);
+            }
+        }
         for (a, m) in self.vertices.iter().zip(self.normals) {
             let (px, py) = (x0 - a[0], y0 - a[1]);
-            // The square's corner that reaches farthest against the normal.
+            // The square's corner that reaches farthest against the normal (the polygon's
+            // farthest point along it is the edge's own vertex).
             let reach = px * m[0] + py * m[1] + side * (m[0].min(0.0) + m[1].min(0.0));
-            sep = sep.max(reach);
+            if reach > best.0 {
+                best = (reach, [-m[0], -m[1]]);
+            }
         }
-        sep
+        best
     }
 
     /// Exact distance to the square `[x0, x0+side] × [y0, y0+side]`, known not to
@@ -818,8 +883,9 @@ impl Rollouts<'_> {
         scratch.near_hi.resize(steps, 0.0);
         scratch.rot.clear();
         scratch.rot.resize(m, [f64::NAN; 2]);
+        // No reset: every pose of a row writes its slot before anything reads it (the
+        // previous row's only from the second row on), and the lists are large.
         for buffer in [&mut scratch.near, &mut scratch.prev_near] {
-            buffer.clear();
             buffer.resize(m, Near::NONE);
         }
         // One cap for every query of the cycle, above what any candidate needs (with
@@ -911,19 +977,33 @@ impl Rollouts<'_> {
                 let best_hi = scratch.near_hi[..steps]
                     .iter()
                     .fold(f64::INFINITY, |a, &b| fmin(a, b));
-                // What pose k inherits from its neighbours' queries (computed when queried).
-                let inherit = |prev_near: &[Near], near: &[Near], k: usize| {
-                    let mut known = Near::NONE;
+                // What pose k (centre at `centre`) inherits from its neighbours' queries: the
+                // list with the higher threshold, and the better directional lower bound.
+                // Pose k of the previous v has the same heading; of the previous ω, one
+                // turned by (k + 1)·Δω·dt.
+                let inherit = |prev_near: &[Near], near: &[Near], k: usize, centre: [f64; 2]| {
+                    let (mut known, mut t, mut lo) = (None, f64::NEG_INFINITY, f64::NEG_INFINITY);
                     if iv > 0 {
-                        known = prev_near[base + k].moved(spread_v(k));
-                    }
-                    if iw > 0 {
-                        let other = near[base - steps + k].moved(spread_w(k));
-                        if other.t_m > known.t_m {
-                            known = other;
+                        let (src, spread) = (&prev_near[base + k], spread_v(k));
+                        if src.t_m > f64::NEG_INFINITY {
+                            lo = src.lower_bound_m(spread, 0.0, centre, r);
+                            t = src.t_m - spread;
+                            known = Some((src, spread, 0.0));
                         }
                     }
-                    known
+                    if iw > 0 {
+                        let (src, spread) = (&near[base - steps + k], spread_w(k));
+                        if src.t_m > f64::NEG_INFINITY {
+                            let turn = (k + 1) as f64 * dw;
+                            lo = fmax(lo, src.lower_bound_m(spread, turn, centre, r));
+                            if src.t_m - spread > t {
+                                known = Some((src, spread, turn));
+                            }
+                        }
+                    }
+                    let known =
+                        known.map_or(Near::NONE, |(src, spread, turn)| src.moved(spread, turn));
+                    (known, lo)
                 };
                 let step = (vdt.abs() + r * (omega * dt).abs()) * WIDEN;
                 let mut bound = need.min(best_hi);
@@ -953,7 +1033,7 @@ impl Rollouts<'_> {
                         // Its upper bracket is below the limit, so this is exact.
                         let lim = limit(bound);
                         first = k;
-                        let known = inherit(&scratch.prev_near, &scratch.near, k);
+                        let (known, _) = inherit(&scratch.prev_near, &scratch.near, k, centre);
                         let c = self.shape.clearance_near_m(
                             self.grid,
                             self.field,
@@ -998,11 +1078,21 @@ impl Rollouts<'_> {
                         self.pose.x + vdt * self.shape_x[k * nw + iw],
                         self.pose.y + vdt * self.shape_y[k * nw + iw],
                     ];
+                    let (known, lo_dir) = inherit(&scratch.prev_near, &scratch.near, k, centre);
+                    let lo = fmax(lo, lo_dir);
+                    if lo - BRACKET_MARGIN_M > bound {
+                        // The neighbours' gaps along their axes clear the bound.
+                        scratch.lo[base + k] = lo;
+                        scratch.hi[base + k] = hi;
+                        scratch.near[base + k] = known;
+                        own_lo = lo - step;
+                        k += 1;
+                        continue;
+                    }
                     let rot = self.rotation(&mut scratch.rot, iw, k, heading);
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
-                    let known = inherit(&scratch.prev_near, &scratch.near, k);
                     let c = self.shape.clearance_near_m(
                         self.grid,
                         self.field,

@@ -537,3 +537,62 @@ fn clearance_equals_parry2d_distance_on_random_poses_and_shapes() {
         "{touching} touching, {free} free"
     );
 }
+
+#[test]
+fn planner_on_a_fine_random_grid_agrees_with_the_naive_reference() {
+    // Fine cells: several squares come near each footprint, so the rollouts' inherited square
+    // lists, their directional bounds and the scan all take part.
+    let mut rng = Rng(0xF1E);
+    let grid = random_grid(&mut rng, 60, 0.1, 0.04);
+    let field = DistanceField::new(&grid);
+    let fuzzy_system = FuzzySystem::paper();
+    let fuzzy = FuzzyController::new(&fuzzy_system).expect("paper fuzzy system");
+    let [x0, y0] = grid.origin_m();
+    let goal = [x0 + 5.5, y0 + 5.5];
+    let mut checked = 0;
+    for footprint in [
+        rect(0.5, 0.3, 0.0),
+        Footprint::Polygon {
+            vertices_m: vec![
+                [0.3, 0.0],
+                [0.0, 0.2],
+                [-0.25, 0.1],
+                [-0.25, -0.1],
+                [0.0, -0.2],
+            ],
+        },
+    ] {
+        let params = Params {
+            footprint,
+            ..Params::paper_improved()
+        };
+        let shape = shape_of(&params.footprint);
+        let mut planner = Planner::new(params.clone(), &fuzzy_system).expect("valid");
+        for _ in 0..80 {
+            let pose = Pose::new(
+                rng.uniform(x0 + 0.4, x0 + 5.6),
+                rng.uniform(y0 + 0.4, y0 + 5.6),
+                rng.uniform(-3.1, 3.1),
+            );
+            if shape.clearance_m(&grid, &field, pose) <= 0.0 {
+                continue;
+            }
+            let twist = Twist::new(rng.uniform(0.0, 1.0), rng.uniform(-0.7, 0.7));
+            let req = PlanRequest {
+                pose,
+                twist,
+                goal,
+                start_goal_m: 7.0,
+                field: &field,
+            };
+            let fast = planner.plan_with_grid(&req, Some(&grid));
+            let naive = naive_plan(&grid, pose, twist, goal, 7.0, &params, &fuzzy);
+            assert_eq!(fast.twist, naive.twist, "pose {pose:?} twist {twist:?}");
+            for (c, &ok) in planner.candidates().iter().zip(&naive.admissible) {
+                assert_eq!(c.admissible, ok, "pose {pose:?}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 30, "{checked} poses checked");
+}
