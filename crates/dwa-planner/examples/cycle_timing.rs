@@ -12,7 +12,9 @@
 //! decides and reports, cycle by cycle along runs on the maps and on random states, with
 //! capture off and on: two builds of the planner that print the same digests make the same
 //! decisions and report the same candidates, bit for bit. `-- --loop SECONDS` plans the
-//! paper cycle repeatedly (for a profiler).
+//! paper cycle repeatedly (for a profiler). `-- --replay` times every cycle of the improved
+//! and the original 0.8/0.3 runs on Map 1 (fastest of 15 replays of 20 each, wall-clock) and prints
+//! their sums: the planner's share of `run_map1_ms`, with little noise from a loaded machine.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -287,6 +289,48 @@ fn plan_loop(seconds: f64) {
     );
 }
 
+/// Replays every cycle of whole runs on Map 1 and sums the fastest of 15 timings per cycle.
+fn replay() {
+    let map = builtin_map1();
+    let fuzzy = FuzzySystem::paper();
+    for (label, params) in [
+        ("improved", Params::paper_improved()),
+        ("original 0.8/0.3", Params::paper_original(0.8, 0.3)),
+    ] {
+        let mut run = Run::new(&map, params.clone(), fuzzy.clone()).expect("valid");
+        let mut planner = Planner::new(params, &fuzzy).expect("valid");
+        let start_goal_m = map.start.distance_to_point(map.goal);
+        let (mut total_us, mut worst_us, mut cycles) = (0.0f64, 0.0f64, 0usize);
+        while run.outcome().is_none() {
+            let request = PlanRequest {
+                pose: run.pose(),
+                twist: run.twist(),
+                goal: run.goal(),
+                start_goal_m,
+                field: run.field(),
+            };
+            let mut best = f64::INFINITY;
+            for _ in 0..15 {
+                let t0 = Instant::now();
+                for _ in 0..20 {
+                    black_box(planner.plan(black_box(&request)));
+                }
+                best = best.min(t0.elapsed().as_secs_f64() * 1e6 / 20.0);
+            }
+            total_us += best;
+            worst_us = worst_us.max(best);
+            cycles += 1;
+            run.step();
+        }
+        println!(
+            "replay {label}: {cycles} cycles, planner {:.3} ms (mean {:.2} us, slowest {:.2} us)",
+            total_us / 1000.0,
+            total_us / cycles as f64,
+            worst_us
+        );
+    }
+}
+
 /// Nanoseconds this thread has run on a CPU (Linux), to see through preemption.
 fn thread_cpu_ns() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
@@ -297,6 +341,10 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "--digest") {
         digests();
+        return;
+    }
+    if args.iter().any(|a| a == "--replay") {
+        replay();
         return;
     }
     if let Some(i) = args.iter().position(|a| a == "--loop") {

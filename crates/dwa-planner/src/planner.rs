@@ -718,9 +718,8 @@ struct ShapeEnds<'a> {
 /// sample `iw` at `k * nw + iw`) by a rotation recurrence: the heading vector, starting at
 /// `heading_rad`, is turned by `cos/sin(ω·dt)` each step. The endpoint heading is summed
 /// exactly as [`crate::robot::step_pose`] does. The samples go in blocks of
-/// [`SHAPE_LANES`] independent lanes kept in registers; the last block overlaps the one
-/// before (its lanes are computed twice, to the same bits) so that every store is a whole
-/// block.
+/// [`SHAPE_LANES`] independent lanes kept in registers (then 4, 2, 1 for the rest), so
+/// that every store is a whole block of constant size.
 fn path_shapes(
     shape_x: &mut [f64],
     shape_y: &mut [f64],
@@ -729,18 +728,25 @@ fn path_shapes(
     dt: f64,
     mut ends: ShapeEnds<'_>,
 ) {
+    let mut b = 0;
     let nw = omega.len();
-    if nw >= SHAPE_LANES {
-        let mut b = 0;
-        while b < nw {
-            let start = b.min(nw - SHAPE_LANES);
-            shape_block::<SHAPE_LANES>(shape_x, shape_y, omega, start, heading_rad, dt, &mut ends);
-            b = start + SHAPE_LANES;
+    while b < nw {
+        // Whole blocks of 8, then 4, 2, 1 for the rest: no lane computed twice.
+        let lanes = match nw - b {
+            r if r >= SHAPE_LANES => SHAPE_LANES,
+            r if r >= 4 => 4,
+            r if r >= 2 => 2,
+            _ => 1,
+        };
+        match lanes {
+            SHAPE_LANES => {
+                shape_block::<SHAPE_LANES>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends)
+            }
+            4 => shape_block::<4>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
+            2 => shape_block::<2>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
+            _ => shape_block::<1>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
         }
-    } else {
-        for iw in 0..nw {
-            shape_block::<1>(shape_x, shape_y, omega, iw, heading_rad, dt, &mut ends);
-        }
+        b += lanes;
     }
 }
 
