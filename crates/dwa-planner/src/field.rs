@@ -656,6 +656,12 @@ impl<'f> ListBuilder<'f> {
             for (r, row) in rows.iter().enumerate() {
                 window |= u64::from(row[p]) << (7 * r + 6);
             }
+            if window & WINDOW_NEAR != 0 {
+                // Obstacle cells (themselves) and cells with an obstacle beside them.
+                let offsets = &NEAR_LISTS[near_index(window)];
+                row_lists[i as usize] = P::from_offsets(offsets, i, j);
+                continue;
+            }
             let kept = window_list(window);
             // At most four squares, or the exact scan decides.
             let mut rest = kept;
@@ -750,7 +756,7 @@ const WINDOW_RINGS: [(u64, u64); 10] = {
 /// squared distance to the nearest obstacle centre); 0 when no obstacle is within a squared
 /// centre distance of 9 (the list may then reach beyond the window).
 #[inline(always)]
-fn window_list(window: u64) -> u64 {
+const fn window_list(window: u64) -> u64 {
     let col = WINDOW_COLUMN;
     let row = WINDOW_ROW;
     let right = col[3] | col[4] | col[5] | col[6];
@@ -769,18 +775,16 @@ fn window_list(window: u64) -> u64 {
     let mut xl = window & left;
     xl |= (xl >> 1) & outer_l;
     xl |= (xl >> 2) & (col[0] | col[1]);
-    let smear_up = |x: u64| {
-        let y = x & up;
-        let y = y | ((y << 7) & outer_u);
-        y | ((y << 14) & (row[5] | row[6]))
-    };
-    let smear_down = |x: u64| {
-        let y = x & down;
-        let y = y | ((y >> 7) & outer_d);
-        y | ((y >> 14) & (row[0] | row[1]))
-    };
-    let (f_ur, f_ul) = (smear_up(xr), smear_up(xl));
-    let (f_dr, f_dl) = (smear_down(xr), smear_down(xl));
+    let (mut f_ur, mut f_ul) = (xr & up, xl & up);
+    f_ur |= (f_ur << 7) & outer_u;
+    f_ul |= (f_ul << 7) & outer_u;
+    f_ur |= (f_ur << 14) & (row[5] | row[6]);
+    f_ul |= (f_ul << 14) & (row[5] | row[6]);
+    let (mut f_dr, mut f_dl) = (xr & down, xl & down);
+    f_dr |= (f_dr >> 7) & outer_d;
+    f_dl |= (f_dl >> 7) & outer_d;
+    f_dr |= (f_dr >> 14) & (row[0] | row[1]);
+    f_dl |= (f_dl >> 14) & (row[0] | row[1]);
     // A cell's box less the cell is the union of the boxes of its neighbours toward the
     // centre; a cell whose box (in the quadrant, or either quadrant for a cell on an axis:
     // both give the same answer there) holds another obstacle is not a candidate.
@@ -799,6 +803,53 @@ fn window_list(window: u64) -> u64 {
     }
     candidates & reach
 }
+
+/// The window bits of the cell and the four beside it: when one is an obstacle, U ≤ 1 and
+/// the list depends on the 3 × 3 cells around the cell only ([`NEAR_LISTS`]).
+const WINDOW_NEAR: u64 = 1 << 17 | 1 << 23 | 1 << 24 | 1 << 25 | 1 << 31;
+
+/// The 3 × 3 cells around the window's centre as a 9-bit index (bit `3 · (dy + 1) + dx + 1`).
+#[inline(always)]
+const fn near_index(window: u64) -> usize {
+    ((window >> 16) & 7 | ((window >> 23) & 7) << 3 | ((window >> 30) & 7) << 6) as usize
+}
+
+/// Per 3 × 3 neighbourhood with an obstacle in the cell or beside it: the cell's list as
+/// offsets, unused slots repeating slot 0 (at most four squares: an obstacle cell holds
+/// itself; otherwise each obstacle beside the cell rules out two corners). The same as
+/// [`window_list`] of that neighbourhood, from which it is computed.
+const NEAR_LISTS: [[[i8; 2]; SLOTS]; 512] = {
+    let mut table = [[[0i8; 2]; SLOTS]; 512];
+    let mut index = 0;
+    while index < 512 {
+        let mut window = 0u64;
+        let mut k = 0;
+        while k < 9 {
+            if index >> k & 1 == 1 {
+                window |= 1 << (7 * (k / 3 + 2) + k % 3 + 2);
+            }
+            k += 1;
+        }
+        let mut rest = window_list(window);
+        if window & WINDOW_NEAR != 0 {
+            let first = WINDOW_OFFSETS[rest.trailing_zeros() as usize];
+            let mut slot = 0;
+            while slot < SLOTS {
+                table[index][slot] = if rest != 0 {
+                    WINDOW_OFFSETS[rest.trailing_zeros() as usize]
+                } else {
+                    first
+                };
+                rest &= rest.wrapping_sub(1);
+                slot += 1;
+            }
+            // Never more than the slots (see above).
+            assert!(rest == 0);
+        }
+        index += 1;
+    }
+    table
+};
 
 /// Minimum squared distance (cell units²) from (u, v) to the four interleaved slots `s`.
 #[inline(always)]
