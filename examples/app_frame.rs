@@ -1,18 +1,18 @@
 //! The app's own work per frame with the dense window (issue 5, app side), headless.
 //!
-//! `cargo run --release --example app_frame [-- FRAMES]`
+//! `cargo run --release --example app_frame [-- FRAMES] [--views]`
 //!
 //! Builds the app on Map 1 with candidate capture on (the app always captures) and the dense
 //! window of SPEC §9 (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
 //! each frame: one planner cycle, `App::ui` on a 1600 × 1000 headless egui context (this
-//! includes the canvas's scene building), tessellation, and the renderer's buffer preparation
-//! of that scene (`Renderer::prepare` and the queue submit that flushes its writes, on
-//! whatever adapter wgpu finds; skipped with a note when there is none). The GPU's own
-//! drawing and the present are not part of it. Prints the median
-//! of each part and of their sum, in milliseconds, for frames that run a cycle each (the
-//! worst case: "as fast as possible" playback) and for frames that show the same cycle
-//! (paused, or ×1 playback between cycles). The fastest frame is printed too: on a busy
-//! shared machine it is the better estimate of the work itself.
+//! includes the canvas's scene building; velocity space is open under `--views`),
+//! tessellation, and the renderer's buffer preparation of that scene (`Renderer::prepare`
+//! and the queue submit that flushes its writes, on whatever adapter wgpu finds; skipped with
+//! a note when there is none). The GPU's own drawing and the present are not part of it.
+//! Prints the median of each part and of their sum, in milliseconds, for frames that run a
+//! cycle each (the worst case: "as fast as possible" playback) and for frames that show the
+//! same cycle (paused, or ×1 playback between cycles). The fastest frame is printed too: on
+//! a busy shared machine it is the better estimate of the work itself.
 
 use std::time::{Duration, Instant};
 
@@ -59,16 +59,26 @@ impl Samples {
 }
 
 fn main() {
-    let frames: usize = match std::env::args().nth(1).map(|a| a.parse()) {
-        None => 100,
-        Some(Ok(n)) if n > 0 => n,
-        Some(_) => {
-            eprintln!("usage: app_frame [FRAMES] (a positive number of frames)");
-            std::process::exit(2);
+    let (mut frames, mut views) = (100usize, false);
+    for arg in std::env::args().skip(1) {
+        match arg.as_str() {
+            "--views" => views = true,
+            _ => match arg.parse() {
+                Ok(n) if n > 0 => frames = n,
+                _ => {
+                    eprintln!(
+                        "usage: app_frame [FRAMES] [--views] (a positive number of frames; \
+                         --views: velocity space open)"
+                    );
+                    std::process::exit(2);
+                }
+            },
         }
-    };
+    }
     let mut app = build_app(&AppOptions::default(), None);
     app.state.set_params(dwa_planner::bench::dense_params());
+    // Velocity space draws every candidate of the cycle: open, it adds its share.
+    app.expand_views = views;
     // The renderer's upload, when an adapter is there (llvmpipe will do: only the CPU side of
     // `prepare` is timed, not the drawing).
     let mut gpu = match headless_device() {
