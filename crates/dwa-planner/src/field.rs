@@ -574,6 +574,7 @@ impl<'f> ListBuilder<'f> {
         // a radius of at least three cells (it never stops early for the radius).
         let (w, h) = (self.width, self.height);
         let fast = scan_cells && self.radius >= WINDOW_REACH && w >= 6 && h >= 6;
+        let wide = self.radius >= WIDE_REACH;
         let (f0, f1) = (x0.max(WINDOW_REACH - 1), x1.min(w - WINDOW_REACH + 1));
         for j in region.min_iy..region.max_iy {
             let row = j * width;
@@ -603,13 +604,22 @@ impl<'f> ListBuilder<'f> {
                 scratch.slow.clear();
                 self.row_window(jj, f0, f1, &mut lists[row..row + width], &mut scratch.slow);
                 // The cells the window could not settle (lists longer than the slots, or no
-                // obstacle within three cells): the exact per-cell scan.
-                let mut emit = |i: i32, list: &[Square]| {
-                    store(lists, overflow, row + i as usize, i, jj, list);
-                };
+                // obstacle within three cells): the 9 × 9 window, else the per-cell scan.
+                let wide_row = wide && jj >= WIDE_REACH - 1 && jj <= h - WIDE_REACH;
                 for k in 0..scratch.slow.len() {
                     let i = scratch.slow[k];
-                    self.row_scan(jj, i, i + 1, &mut scratch.list, &mut emit);
+                    let wide_cell = wide_row && i >= WIDE_REACH - 1 && i <= w - WIDE_REACH;
+                    match wide_cell.then(|| self.wide_window(i, jj)).flatten() {
+                        Some(offsets) => {
+                            lists[row + i as usize] = P::from_offsets(&offsets, i, jj);
+                        }
+                        None => {
+                            let emit = |i: i32, list: &[Square]| {
+                                store(lists, overflow, row + i as usize, i, jj, list);
+                            };
+                            self.row_scan(jj, i, i + 1, &mut scratch.list, emit);
+                        }
+                    }
                 }
             }
         }
@@ -683,6 +693,35 @@ impl<'f> ListBuilder<'f> {
             }
             row_lists[i as usize] = P::from_offsets(&offsets, i, j);
         }
+    }
+
+    /// The list of cell (i, j) from its 9 × 9 window (`4 ≤ j + 1`, `j + 4 ≤ height`, same for
+    /// i and the width, radius ≥ 4), as offsets, when it has at most four squares and an
+    /// obstacle within a squared centre distance of 16; otherwise `None`.
+    fn wide_window(&self, i: i32, j: i32) -> Option<[[i8; 2]; SLOTS]> {
+        let stride = self.width as usize + 2;
+        let mut window = 0u128;
+        for r in 0..9 {
+            // Padded row of grid row j − 4 + r, from padded column of grid column i − 4.
+            let start = (j as usize + r - 3) * stride + i as usize - 3;
+            for (c, &occupied) in self.padded[start..start + 9].iter().enumerate() {
+                window |= u128::from(occupied) << (9 * r + c);
+            }
+        }
+        let kept = wide_list(window);
+        if kept == 0 || kept.count_ones() as usize > SLOTS {
+            return None;
+        }
+        let offset = |bit: u32| [(bit % 9) as i8 - 4, (bit / 9) as i8 - 4];
+        let mut rest = kept;
+        let mut offsets = [offset(kept.trailing_zeros()); SLOTS];
+        for slot in &mut offsets {
+            if rest != 0 {
+                *slot = offset(rest.trailing_zeros());
+            }
+            rest &= rest.wrapping_sub(1);
+        }
+        Some(offsets)
     }
 }
 
@@ -850,6 +889,103 @@ const NEAR_LISTS: [[[i8; 2]; SLOTS]; 512] = {
     }
     table
 };
+
+/// Cells each way of the wide window of [`ListBuilder::wide_window`] (9 × 9 cells, for the
+/// cells whose nearest obstacle is 3 to 4 cells away).
+const WIDE_REACH: i32 = 4;
+
+/// The wide window's columns (dx + 4) and rows (dy + 4), as masks.
+const WIDE_COLUMN: [u128; 9] = {
+    let mut masks = [0u128; 9];
+    let mut c = 0;
+    while c < 9 {
+        let mut r = 0;
+        while r < 9 {
+            masks[c] |= 1 << (9 * r + c);
+            r += 1;
+        }
+        c += 1;
+    }
+    masks
+};
+
+/// The wide window's rows (dy + 4), as masks.
+const WIDE_ROW: [u128; 9] = {
+    let mut masks = [0u128; 9];
+    let mut r = 0;
+    while r < 9 {
+        masks[r] = 0x1FF << (9 * r);
+        r += 1;
+    }
+    masks
+};
+
+/// Per squared centre distance `d2` (0 ..= 16): the wide window's cells at exactly that
+/// distance, and the cells whose squared gap to the centre cell is below `d2`.
+const WIDE_RINGS: [(u128, u128); 17] = {
+    let mut rings = [(0u128, 0u128); 17];
+    let mut d2 = 0;
+    while d2 < 17 {
+        let mut k: i32 = 0;
+        while k < 81 {
+            let (dx, dy) = (k % 9 - 4, k / 9 - 4);
+            if dx * dx + dy * dy == d2 {
+                rings[d2 as usize].0 |= 1 << k;
+            }
+            let gx = if dx.abs() > 1 { dx.abs() - 1 } else { 0 };
+            let gy = if dy.abs() > 1 { dy.abs() - 1 } else { 0 };
+            if gx * gx + gy * gy < d2 || (d2 == 0 && k == 40) {
+                rings[d2 as usize].1 |= 1 << k;
+            }
+            k += 1;
+        }
+        d2 += 1;
+    }
+    rings
+};
+
+/// [`window_list`] for the 9 × 9 window (bit `9 · (dy + 4) + dx + 4`): 0 when no obstacle
+/// is within a squared centre distance of 16.
+fn wide_list(window: u128) -> u128 {
+    let col = WIDE_COLUMN;
+    let row = WIDE_ROW;
+    let cols = |from: usize, to: usize| (from..=to).fold(0u128, |m, c| m | col[c]);
+    let rows = |from: usize, to: usize| (from..=to).fold(0u128, |m, r| m | row[r]);
+    let (right, left, up, down) = (cols(4, 8), cols(0, 4), rows(4, 8), rows(0, 4));
+    let (outer_r, outer_l, outer_u, outer_d) = (cols(5, 8), cols(0, 3), rows(5, 8), rows(0, 3));
+    let mut xr = window & right;
+    xr |= (xr << 1) & outer_r;
+    xr |= (xr << 2) & cols(6, 8);
+    xr |= (xr << 4) & cols(8, 8);
+    let mut xl = window & left;
+    xl |= (xl >> 1) & outer_l;
+    xl |= (xl >> 2) & cols(0, 2);
+    xl |= (xl >> 4) & cols(0, 0);
+    let smear_up = |x: u128| {
+        let mut y = x & up;
+        y |= (y << 9) & outer_u;
+        y |= (y << 18) & rows(6, 8);
+        y | ((y << 36) & rows(8, 8))
+    };
+    let smear_down = |x: u128| {
+        let mut y = x & down;
+        y |= (y >> 9) & outer_d;
+        y |= (y >> 18) & rows(0, 2);
+        y | ((y >> 36) & rows(0, 0))
+    };
+    let (f_ur, f_ul) = (smear_up(xr), smear_up(xl));
+    let (f_dr, f_dl) = (smear_down(xr), smear_down(xl));
+    let blocked = (right & up & (((f_ur << 1) & outer_r) | ((f_ur << 9) & outer_u)))
+        | (left & up & (((f_ul >> 1) & outer_l) | ((f_ul << 9) & outer_u)))
+        | (right & down & (((f_dr << 1) & outer_r) | ((f_dr >> 9) & outer_d)))
+        | (left & down & (((f_dl >> 1) & outer_l) | ((f_dl >> 9) & outer_d)));
+    let candidates = window & !blocked;
+    let mut reach = 0u128;
+    for &(ring, below_u) in WIDE_RINGS.iter().rev() {
+        reach = if window & ring != 0 { below_u } else { reach };
+    }
+    candidates & reach
+}
 
 /// Minimum squared distance (cell units²) from (u, v) to the four interleaved slots `s`.
 #[inline(always)]
