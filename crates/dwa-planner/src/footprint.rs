@@ -353,11 +353,12 @@ impl FootprintShape {
         let packed = Packed::new(scratch, n);
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        // Finite numbers (a finite pose; the limit may be +∞): plain min/max.
         for v in packed.vertices {
-            lo_x = lo_x.min(v[0]);
-            lo_y = lo_y.min(v[1]);
-            hi_x = hi_x.max(v[0]);
-            hi_y = hi_y.max(v[1]);
+            lo_x = fmin(lo_x, v[0]);
+            lo_y = fmin(lo_y, v[1]);
+            hi_x = fmax(hi_x, v[0]);
+            hi_y = fmax(hi_y, v[1]);
         }
         let bbox = [lo_x, lo_y, hi_x, hi_y];
         // The map border: the polygon point nearest the outside is a vertex (0 when one is
@@ -365,8 +366,8 @@ impl FootprintShape {
         // The smallest border distance of a vertex, from the bounding box (the same numbers
         // as [`border_distance`]).
         let ([x0, y0], [x1, y1]) = (grid.origin_m(), grid.max_corner_m());
-        let border = (lo_x - x0).min(x1 - hi_x).min(lo_y - y0).min(y1 - hi_y);
-        let mut best = limit_m.min(border.max(0.0));
+        let border = fmin(fmin(lo_x - x0, x1 - hi_x), fmin(lo_y - y0, y1 - hi_y));
+        let mut best = fmin(limit_m, fmax(border, 0.0));
         if best <= 0.0 {
             return 0.0;
         }
@@ -391,7 +392,7 @@ impl FootprintShape {
                 if sep <= 0.0 {
                     return 0.0;
                 }
-                c = c.min(packed.disjoint_square_distance(sx, sy, res));
+                c = fmin(c, packed.disjoint_square_distance(sx, sy, res));
             }
             if c <= known.t_m {
                 *found = list;
@@ -449,15 +450,15 @@ impl FootprintShape {
                 }
                 let [sx, sy] = grid.cell_min_corner_m(ix, iy);
                 // The gap between the square and the bounding box bounds the polygon's.
-                let gx = (sx - hi_x).max(lo_x - (sx + res));
-                let gy = (sy - hi_y).max(lo_y - (sy + res));
-                let (gx0, gy0) = (gx.max(0.0), gy.max(0.0));
+                let gx = fmax(sx - hi_x, lo_x - (sx + res));
+                let gy = fmax(sy - hi_y, lo_y - (sy + res));
+                let (gx0, gy0) = (fmax(gx, 0.0), fmax(gy, 0.0));
                 if gx0 * gx0 + gy0 * gy0 >= t * t {
                     continue;
                 }
                 // Every point of the polygon is within R of the centre.
-                let cx = (sx - centre[0]).max(0.0).max(centre[0] - (sx + res));
-                let cy = (sy - centre[1]).max(0.0).max(centre[1] - (sy + res));
+                let cx = fmax(fmax(sx - centre[0], 0.0), centre[0] - (sx + res));
+                let cy = fmax(fmax(sy - centre[1], 0.0), centre[1] - (sy + res));
                 if cx * cx + cy * cy >= reach * reach {
                     continue;
                 }
@@ -468,7 +469,7 @@ impl FootprintShape {
                 if sep <= 0.0 {
                     return 0.0;
                 }
-                best = best.min(packed.disjoint_square_distance(sx, sy, res));
+                best = fmin(best, packed.disjoint_square_distance(sx, sy, res));
                 if (list.n as usize) < NEAR {
                     let i = list.n as usize;
                     // Grid sides fit in u16 (the field's limit is 16 000 cells).
@@ -621,7 +622,7 @@ impl<'a> Packed<'a> {
             let (px, py) = (x0 - a[0], y0 - a[1]);
             // The square's corner that reaches farthest against the normal (the polygon's
             // farthest point along it is the edge's own vertex).
-            let reach = px * m[0] + py * m[1] + side * (m[0].min(0.0) + m[1].min(0.0));
+            let reach = px * m[0] + py * m[1] + side * (fmin(m[0], 0.0) + fmin(m[1], 0.0));
             if reach > best.0 {
                 best = (reach, [-m[0], -m[1]]);
             }
@@ -642,22 +643,17 @@ impl<'a> Packed<'a> {
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         let mut best2 = f64::INFINITY;
+        // Finite numbers throughout (a placed polygon of a finite pose): plain min/max.
         for v in self.vertices {
-            let dx = (x0 - v[0]).max(0.0).max(v[0] - x1);
-            let dy = (y0 - v[1]).max(0.0).max(v[1] - y1);
-            best2 = best2.min(dx * dx + dy * dy);
-            lo_x = lo_x.min(v[0]);
-            lo_y = lo_y.min(v[1]);
-            hi_x = hi_x.max(v[0]);
-            hi_y = hi_y.max(v[1]);
+            let dx = fmax(fmax(x0 - v[0], 0.0), v[0] - x1);
+            let dy = fmax(fmax(y0 - v[1], 0.0), v[1] - y1);
+            best2 = fmin(best2, dx * dx + dy * dy);
+            lo_x = fmin(lo_x, v[0]);
+            lo_y = fmin(lo_y, v[1]);
+            hi_x = fmax(hi_x, v[0]);
+            hi_y = fmax(hi_y, v[1]);
         }
-        let corners = [
-            (lo_x <= x0 && lo_y <= y0, [x0, y0]),
-            (hi_x >= x1 && lo_y <= y0, [x1, y0]),
-            (hi_x >= x1 && hi_y >= y1, [x1, y1]),
-            (lo_x <= x0 && hi_y >= y1, [x0, y1]),
-        ];
-        for (_, c) in corners.iter().filter(|(reached, _)| *reached) {
+        let corner_to_edges = |c: [f64; 2], best2: &mut f64| {
             for ((a, e), inv) in self.vertices.iter().zip(self.edges).zip(self.inv_len2) {
                 let [ex, ey] = *e;
                 let (px, py) = (c[0] - a[0], c[1] - a[1]);
@@ -665,10 +661,22 @@ impl<'a> Packed<'a> {
                 if px * ey - py * ex <= 0.0 {
                     continue;
                 }
-                let t = ((px * ex + py * ey) * inv[0]).clamp(0.0, 1.0);
+                let t = fmin(fmax((px * ex + py * ey) * inv[0], 0.0), 1.0);
                 let (dx, dy) = (px - t * ex, py - t * ey);
-                best2 = best2.min(dx * dx + dy * dy);
+                *best2 = fmin(*best2, dx * dx + dy * dy);
             }
+        };
+        if lo_x <= x0 && lo_y <= y0 {
+            corner_to_edges([x0, y0], &mut best2);
+        }
+        if hi_x >= x1 && lo_y <= y0 {
+            corner_to_edges([x1, y0], &mut best2);
+        }
+        if hi_x >= x1 && hi_y >= y1 {
+            corner_to_edges([x1, y1], &mut best2);
+        }
+        if lo_x <= x0 && hi_y >= y1 {
+            corner_to_edges([x0, y1], &mut best2);
         }
         best2.sqrt()
     }
@@ -907,6 +915,19 @@ impl Rollouts<'_> {
             }
             _ => f64::INFINITY,
         };
+        // The buffers as separate borrows, so that the loops keep them in registers.
+        let Scratch {
+            vertices,
+            lo: row_lo,
+            hi: row_hi,
+            prev_lo,
+            prev_hi,
+            near_lo,
+            near_hi,
+            rot: rot_cache,
+            near,
+            prev_near,
+        } = scratch;
         let mut admissible_count = 0;
         let mut queries = 0;
         let mut vdt_prev = 0.0f64;
@@ -938,11 +959,11 @@ impl Rollouts<'_> {
                 };
                 {
                     // Branch-free passes over plain slices (brackets are never NaN).
-                    let near_lo = &mut scratch.near_lo[..steps];
-                    let near_hi = &mut scratch.near_hi[..steps];
+                    let near_lo = &mut near_lo[..steps];
+                    let near_hi = &mut near_hi[..steps];
                     if iv > 0 {
-                        let prev_lo = &scratch.prev_lo[base..base + steps];
-                        let prev_hi = &scratch.prev_hi[base..base + steps];
+                        let prev_lo = &prev_lo[base..base + steps];
+                        let prev_hi = &prev_hi[base..base + steps];
                         for (k, (((lo, hi), &plo), &phi)) in near_lo
                             .iter_mut()
                             .zip(near_hi.iter_mut())
@@ -959,8 +980,8 @@ impl Rollouts<'_> {
                         near_hi.fill(f64::INFINITY);
                     }
                     if iw > 0 {
-                        let left_lo = &scratch.lo[base - steps..base];
-                        let left_hi = &scratch.hi[base - steps..base];
+                        let left_lo = &row_lo[base - steps..base];
+                        let left_hi = &row_hi[base - steps..base];
                         for (k, (((lo, hi), &llo), &lhi)) in near_lo
                             .iter_mut()
                             .zip(near_hi.iter_mut())
@@ -974,21 +995,24 @@ impl Rollouts<'_> {
                         }
                     }
                 }
-                let best_hi = scratch.near_hi[..steps]
+                let best_hi = near_hi[..steps]
                     .iter()
                     .fold(f64::INFINITY, |a, &b| fmin(a, b));
                 // What pose k (centre at `centre`) inherits from its neighbours' queries: the
                 // list with the higher threshold, and the better directional lower bound.
                 // Pose k of the previous v has the same heading; of the previous ω, one
                 // turned by (k + 1)·Δω·dt.
+                // Which list it inherits is named, not copied: (source, spread, turn), the
+                // source 1 for the previous v, 2 for the previous ω, 0 for none.
                 let inherit = |prev_near: &[Near], near: &[Near], k: usize, centre: [f64; 2]| {
-                    let (mut known, mut t, mut lo) = (None, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                    let (mut from, mut t, mut lo) =
+                        ((0u8, 0.0, 0.0), f64::NEG_INFINITY, f64::NEG_INFINITY);
                     if iv > 0 {
                         let (src, spread) = (&prev_near[base + k], spread_v(k));
                         if src.t_m > f64::NEG_INFINITY {
                             lo = src.lower_bound_m(spread, 0.0, centre, r);
                             t = src.t_m - spread;
-                            known = Some((src, spread, 0.0));
+                            from = (1, spread, 0.0);
                         }
                     }
                     if iw > 0 {
@@ -997,13 +1021,21 @@ impl Rollouts<'_> {
                             let turn = (k + 1) as f64 * dw;
                             lo = fmax(lo, src.lower_bound_m(spread, turn, centre, r));
                             if src.t_m - spread > t {
-                                known = Some((src, spread, turn));
+                                from = (2, spread, turn);
                             }
                         }
                     }
-                    let known =
-                        known.map_or(Near::NONE, |(src, spread, turn)| src.moved(spread, turn));
-                    (known, lo)
+                    (from, lo)
+                };
+                let inherited = |prev_near: &[Near],
+                                 near: &[Near],
+                                 k: usize,
+                                 from: (u8, f64, f64)| {
+                    match from.0 {
+                        1 => prev_near[base + k].moved(from.1, from.2),
+                        2 => near[base - steps + k].moved(from.1, from.2),
+                        _ => Near::NONE,
+                    }
                 };
                 let step = (vdt.abs() + r * (omega * dt).abs()) * WIDEN;
                 let mut bound = need.min(best_hi);
@@ -1019,7 +1051,7 @@ impl Rollouts<'_> {
                 // The pose with the lowest upper bracket first: most likely the minimum, its
                 // value lets most others be skipped.
                 if best_hi.is_finite() && !collided && !too_fast {
-                    if let Some(k) = scratch.near_hi.iter().position(|&h| h == best_hi) {
+                    if let Some(k) = near_hi.iter().position(|&h| h == best_hi) {
                         let mut heading = self.pose.heading_rad;
                         for _ in 0..=k {
                             heading += omega * dt;
@@ -1028,12 +1060,13 @@ impl Rollouts<'_> {
                             self.pose.x + vdt * self.shape_x[k * nw + iw],
                             self.pose.y + vdt * self.shape_y[k * nw + iw],
                         ];
-                        let rot = self.rotation(&mut scratch.rot, iw, k, heading);
+                        let rot = self.rotation(rot_cache, iw, k, heading);
                         queries += 1;
                         // Its upper bracket is below the limit, so this is exact.
                         let lim = limit(bound);
                         first = k;
-                        let (known, _) = inherit(&scratch.prev_near, &scratch.near, k, centre);
+                        let (from, _) = inherit(prev_near, near, k, centre);
+                        let known = inherited(prev_near, near, k, from);
                         let c = self.shape.clearance_near_m(
                             self.grid,
                             self.field,
@@ -1041,19 +1074,19 @@ impl Rollouts<'_> {
                             rot,
                             lim,
                             &known,
-                            &mut scratch.near[base + k],
-                            &mut scratch.vertices,
+                            &mut near[base + k],
+                            vertices,
                         );
                         // The pass below finds an exact bracket closed.
                         if c < lim {
-                            scratch.near_lo[k] = c;
-                            scratch.near_hi[k] = c;
-                            min_c = min_c.min(c);
-                            bound = bound.min(c);
+                            near_lo[k] = c;
+                            near_hi[k] = c;
+                            min_c = fmin(min_c, c);
+                            bound = fmin(bound, c);
                             collided = c <= 0.0;
                             too_fast = c < too_fast_below;
                         } else {
-                            scratch.near_lo[k] = scratch.near_lo[k].max(lim);
+                            near_lo[k] = fmax(near_lo[k], lim);
                         }
                     }
                 }
@@ -1062,13 +1095,13 @@ impl Rollouts<'_> {
                 while k < steps && !collided && !too_fast {
                     // Pose k carries the heading after k + 1 steps, summed as step_pose does.
                     heading += omega * dt;
-                    let lo = scratch.near_lo[k].max(own_lo);
-                    let hi = scratch.near_hi[k];
+                    let lo = fmax(near_lo[k], own_lo);
+                    let hi = near_hi[k];
                     if lo - BRACKET_MARGIN_M > bound || lo == hi {
-                        scratch.lo[base + k] = lo;
-                        scratch.hi[base + k] = hi;
+                        row_lo[base + k] = lo;
+                        row_hi[base + k] = hi;
                         if k != first {
-                            scratch.near[base + k].t_m = f64::NEG_INFINITY;
+                            near[base + k].t_m = f64::NEG_INFINITY;
                         }
                         own_lo -= step;
                         k += 1;
@@ -1078,18 +1111,19 @@ impl Rollouts<'_> {
                         self.pose.x + vdt * self.shape_x[k * nw + iw],
                         self.pose.y + vdt * self.shape_y[k * nw + iw],
                     ];
-                    let (known, lo_dir) = inherit(&scratch.prev_near, &scratch.near, k, centre);
+                    let (from, lo_dir) = inherit(prev_near, near, k, centre);
                     let lo = fmax(lo, lo_dir);
+                    let known = inherited(prev_near, near, k, from);
                     if lo - BRACKET_MARGIN_M > bound {
                         // The neighbours' gaps along their axes clear the bound.
-                        scratch.lo[base + k] = lo;
-                        scratch.hi[base + k] = hi;
-                        scratch.near[base + k] = known;
+                        row_lo[base + k] = lo;
+                        row_hi[base + k] = hi;
+                        near[base + k] = known;
                         own_lo = lo - step;
                         k += 1;
                         continue;
                     }
-                    let rot = self.rotation(&mut scratch.rot, iw, k, heading);
+                    let rot = self.rotation(rot_cache, iw, k, heading);
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
@@ -1100,30 +1134,30 @@ impl Rollouts<'_> {
                         rot,
                         lim,
                         &known,
-                        &mut scratch.near[base + k],
-                        &mut scratch.vertices,
+                        &mut near[base + k],
+                        vertices,
                     );
                     if c < lim {
-                        scratch.lo[base + k] = c;
-                        scratch.hi[base + k] = c;
-                        min_c = min_c.min(c);
-                        bound = bound.min(c);
+                        row_lo[base + k] = c;
+                        row_hi[base + k] = c;
+                        min_c = fmin(min_c, c);
+                        bound = fmin(bound, c);
                         collided = c <= 0.0;
                         too_fast = c < too_fast_below;
                         own_lo = c - step;
                     } else {
-                        scratch.lo[base + k] = lo.max(lim);
-                        scratch.hi[base + k] = hi;
+                        row_lo[base + k] = fmax(lo, lim);
+                        row_hi[base + k] = hi;
                         own_lo = lim - step;
                     }
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets.
                 for k in k..steps {
-                    scratch.lo[base + k] = scratch.near_lo[k];
-                    scratch.hi[base + k] = scratch.near_hi[k];
+                    row_lo[base + k] = near_lo[k];
+                    row_hi[base + k] = near_hi[k];
                     if k != first {
-                        scratch.near[base + k].t_m = f64::NEG_INFINITY;
+                        near[base + k].t_m = f64::NEG_INFINITY;
                     }
                 }
                 let clearance = min_c.min(best_hi).min(need);
@@ -1135,9 +1169,9 @@ impl Rollouts<'_> {
                 out.admissible[i] = ok;
                 admissible_count += ok as usize;
             }
-            std::mem::swap(&mut scratch.lo, &mut scratch.prev_lo);
-            std::mem::swap(&mut scratch.hi, &mut scratch.prev_hi);
-            std::mem::swap(&mut scratch.near, &mut scratch.prev_near);
+            std::mem::swap(row_lo, prev_lo);
+            std::mem::swap(row_hi, prev_hi);
+            std::mem::swap(near, prev_near);
             vdt_prev = vdt;
         }
         (admissible_count, queries)
