@@ -23,7 +23,10 @@
 //! The planner's rollouts (`Rollouts::evaluate`) bracket every pose's clearance from its
 //! neighbours (1-Lipschitz in how far the footprint's points move) and query only the poses
 //! that can still be a candidate's minimum, with the limit just above the candidate's
-//! running bound.
+//! running bound. Before querying, a pose also tries a directional lower bound from the
+//! neighbours' lists: along each listed square's separating axis the gap changes by the
+//! centres' offset along that axis, less R times the turn, so a pose that moves along a wall
+//! keeps its gap, which the isotropic spreads cannot see.
 //!
 //! [`naive_footprint_clearance_m`] is the brute force over every obstacle square that the
 //! tests hold the fast query to; the tests also hold it to parry2d's distance.
@@ -32,10 +35,11 @@
 //! Measured (release, this machine, 20 000 random rectangle–square pairs at 0.5 m cells):
 //! `parry2d_f64::query::distance` ConvexPolygon–Cuboid ≈ 150 ns and Cuboid–Cuboid ≈ 100 ns
 //! a pair, `intersection_test` ≈ 100 and 64 ns; our own polygon–square distance was ≈ 100 ns
-//! with placement and trigonometry, ≈ 35 ns after pruning corners and edges, and the
-//! separating-axis test a few ns. The paper cycle makes about 500 such pair queries, so
-//! parry2d alone would cost 50–75 µs of the 40 µs budget. The results agree to 1.3e-15 m;
-//! parry2d-f64 is a dev-dependency and the tests' independent reference.
+//! with placement and trigonometry, ≈ 35 ns after pruning corners and edges (and below
+//! 20 ns with plain min/max), the separating-axis test a few ns. The paper cycle makes 330
+//! to 500 pose queries of one or more pairs each, so parry2d alone would cost 35–75 µs of
+//! the 40 µs budget. The results agree to 1.3e-15 m; parry2d-f64 (0.31, with glam 0.33) is a
+//! dev-dependency and the tests' independent reference.
 
 use serde::{Deserialize, Serialize};
 
@@ -995,9 +999,19 @@ impl Rollouts<'_> {
                         }
                     }
                 }
-                let best_hi = near_hi[..steps]
-                    .iter()
-                    .fold(f64::INFINITY, |a, &b| fmin(a, b));
+                // Four independent minima, not one chain of 30 dependent compares.
+                let mut lanes = [f64::INFINITY; 4];
+                let chunks = near_hi[..steps].chunks_exact(4);
+                let rest = chunks.remainder();
+                for chunk in chunks {
+                    for (lane, &h) in lanes.iter_mut().zip(chunk) {
+                        *lane = fmin(*lane, h);
+                    }
+                }
+                for (lane, &h) in lanes.iter_mut().zip(rest) {
+                    *lane = fmin(*lane, h);
+                }
+                let best_hi = fmin(fmin(lanes[0], lanes[1]), fmin(lanes[2], lanes[3]));
                 // What pose k (centre at `centre`) inherits from its neighbours' queries: the
                 // list with the higher threshold, and the better directional lower bound.
                 // Pose k of the previous v has the same heading; of the previous ω, one
