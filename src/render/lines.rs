@@ -88,8 +88,34 @@ pub(crate) fn push_polyline(
     points_m: &[[f32; 2]],
     stroke: Stroke,
 ) -> u32 {
-    out.reserve(points_m.len());
-    polyline_points(points_m, stroke, |p| out.push(p))
+    let finite = |p: &[f32; 2]| p[0].is_finite() && p[1].is_finite();
+    let (Some(&last), true) = (points_m.last(), points_m.iter().all(finite)) else {
+        out.reserve(points_m.len());
+        return polyline_points(points_m, stroke, |p| out.push(p));
+    };
+    // The common case (every point finite, 115 000 points per dense cycle): one tight loop
+    // with no per-point branches, into exactly reserved space.
+    let color = palette::pack(stroke.color);
+    let width_dash = [units(stroke.width_pt), units(stroke.dash_pt)];
+    let mut along_m = 0.0f32;
+    out.extend(points_m.windows(2).map(|pair| {
+        let (p, q) = (pair[0], pair[1]);
+        let point = LinePoint {
+            pos_m: p,
+            color,
+            along_m,
+            width_dash,
+        };
+        along_m += ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+        point
+    }));
+    out.push(LinePoint {
+        pos_m: last,
+        color,
+        along_m,
+        width_dash: [NO_SEGMENT, width_dash[1]],
+    });
+    points_m.len() as u32 - 1
 }
 
 /// The pipeline, built once and shared by both line layers.
