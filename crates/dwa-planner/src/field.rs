@@ -682,13 +682,14 @@ impl<'f> ListBuilder<'f> {
                 slow.push(i);
                 continue;
             }
+            // The squares in bit order; past the last, the first again (the lowest bit put
+            // back by a mask, not a branch on the number of squares, which is random).
+            let lowest = kept & kept.wrapping_neg();
             let mut rest = kept;
-            let first = WINDOW_OFFSETS[kept.trailing_zeros() as usize];
-            let mut offsets = [first; SLOTS];
+            let mut offsets = [[0; 2]; SLOTS];
             for offset in &mut offsets {
-                if rest != 0 {
-                    *offset = WINDOW_OFFSETS[rest.trailing_zeros() as usize];
-                }
+                let pick = rest | (lowest & u64::from(rest == 0).wrapping_neg());
+                *offset = WINDOW_OFFSETS[pick.trailing_zeros() as usize];
                 rest &= rest.wrapping_sub(1);
             }
             row_lists[i as usize] = P::from_offsets(&offsets, i, j);
@@ -713,12 +714,12 @@ impl<'f> ListBuilder<'f> {
             return None;
         }
         let offset = |bit: u32| [(bit % 9) as i8 - 4, (bit / 9) as i8 - 4];
+        let lowest = kept & kept.wrapping_neg();
         let mut rest = kept;
-        let mut offsets = [offset(kept.trailing_zeros()); SLOTS];
+        let mut offsets = [[0; 2]; SLOTS];
         for slot in &mut offsets {
-            if rest != 0 {
-                *slot = offset(rest.trailing_zeros());
-            }
+            let pick = rest | (lowest & u128::from(rest == 0).wrapping_neg());
+            *slot = offset(pick.trailing_zeros());
             rest &= rest.wrapping_sub(1);
         }
         Some(offsets)
