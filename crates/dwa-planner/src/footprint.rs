@@ -847,7 +847,7 @@ const WIDEN: f64 = 1.0 + 1e-12;
 /// How far above a candidate's running bound a query still looks for the exact value
 /// (metres): a pose proved only "above the limit" gives its neighbours that limit as lower
 /// bracket, and their bounds differ a little from this candidate's.
-const QUERY_HEADROOM_M: f64 = 0.1;
+const QUERY_HEADROOM_M: f64 = 0.15;
 
 impl Rollouts<'_> {
     /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle).

@@ -9,6 +9,37 @@ use dwa_planner::{
     Params, PlanRequest, Planner, Pose, Run, Twist,
 };
 
+/// Counts this thread's allocations (thread-local, so the other tests of this binary, running
+/// in parallel, do not disturb the count); forwards to the system allocator unchanged.
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+fn count_allocation() {
+    // During thread teardown the counter may be gone: nothing to count then.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: forwards to the system allocator unchanged; only counts calls.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        count_allocation();
+        std::alloc::System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        std::alloc::System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        count_allocation();
+        std::alloc::System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
 /// SplitMix64, so the test needs no external state.
 struct Rng(u64);
 
@@ -595,4 +626,46 @@ fn planner_on_a_fine_random_grid_agrees_with_the_naive_reference() {
         }
     }
     assert!(checked >= 30, "{checked} poses checked");
+}
+
+#[test]
+fn footprint_planning_cycles_do_not_allocate_once_grown() {
+    let map = builtin_map1();
+    let fuzzy = FuzzySystem::paper();
+    let params = Params {
+        footprint: rect(0.5, 0.3, 0.0),
+        ..Params::paper_improved()
+    };
+    let mut run = Run::new(&map, params.clone(), fuzzy.clone()).expect("valid");
+    run.run_to_end();
+    let poses: Vec<Pose> = run.trace().iter().map(|r| r.pose).collect();
+    let twists: Vec<Twist> = std::iter::once(Twist::default())
+        .chain(run.trace().iter().map(|r| r.twist))
+        .collect();
+    let field = run.field().clone();
+    let grid = run.known_grid().clone();
+    let mut planner = Planner::new(params, &fuzzy).expect("valid");
+    let request = |i: usize| PlanRequest {
+        pose: poses[i],
+        twist: twists[i],
+        goal: map.goal,
+        start_goal_m: map.start.distance_to_point(map.goal),
+        field: &field,
+    };
+    // Warm-up: the first cycles grow the buffers to the largest window.
+    for i in 0..poses.len() {
+        planner.plan_with_grid(&request(i), Some(&grid));
+    }
+    let before = ALLOCATIONS.with(|c| c.get());
+    for i in 0..poses.len() {
+        std::hint::black_box(planner.plan_with_grid(&request(i), Some(&grid)));
+    }
+    let allocations = ALLOCATIONS.with(|c| c.get()) - before;
+    assert!(poses.len() > 100, "{} cycles", poses.len());
+    assert_eq!(
+        allocations,
+        0,
+        "{allocations} allocations in {} cycles",
+        poses.len()
+    );
 }
