@@ -72,6 +72,8 @@ pub struct Canvas {
     /// The `Scene::candidates_revision` given to the paths of a cycle: the same cycle keeps
     /// its number, so the renderer uploads its 110 000 segments once, not every frame.
     candidates_revision: Option<(CandidateKey, u64)>,
+    /// The last pick: (shown cycle, cursor and scale bits) and the candidate found there.
+    pick_cache: Option<PickCache>,
     /// Where the render bridge leaves the renderer's stats of each frame (the upload time in
     /// the status bar).
     prepare_report: Arc<PrepareReport>,
@@ -222,6 +224,21 @@ impl Canvas {
         let at = response.hover_pos().and_then(|p| self.world_from_screen(p));
         // Point distances in world metres: the camera's scale turns the radius into metres.
         let per_pt = 1.0 / self.camera.pixels_per_m.max(f64::MIN_POSITIVE);
+        // The pick is kept while the cursor, the scale and the cycle stay: testing the dense
+        // window's 110 000 segments takes most of a millisecond.
+        let pick_key = at
+            .filter(|_| self.view.candidates)
+            .zip(candidate_key(state))
+            .map(|(at, key)| (key, [at[0].to_bits(), at[1].to_bits(), per_pt.to_bits()]));
+        if let (Some(k), Some((cached, hovered))) = (pick_key, self.pick_cache) {
+            if k == cached {
+                self.hovered_candidate = hovered;
+                if response.clicked_by(PointerButton::Primary) {
+                    *inspected = self.hovered_candidate;
+                }
+                return;
+            }
+        }
         self.hovered_candidate = match at {
             Some(at) if self.view.candidates => self
                 .with_candidate_paths(state, |paths| {
@@ -235,6 +252,7 @@ impl Canvas {
                 .flatten(),
             _ => None,
         };
+        self.pick_cache = pick_key.map(|k| (k, self.hovered_candidate));
         if response.clicked_by(PointerButton::Primary) {
             *inspected = self.hovered_candidate;
         }
@@ -598,6 +616,10 @@ impl Canvas {
 /// Which cycle's candidates: (`AppState::run_generation`, index of the shown cycle).
 type CandidateKey = (u64, usize);
 
+/// A pick and what it was made for: the cycle, and the bits of the cursor's world x, y and
+/// the metres per point.
+type PickCache = ((CandidateKey, [u64; 3]), Option<usize>);
+
 /// The key of the shown cycle's candidates, when a cycle has run.
 fn candidate_key(state: &AppState) -> Option<CandidateKey> {
     let shown = crate::ui::shown_cycle(state.selected_cycle, state.run.trace().len())?;
@@ -678,7 +700,8 @@ pub fn pick_candidate(
 }
 
 /// The distance from `at_m` to the polyline `points_m`, if it is at most `radius_m` (a
-/// bounding-box test skips paths that are far away, most of them).
+/// bounding-box test skips paths that are far away, most of them). Squared distances inside,
+/// one square root at the end: hovering in the dense window tests 110 000 segments.
 fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Option<f64> {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for &[x, y] in points_m {
@@ -692,26 +715,28 @@ fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Opti
     {
         return None;
     }
-    let point = |p: [f32; 2]| [f64::from(p[0]), f64::from(p[1])];
-    let mut best = match points_m.first() {
+    // Relative to `at_m`, so the cursor is the origin.
+    let local = |p: [f32; 2]| [f64::from(p[0]) - at_m[0], f64::from(p[1]) - at_m[1]];
+    let mut best2 = match points_m.first() {
         Some(&p) => {
-            let p = point(p);
-            (p[0] - at_m[0]).hypot(p[1] - at_m[1])
+            let p = local(p);
+            p[0] * p[0] + p[1] * p[1]
         }
         None => return None,
     };
     for pair in points_m.windows(2) {
-        let (a, b) = (point(pair[0]), point(pair[1]));
+        let (a, b) = (local(pair[0]), local(pair[1]));
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len2 = dx * dx + dy * dy;
         let t = if len2 > 0.0 {
-            (((at_m[0] - a[0]) * dx + (at_m[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+            (-(a[0] * dx + a[1] * dy) / len2).clamp(0.0, 1.0)
         } else {
             0.0
         };
-        let d = (a[0] + t * dx - at_m[0]).hypot(a[1] + t * dy - at_m[1]);
-        best = best.min(d);
+        let (cx, cy) = (a[0] + t * dx, a[1] + t * dy);
+        best2 = best2.min(cx * cx + cy * cy);
     }
+    let best = best2.sqrt();
     (best <= radius_m).then_some(best)
 }
 
