@@ -24,7 +24,8 @@
 //! neighbours (1-Lipschitz in how far the footprint's points move) and query only the poses
 //! that can still be a candidate's minimum, with the limit just above the candidate's
 //! running bound. Before querying, a pose also tries a directional lower bound from the
-//! neighbours' lists: along each listed square's separating axis the gap changes by the
+//! neighbours' lists (and from the last queried pose of its own rollout): along each listed
+//! square's separating axis the gap changes by the
 //! centres' offset along that axis, less R times the turn, so a pose that moves along a wall
 //! keeps its gap, which the isotropic spreads cannot see.
 //!
@@ -1105,10 +1106,18 @@ impl Rollouts<'_> {
                     }
                 }
                 let mut heading = self.pose.heading_rad;
+                // The last pose of this rollout that was queried (its slot), and how far the
+                // poses since can have moved and turned from it.
+                let mut own: Option<(usize, f64, f64)> = None;
+                let turn_step = (omega * dt).abs() * WIDEN;
                 let mut k = 0;
                 while k < steps && !collided && !too_fast {
                     // Pose k carries the heading after k + 1 steps, summed as step_pose does.
                     heading += omega * dt;
+                    if let Some((_, spread, turn)) = &mut own {
+                        *spread += step;
+                        *turn += turn_step;
+                    }
                     let lo = fmax(near_lo[k], own_lo);
                     let hi = near_hi[k];
                     if lo - BRACKET_MARGIN_M > bound || lo == hi {
@@ -1125,7 +1134,10 @@ impl Rollouts<'_> {
                         self.pose.x + vdt * self.shape_x[k * nw + iw],
                         self.pose.y + vdt * self.shape_y[k * nw + iw],
                     ];
-                    let (from, lo_dir) = inherit(prev_near, near, k, centre);
+                    let (from, mut lo_dir) = inherit(prev_near, near, k, centre);
+                    if let Some((slot, spread, turn)) = own {
+                        lo_dir = fmax(lo_dir, near[slot].lower_bound_m(spread, turn, centre, r));
+                    }
                     let lo = fmax(lo, lo_dir);
                     let known = inherited(prev_near, near, k, from);
                     if lo - BRACKET_MARGIN_M > bound {
@@ -1164,6 +1176,7 @@ impl Rollouts<'_> {
                         row_hi[base + k] = hi;
                         own_lo = lim - step;
                     }
+                    own = Some((base + k, 0.0, 0.0));
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets.
