@@ -576,6 +576,11 @@ impl<'f> ListBuilder<'f> {
         let fast = scan_cells && self.radius >= WINDOW_REACH && w >= 6 && h >= 6;
         let wide = self.radius >= WIDE_REACH;
         let (f0, f1) = (x0.max(WINDOW_REACH - 1), x1.min(w - WINDOW_REACH + 1));
+        // Rows where most cells are far from obstacles (open floor) are cheaper by the
+        // per-cell scan alone: after a row where the window settled less than half the
+        // cells, the next rows take the scan, then the window is tried again. (Both give the
+        // same lists, so where the switch falls changes nothing but the time.)
+        let mut legacy_rows: u32 = 0;
         for j in region.min_iy..region.max_iy {
             let row = j * width;
             let jj = j as i32;
@@ -593,7 +598,12 @@ impl<'f> ListBuilder<'f> {
             }
             let mut emit =
                 |i: i32, list: &[Square]| store(lists, overflow, row + i as usize, i, jj, list);
-            let fast_row = fast && jj >= WINDOW_REACH - 1 && jj <= h - WINDOW_REACH && f0 < f1;
+            let fast_row = fast
+                && jj >= WINDOW_REACH - 1
+                && jj <= h - WINDOW_REACH
+                && f0 < f1
+                && legacy_rows == 0;
+            legacy_rows = legacy_rows.saturating_sub(1);
             if !scan_cells {
                 self.row_lists(jj, x0, x1, &mut scratch, emit);
             } else if !fast_row {
@@ -605,10 +615,16 @@ impl<'f> ListBuilder<'f> {
                 self.row_window(jj, f0, f1, &mut lists[row..row + width], &mut scratch.slow);
                 // The cells the window could not settle (lists longer than the slots, or no
                 // obstacle within three cells): the 9 × 9 window, else the per-cell scan.
+                if 3 * scratch.slow.len() > (f1 - f0) as usize {
+                    legacy_rows = OPEN_FLOOR_ROWS;
+                }
                 let wide_row = wide && jj >= WIDE_REACH - 1 && jj <= h - WIDE_REACH;
                 for k in 0..scratch.slow.len() {
-                    let i = scratch.slow[k];
-                    let wide_cell = wide_row && i >= WIDE_REACH - 1 && i <= w - WIDE_REACH;
+                    let (i, near) = scratch.slow[k];
+                    // Worth the wide window only with an obstacle in the 7 × 7 one (else
+                    // the nearest is 4 or more cells away) and not too many squares (the
+                    // same squares would be too many again).
+                    let wide_cell = near && wide_row && i >= WIDE_REACH - 1 && i <= w - WIDE_REACH;
                     match wide_cell.then(|| self.wide_window(i, jj)).flatten() {
                         Some(offsets) => {
                             lists[row + i as usize] = P::from_offsets(&offsets, i, jj);
@@ -627,7 +643,8 @@ impl<'f> ListBuilder<'f> {
 
     /// The lists of the cells `[x0, x1)` of row `j` (`2 ≤ j ≤ height − 3`, `2 ≤ x0`,
     /// `x1 ≤ width − 2`) that fit the inline slots and have an obstacle within three cells,
-    /// written into `row_lists` (the row's lists); the other cells go to `slow`.
+    /// written into `row_lists` (the row's lists); the other cells go to `slow` (with whether
+    /// an obstacle is in the window at all).
     ///
     /// The same squares as [`row_scan`](Self::row_scan) (see the module docs): the list of a
     /// free cell is the obstacle squares whose bounding box with the cell holds no other
@@ -642,7 +659,7 @@ impl<'f> ListBuilder<'f> {
         x0: i32,
         x1: i32,
         row_lists: &mut [P],
-        slow: &mut Vec<i32>,
+        slow: &mut Vec<(i32, bool)>,
     ) {
         let stride = self.width as usize + 2;
         // Padded rows j − 3 … j + 3 (the ring is obstacles, so it needs no special case).
@@ -679,7 +696,7 @@ impl<'f> ListBuilder<'f> {
                 rest &= rest.wrapping_sub(1);
             }
             if kept == 0 || rest != 0 {
-                slow.push(i);
+                slow.push((i, kept == 0 && window != 0));
                 continue;
             }
             // The squares in bit order; past the last, the first again (the lowest bit put
@@ -725,6 +742,9 @@ impl<'f> ListBuilder<'f> {
         Some(offsets)
     }
 }
+
+/// Rows taken by the per-cell scan after a row the window mostly could not settle.
+const OPEN_FLOOR_ROWS: u32 = 7;
 
 /// Cells each way of the window of [`ListBuilder::row_window`].
 const WINDOW_REACH: i32 = 3;
@@ -1356,8 +1376,9 @@ struct RowScratch {
     right: Vec<Square>,
     right_spans: Vec<(u32, u32)>,
     list: Vec<Square>,
-    /// The cells of a row left to the exact per-cell scan by [`ListBuilder::row_window`].
-    slow: Vec<i32>,
+    /// The cells of a row left to the exact per-cell scan by [`ListBuilder::row_window`], and
+    /// whether the 9 × 9 window may settle them.
+    slow: Vec<(i32, bool)>,
 }
 
 impl<'f> ListBuilder<'f> {
