@@ -276,25 +276,38 @@ impl FootprintShape {
         self.clearance_below_m(grid, field, [pose.x, pose.y], [s, c], cap_m, scratch)
     }
 
-    /// Places the polygon at `centre` with heading sine and cosine `rot` into `out` in the
-    /// packed layout of [`Packed`].
-    fn place_packed(&self, centre: [f64; 2], rot: [f64; 2], out: &mut Vec<[f64; 2]>) {
+    /// Places the polygon at `centre` with heading sine and cosine `rot` into `out`
+    /// (vertices, edges, normals) and returns it packed as [`Packed`], with the robot frame's
+    /// inverse squared edge lengths (a rotation keeps lengths).
+    #[inline]
+    fn place_packed<'a>(
+        &'a self,
+        centre: [f64; 2],
+        rot: [f64; 2],
+        out: &'a mut Vec<[f64; 2]>,
+    ) -> Packed<'a> {
         let ([x, y], [s, c]) = (centre, rot);
         let n = self.vertices.len();
-        out.resize(4 * n, [0.0; 2]);
+        out.resize(3 * n, [0.0; 2]);
         let (vertices, rest) = out.split_at_mut(n);
-        let (edges, rest) = rest.split_at_mut(n);
-        let (inv_len2, normals) = rest.split_at_mut(n);
+        let (edges, normals) = rest.split_at_mut(n);
         for (out, v) in vertices.iter_mut().zip(&self.vertices) {
             *out = [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]];
         }
-        // A rotation keeps lengths: the robot frame's inverse squared lengths hold.
         for (out, e) in edges.iter_mut().zip(&self.edges) {
             *out = [c * e[0] - s * e[1], s * e[0] + c * e[1]];
         }
-        inv_len2.copy_from_slice(&self.inv_len2);
         for (out, m) in normals.iter_mut().zip(&self.normals) {
             *out = [c * m[0] - s * m[1], s * m[0] + c * m[1]];
+        }
+        let out: &'a [[f64; 2]] = out;
+        let (vertices, rest) = out.split_at(n);
+        let (edges, normals) = rest.split_at(n);
+        Packed {
+            vertices,
+            edges,
+            inv_len2: &self.inv_len2,
+            normals,
         }
     }
 
@@ -353,9 +366,7 @@ impl FootprintShape {
         if limit_m <= 0.0 {
             return limit_m;
         }
-        self.place_packed(centre, rot, scratch);
-        let n = self.vertices.len();
-        let packed = Packed::new(scratch, n);
+        let packed = self.place_packed(centre, rot, scratch);
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         // Finite numbers (a finite pose; the limit may be +∞): plain min/max.
@@ -757,8 +768,7 @@ pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Po
     }
     let (s, c) = pose.heading_rad.sin_cos();
     let mut buf = Vec::new();
-    shape.place_packed([pose.x, pose.y], [s, c], &mut buf);
-    let polygon = Packed::new(&buf, shape.vertices.len());
+    let polygon = shape.place_packed([pose.x, pose.y], [s, c], &mut buf);
     let res = grid.resolution_m();
     let mut best = border_distance(grid, polygon.vertices);
     for iy in 0..grid.height() {
