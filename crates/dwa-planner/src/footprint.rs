@@ -967,9 +967,11 @@ impl Rollouts<'_> {
                 };
                 let base = iw * steps;
                 // How far pose k's points can be from pose k of each neighbour.
-                let spread_v = |k: usize| dv * (k + 1) as f64;
+                // Through i32 (a pose index is small): a packed conversion, where usize to
+                // f64 takes a sequence of instructions; the same values.
+                let spread_v = |k: usize| dv * ((k + 1) as i32) as f64;
                 let spread_w = |k: usize| {
-                    let kf = (k + 1) as f64;
+                    let kf = ((k + 1) as i32) as f64;
                     (vdt.abs() * dw * kf * (kf - 1.0) * 0.5 + r * kf * dw) * WIDEN
                 };
                 {
