@@ -970,9 +970,12 @@ impl Rollouts<'_> {
                 // Through i32 (a pose index is small): a packed conversion, where usize to
                 // f64 takes a sequence of instructions; the same values.
                 let spread_v = |k: usize| dv * ((k + 1) as i32) as f64;
+                // `(|v|·dt·Δω·dt·k(k+1)/2 + R·(k+1)·Δω·dt)`, factored as (k+1)·(a·k + b): fewer
+                // products, rounding covered by WIDEN.
+                let (spread_a, spread_b) = (vdt.abs() * dw * 0.5, r * dw);
                 let spread_w = |k: usize| {
                     let kf = ((k + 1) as i32) as f64;
-                    (vdt.abs() * dw * kf * (kf - 1.0) * 0.5 + r * kf * dw) * WIDEN
+                    kf * (spread_a * (kf - 1.0) + spread_b) * WIDEN
                 };
                 {
                     // Branch-free passes over plain slices (brackets are never NaN).
