@@ -1195,11 +1195,11 @@ impl Rollouts<'_> {
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets.
-                for k in k..steps {
-                    row_lo[base + k] = near_lo[k];
-                    row_hi[base + k] = near_hi[k];
-                    if k != first {
-                        near[base + k].t_m = f64::NEG_INFINITY;
+                row_lo[base + k..base + steps].copy_from_slice(&near_lo[k..steps]);
+                row_hi[base + k..base + steps].copy_from_slice(&near_hi[k..steps]);
+                for (j, slot) in near[base + k..base + steps].iter_mut().enumerate() {
+                    if k + j != first {
+                        slot.t_m = f64::NEG_INFINITY;
                     }
                 }
                 let clearance = min_c.min(best_hi).min(need);
