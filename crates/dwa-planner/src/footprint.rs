@@ -330,6 +330,7 @@ impl FootprintShape {
             rot,
             limit_m,
             &Near::NONE,
+            0.0,
             &mut found,
             scratch,
         )
@@ -359,10 +360,14 @@ impl FootprintShape {
         rot: [f64; 2],
         limit_m: f64,
         known: &Near,
+        known_spread_m: f64,
         found: &mut Near,
         scratch: &mut Vec<[f64; 2]>,
     ) -> f64 {
-        *found = Near::NONE;
+        // Nothing known, unless set below (the rest of the slot is read only with a
+        // threshold).
+        found.t_m = f64::NEG_INFINITY;
+        found.n = 0;
         if limit_m <= 0.0 {
             return limit_m;
         }
@@ -389,38 +394,52 @@ impl FootprintShape {
         }
         let res = grid.resolution_m();
         let (w, h) = (grid.width(), grid.height());
-        if known.t_m > 0.0 {
-            let mut c = best;
-            let mut list = Near {
-                border_m: border,
-                centre,
-                turn_rad: 0.0,
-                ..*known
-            };
+        // `known` as seen from this pose: its threshold lowered by how far the points moved.
+        let known_t = known.t_m - known_spread_m;
+        if known_t > 0.0 {
+            let c = best;
+            // The squares' squared distances; one root of the smallest at the end (the root
+            // is monotonic and correctly rounded: the same minimum).
+            let mut c2 = f64::INFINITY;
+            let (mut gaps, mut axes) = (known.gap, known.axis);
             for (i, &[ix, iy]) in known.cells[..known.n as usize].iter().enumerate() {
                 let [sx, sy] = grid.cell_min_corner_m(usize::from(ix), usize::from(iy));
                 let (sep, axis) = packed.separation(&bbox, sx, sy, res);
-                list.gap[i] = sep;
-                list.axis[i] = axis;
-                if sep >= c {
+                gaps[i] = sep;
+                axes[i] = axis;
+                if sep >= c || sep * sep >= c2 {
                     continue;
                 }
                 if sep <= 0.0 {
                     return 0.0;
                 }
-                c = fmin(c, packed.disjoint_square_distance(sx, sy, res));
+                c2 = fmin(c2, packed.disjoint_square_distance2(sx, sy, res));
             }
-            if c <= known.t_m {
-                *found = list;
+            let c = fmin(c, c2.sqrt());
+            if c <= known_t {
+                *found = Near {
+                    t_m: known_t,
+                    border_m: border,
+                    centre,
+                    turn_rad: 0.0,
+                    n: known.n,
+                    cells: known.cells,
+                    gap: gaps,
+                    axis: axes,
+                };
                 return c;
             }
         }
         let [ox, oy] = grid.origin_m();
         // Cells [a, b) that overlap [lo, hi]; a conversion truncates toward 0 and saturates,
         // which is the floor for the non-negative values that matter (no libm call).
+        // A product, not a quotient (a division's latency is on the query's path); its
+        // rounding (a few units in the last place) is covered by widening the range by a
+        // relative 1e-12, so the cells are those of the quotient or more.
+        let inv_res = 1.0 / res;
         let span = |lo: f64, hi: f64, origin: f64, n: usize| -> (usize, usize) {
-            let a = (lo - origin) / res;
-            let b = (hi - origin) / res;
+            let a = (lo - origin) * inv_res * (1.0 - 1e-12);
+            let b = (hi - origin) * inv_res * (1.0 + 1e-12);
             let a = if a > 0.0 { (a as usize).min(n) } else { 0 };
             let b = if b >= 0.0 {
                 ((b as usize).saturating_add(1)).min(n)
@@ -457,6 +476,8 @@ impl FootprintShape {
             centre,
             ..Near::NONE
         };
+        // The measured squares' smallest squared distance (its root taken once, at the end).
+        let mut best2 = f64::INFINITY;
         let cells = grid.cells();
         for iy in ys.0..ys.1 {
             let row = &cells[iy * w + xs.0..iy * w + xs.1];
@@ -485,7 +506,10 @@ impl FootprintShape {
                 if sep <= 0.0 {
                     return 0.0;
                 }
-                best = fmin(best, packed.disjoint_square_distance(sx, sy, res));
+                // A square no nearer than one already measured is listed, not measured.
+                if sep * sep < best2 {
+                    best2 = fmin(best2, packed.disjoint_square_distance2(sx, sy, res));
+                }
                 if (list.n as usize) < NEAR {
                     let i = list.n as usize;
                     // Grid sides fit in u16 (the field's limit is 16 000 cells).
@@ -500,7 +524,7 @@ impl FootprintShape {
             }
         }
         *found = list;
-        best
+        fmin(best, best2.sqrt())
     }
 }
 
@@ -655,6 +679,12 @@ impl<'a> Packed<'a> {
     /// edges are measured. Squared distances, one square root at the end (the root is
     /// monotonic and correctly rounded, so this is the minimum of the distances).
     fn disjoint_square_distance(&self, x0: f64, y0: f64, side: f64) -> f64 {
+        self.disjoint_square_distance2(x0, y0, side).sqrt()
+    }
+
+    /// The square of [`disjoint_square_distance`](Self::disjoint_square_distance).
+    #[inline]
+    fn disjoint_square_distance2(&self, x0: f64, y0: f64, side: f64) -> f64 {
         let (x1, y1) = (x0 + side, y0 + side);
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -694,7 +724,7 @@ impl<'a> Packed<'a> {
         if lo_x <= x0 && hi_y >= y1 {
             corner_to_edges([x0, y1], &mut best2);
         }
-        best2.sqrt()
+        best2
     }
 }
 
@@ -829,6 +859,10 @@ pub struct Scratch {
     /// What each pose's query learnt (current and previous v row, like the brackets).
     near: Vec<Near>,
     prev_near: Vec<Near>,
+    /// How far pose k's points can be from pose k of the previous v (this v row) and of
+    /// the previous ω (this row and Δω): `spread_v[k]`, `spread_w[k]`.
+    spread_v: Vec<f64>,
+    spread_w: Vec<f64>,
 }
 
 /// `max` for numbers known not to be NaN (one instruction, no NaN handling).
@@ -904,6 +938,8 @@ impl Rollouts<'_> {
         }
         scratch.near_lo.resize(steps, 0.0);
         scratch.near_hi.resize(steps, 0.0);
+        scratch.spread_v.resize(steps, 0.0);
+        scratch.spread_w.resize(steps, 0.0);
         scratch.rot.clear();
         scratch.rot.resize(m, [f64::NAN; 2]);
         // No reset: every pose of a row writes its slot before anything reads it (the
@@ -942,6 +978,8 @@ impl Rollouts<'_> {
             rot: rot_cache,
             near,
             prev_near,
+            spread_v: spread_v_table,
+            spread_w: spread_w_table,
         } = scratch;
         let mut admissible_count = 0;
         let mut queries = 0;
@@ -949,6 +987,13 @@ impl Rollouts<'_> {
         for (iv, &v) in self.v.iter().enumerate() {
             let vdt = v * dt;
             let dv = (vdt - vdt_prev).abs() * WIDEN;
+            // Through i32 (a pose index is small): a packed conversion, where usize to f64
+            // takes a sequence of instructions; the same values.
+            for (k, out) in spread_v_table[..steps].iter_mut().enumerate() {
+                *out = dv * ((k + 1) as i32) as f64;
+            }
+            // The Δω that the ω-spread table holds (none yet in this row).
+            let mut table_dw = f64::NAN;
             for (iw, &omega) in self.omega.iter().enumerate() {
                 let i = iv * nw + iw;
                 let (need, too_fast_below) = if self.capture {
@@ -969,14 +1014,21 @@ impl Rollouts<'_> {
                 // How far pose k's points can be from pose k of each neighbour.
                 // Through i32 (a pose index is small): a packed conversion, where usize to
                 // f64 takes a sequence of instructions; the same values.
-                let spread_v = |k: usize| dv * ((k + 1) as i32) as f64;
                 // `(|v|·dt·Δω·dt·k(k+1)/2 + R·(k+1)·Δω·dt)`, factored as (k+1)·(a·k + b): fewer
-                // products, rounding covered by WIDEN.
-                let (spread_a, spread_b) = (vdt.abs() * dw * 0.5, r * dw);
-                let spread_w = |k: usize| {
-                    let kf = ((k + 1) as i32) as f64;
-                    kf * (spread_a * (kf - 1.0) + spread_b) * WIDEN
-                };
+                // products, rounding covered by WIDEN. Tabled once per v row and Δω (the ω
+                // samples are evenly spaced, so once per row): the same values.
+                if iw > 0 && dw.to_bits() != table_dw.to_bits() {
+                    let (spread_a, spread_b) = (vdt.abs() * dw * 0.5, r * dw);
+                    for (k, out) in spread_w_table[..steps].iter_mut().enumerate() {
+                        let kf = ((k + 1) as i32) as f64;
+                        *out = kf * (spread_a * (kf - 1.0) + spread_b) * WIDEN;
+                    }
+                    table_dw = dw;
+                }
+                let spread_v_table = &spread_v_table[..steps];
+                let spread_w_table = &spread_w_table[..steps];
+                let spread_v = |k: usize| spread_v_table[k];
+                let spread_w = |k: usize| spread_w_table[k];
                 {
                     // Branch-free passes over plain slices (brackets are never NaN).
                     let near_lo = &mut near_lo[..steps];
@@ -984,14 +1036,13 @@ impl Rollouts<'_> {
                     if iv > 0 {
                         let prev_lo = &prev_lo[base..base + steps];
                         let prev_hi = &prev_hi[base..base + steps];
-                        for (k, (((lo, hi), &plo), &phi)) in near_lo
+                        for ((((lo, hi), &plo), &phi), &spread) in near_lo
                             .iter_mut()
                             .zip(near_hi.iter_mut())
                             .zip(prev_lo)
                             .zip(prev_hi)
-                            .enumerate()
+                            .zip(spread_v_table)
                         {
-                            let spread = spread_v(k);
                             *lo = plo - spread;
                             *hi = phi + spread;
                         }
@@ -1002,14 +1053,13 @@ impl Rollouts<'_> {
                     if iw > 0 {
                         let left_lo = &row_lo[base - steps..base];
                         let left_hi = &row_hi[base - steps..base];
-                        for (k, (((lo, hi), &llo), &lhi)) in near_lo
+                        for ((((lo, hi), &llo), &lhi), &spread) in near_lo
                             .iter_mut()
                             .zip(near_hi.iter_mut())
                             .zip(left_lo)
                             .zip(left_hi)
-                            .enumerate()
+                            .zip(spread_w_table)
                         {
-                            let spread = spread_w(k);
                             *lo = fmax(*lo, llo - spread);
                             *hi = fmin(*hi, lhi + spread);
                         }
@@ -1096,15 +1146,21 @@ impl Rollouts<'_> {
                         let lim = limit(bound);
                         first = k;
                         let (from, _) = inherit(prev_near, near, k, centre);
-                        let known = inherited(prev_near, near, k, from);
+                        let (done, row) = near.split_at_mut(base);
+                        let known = match from.0 {
+                            1 => &prev_near[base + k],
+                            2 => &done[base - steps + k],
+                            _ => &Near::NONE,
+                        };
                         let c = self.shape.clearance_near_m(
                             self.grid,
                             self.field,
                             centre,
                             rot,
                             lim,
-                            &known,
-                            &mut near[base + k],
+                            known,
+                            from.1,
+                            &mut row[k],
                             vertices,
                         );
                         // The pass below finds an exact bracket closed.
@@ -1120,15 +1176,34 @@ impl Rollouts<'_> {
                         }
                     }
                 }
-                let mut heading = self.pose.heading_rad;
+                // The poses before the first that the loop below would query or measure: each
+                // only copies its neighbours' brackets (no query yet, so no bound of its own),
+                // which slices do without the loop's per-pose branches.
+                let k0 = if collided || too_fast {
+                    0
+                } else {
+                    near_lo[..steps]
+                        .iter()
+                        .zip(&near_hi[..steps])
+                        .position(|(&lo, &hi)| !(lo - BRACKET_MARGIN_M > bound || lo == hi))
+                        .unwrap_or(steps)
+                };
+                row_lo[base..base + k0].copy_from_slice(&near_lo[..k0]);
+                row_hi[base..base + k0].copy_from_slice(&near_hi[..k0]);
+                for (j, slot) in near[base..base + k0].iter_mut().enumerate() {
+                    if j != first {
+                        slot.t_m = f64::NEG_INFINITY;
+                    }
+                }
+                // The heading after `turns` steps, summed as step_pose does, advanced only
+                // when a query needs it.
+                let (mut heading, mut turns) = (self.pose.heading_rad, 0);
                 // The last pose of this rollout that was queried (its slot), and how far the
                 // poses since can have moved and turned from it.
                 let mut own: Option<(usize, f64, f64)> = None;
                 let turn_step = (omega * dt).abs() * WIDEN;
-                let mut k = 0;
+                let mut k = k0;
                 while k < steps && !collided && !too_fast {
-                    // Pose k carries the heading after k + 1 steps, summed as step_pose does.
-                    heading += omega * dt;
                     if let Some((_, spread, turn)) = &mut own {
                         *spread += step;
                         *turn += turn_step;
@@ -1154,28 +1229,40 @@ impl Rollouts<'_> {
                         lo_dir = fmax(lo_dir, near[slot].lower_bound_m(spread, turn, centre, r));
                     }
                     let lo = fmax(lo, lo_dir);
-                    let known = inherited(prev_near, near, k, from);
                     if lo - BRACKET_MARGIN_M > bound {
                         // The neighbours' gaps along their axes clear the bound.
                         row_lo[base + k] = lo;
                         row_hi[base + k] = hi;
-                        near[base + k] = known;
+                        near[base + k] = inherited(prev_near, near, k, from);
                         own_lo = lo - step;
                         k += 1;
                         continue;
+                    }
+                    // Pose k carries the heading after k + 1 steps.
+                    while turns <= k {
+                        heading += omega * dt;
+                        turns += 1;
                     }
                     let rot = self.rotation(rot_cache, iw, k, heading);
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
+                    // The inherited list, borrowed (not copied) beside this pose's slot.
+                    let (done, row) = near.split_at_mut(base);
+                    let known = match from.0 {
+                        1 => &prev_near[base + k],
+                        2 => &done[base - steps + k],
+                        _ => &Near::NONE,
+                    };
                     let c = self.shape.clearance_near_m(
                         self.grid,
                         self.field,
                         centre,
                         rot,
                         lim,
-                        &known,
-                        &mut near[base + k],
+                        known,
+                        from.1,
+                        &mut row[k],
                         vertices,
                     );
                     if c < lim {
