@@ -9,36 +9,9 @@ use dwa_planner::{
     Params, PlanRequest, Planner, Pose, Run, Twist,
 };
 
-/// Counts this thread's allocations (thread-local, so the other tests of this binary, running
-/// in parallel, do not disturb the count); forwards to the system allocator unchanged.
-struct Counting;
+mod counting_alloc;
 
-thread_local! {
-    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-fn count_allocation() {
-    // During thread teardown the counter may be gone: nothing to count then.
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-// SAFETY: forwards to the system allocator unchanged; only counts calls.
-unsafe impl std::alloc::GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        count_allocation();
-        std::alloc::System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        std::alloc::System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
-        count_allocation();
-        std::alloc::System.realloc(ptr, layout, new_size)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+use counting_alloc::allocations;
 
 /// SplitMix64, so the test needs no external state.
 struct Rng(u64);
@@ -656,11 +629,11 @@ fn footprint_planning_cycles_do_not_allocate_once_grown() {
     for i in 0..poses.len() {
         planner.plan_with_grid(&request(i), Some(&grid));
     }
-    let before = ALLOCATIONS.with(|c| c.get());
+    let before = allocations();
     for i in 0..poses.len() {
         std::hint::black_box(planner.plan_with_grid(&request(i), Some(&grid)));
     }
-    let allocations = ALLOCATIONS.with(|c| c.get()) - before;
+    let allocations = allocations() - before;
     assert!(poses.len() > 100, "{} cycles", poses.len());
     assert_eq!(
         allocations,

@@ -3,30 +3,10 @@
 //! Its own test binary, because it installs a counting global allocator.
 
 use dwa_planner::FuzzySystem;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
+mod counting_alloc;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged; only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        System.realloc(ptr, layout, new_size)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+use counting_alloc::allocations;
 
 #[test]
 fn infer_into_does_not_allocate() {
@@ -40,16 +20,15 @@ fn infer_into_does_not_allocate() {
         .chain([(f64::NAN, f64::INFINITY), (f64::NEG_INFINITY, f64::NAN)])
         .collect();
     let mut sum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for &(d_o, d_g) in &inputs {
         let (b, g, t) = controller.infer_into(d_o, d_g, &mut strengths);
         sum += b + g + t;
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sum.is_finite());
-    // The test harness runs tests on other threads too, but this binary has only this test.
     assert_eq!(after - before, 0, "infer_into allocated");
     // And the allocating variant does allocate (the counter works).
     let _ = controller.infer(0.5, 5.0);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after);
+    assert!(allocations() > after);
 }
