@@ -329,18 +329,19 @@ impl FootprintShape {
             centre,
             rot,
             limit_m,
-            &Near::NONE,
+            (&Near::NONE, f64::NEG_INFINITY),
             0.0,
             &mut found,
             scratch,
         )
+        .0
     }
 
     /// [`clearance_below_m`](Self::clearance_below_m), with what a nearby pose learnt.
     ///
-    /// `known` lists squares such that every other obstacle square is at least `known.t_m`
-    /// from this polygon (a neighbour's list, its threshold lowered by how far the points
-    /// can have moved). When one of them, the border or the limit comes within that
+    /// `known` lists squares such that every other obstacle square is at least its threshold
+    /// `T_k − known_spread_m` from this polygon (a neighbour's list and threshold `T_k`, the
+    /// threshold lowered by how far the points can have moved). When one of them, the border or the limit comes within that
     /// threshold, it is the answer and nothing is scanned.
     ///
     /// Otherwise the nearest obstacle square, if nearer than `T` (the limit, lowered by the
@@ -350,7 +351,9 @@ impl FootprintShape {
     /// without any scan) and at each vertex (a point of the polygon: an upper bound).
     ///
     /// `found` receives this pose's list: the squares that came within `T` (all of them,
-    /// when they fit), with threshold `T`.
+    /// when they fit); the threshold `T` is returned beside the clearance (`−∞`: nothing
+    /// known, the rest of `found` is then not to be read). Thresholds live apart from the
+    /// lists so that forgetting a list is one store into a dense array.
     #[allow(clippy::too_many_arguments)]
     fn clearance_near_m(
         &self,
@@ -359,17 +362,16 @@ impl FootprintShape {
         centre: [f64; 2],
         rot: [f64; 2],
         limit_m: f64,
-        known: &Near,
+        (known, known_t_m): (&Near, f64),
         known_spread_m: f64,
         found: &mut Near,
         scratch: &mut Vec<[f64; 2]>,
-    ) -> f64 {
-        // Nothing known, unless set below (the rest of the slot is read only with a
-        // threshold).
-        found.t_m = f64::NEG_INFINITY;
+    ) -> (f64, f64) {
+        // Nothing known (threshold −∞), unless set below.
+        const NOTHING: f64 = f64::NEG_INFINITY;
         found.n = 0;
         if limit_m <= 0.0 {
-            return limit_m;
+            return (limit_m, NOTHING);
         }
         let packed = self.place_packed(centre, rot, scratch);
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
@@ -390,12 +392,12 @@ impl FootprintShape {
         let border = fmin(fmin(lo_x - x0, x1 - hi_x), fmin(lo_y - y0, y1 - hi_y));
         let mut best = fmin(limit_m, fmax(border, 0.0));
         if best <= 0.0 {
-            return 0.0;
+            return (0.0, NOTHING);
         }
         let res = grid.resolution_m();
         let (w, h) = (grid.width(), grid.height());
         // `known` as seen from this pose: its threshold lowered by how far the points moved.
-        let known_t = known.t_m - known_spread_m;
+        let known_t = known_t_m - known_spread_m;
         if known_t > 0.0 {
             let c = best;
             // The squares' squared distances; one root of the smallest at the end (the root
@@ -411,14 +413,13 @@ impl FootprintShape {
                     continue;
                 }
                 if sep <= 0.0 {
-                    return 0.0;
+                    return (0.0, NOTHING);
                 }
                 c2 = fmin(c2, packed.disjoint_square_distance2(sx, sy, res));
             }
             let c = fmin(c, c2.sqrt());
             if c <= known_t {
                 *found = Near {
-                    t_m: known_t,
                     border_m: border,
                     centre,
                     turn_rad: 0.0,
@@ -427,7 +428,7 @@ impl FootprintShape {
                     gap: gaps,
                     axis: axes,
                 };
-                return c;
+                return (c, known_t);
             }
         }
         let [ox, oy] = grid.origin_m();
@@ -455,14 +456,14 @@ impl FootprintShape {
             // Every point of the polygon is within R of the centre: clearance ≥ D − R.
             let d = field.distance_capped_m(centre[0], centre[1], best + r);
             if d - r >= best {
-                return best;
+                return (best, NOTHING);
             }
             for v in packed.vertices {
                 best = best.min(field.distance_capped_m(v[0], v[1], best));
             }
             if best <= 0.0 {
                 // A vertex in an obstacle.
-                return 0.0;
+                return (0.0, NOTHING);
             }
             xs = span(lo_x - best, hi_x + best, ox, w);
             ys = span(lo_y - best, hi_y + best, oy, h);
@@ -470,8 +471,8 @@ impl FootprintShape {
         // Every square not measured below is at least `t` away.
         let t = best;
         let reach = t + r;
+        let mut list_t = t;
         let mut list = Near {
-            t_m: t,
             border_m: border,
             centre,
             ..Near::NONE
@@ -504,7 +505,7 @@ impl FootprintShape {
                     continue;
                 }
                 if sep <= 0.0 {
-                    return 0.0;
+                    return (0.0, NOTHING);
                 }
                 // A square no nearer than one already measured is listed, not measured.
                 if sep * sep < best2 {
@@ -519,12 +520,12 @@ impl FootprintShape {
                     list.n += 1;
                 } else {
                     // Too many to keep: nothing is known for the neighbours.
-                    list.t_m = f64::NEG_INFINITY;
+                    list_t = NOTHING;
                 }
             }
         }
         *found = list;
-        fmin(best, best2.sqrt())
+        (fmin(best, best2.sqrt()), list_t)
     }
 }
 
@@ -532,12 +533,12 @@ impl FootprintShape {
 const NEAR: usize = 2;
 
 /// What one pose's query learnt, for its neighbours: every obstacle square not in `cells`
-/// (cell indices `[ix, iy]`) is at least `t_m` from the pose's polygon; the polygon is
+/// (cell indices `[ix, iy]`) is at least its threshold (kept beside it, see
+/// [`FootprintShape::clearance_near_m`]) from the pose's polygon; the polygon is
 /// `border_m` from the map's outside; and listed square i is at least `gap[i]` away along
 /// the unit axis `axis[i]` (see [`Packed::separation`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Near {
-    t_m: f64,
     border_m: f64,
     /// The rotation centre of the pose that measured the gaps.
     centre: [f64; 2],
@@ -552,7 +553,6 @@ pub(crate) struct Near {
 impl Near {
     /// Nothing known.
     const NONE: Self = Self {
-        t_m: f64::NEG_INFINITY,
         border_m: f64::NEG_INFINITY,
         centre: [0.0; 2],
         turn_rad: 0.0,
@@ -564,11 +564,10 @@ impl Near {
 
     /// The same knowledge for a pose whose points are at most `spread_m` from this one's
     /// and whose heading is at most `turn_rad` from it (the clearance to any set is
-    /// 1-Lipschitz in how far the points move).
+    /// 1-Lipschitz in how far the points move); its threshold is this one's less `spread_m`.
     #[inline]
     fn moved(&self, spread_m: f64, turn_rad: f64) -> Self {
         Self {
-            t_m: self.t_m - spread_m,
             border_m: self.border_m - spread_m,
             turn_rad: self.turn_rad + turn_rad,
             ..*self
@@ -580,14 +579,21 @@ impl Near {
     /// polygon moved by `d` (the centres' offset) and turned by at most `turn` has every
     /// point's `p·u` changed by at least `d·u − r·turn`, so the gap stays at least
     /// `gap[i] + d·u − r·turn`; every other square is at least `t_m` away and the outside
-    /// `border_m`. `-∞` when nothing is known. A pose moving along a wall keeps its gap to
+    /// `border_m`. `-∞` when nothing is known. `t_m` is this list's threshold. A pose moving along a wall keeps its gap to
     /// it, which the isotropic spreads cannot see.
     /// `moved(spread_m, turn_rad).lower_bound_m(..)` without the copy.
     #[inline]
-    fn lower_bound_m(&self, spread_m: f64, turn_rad: f64, centre: [f64; 2], r_m: f64) -> f64 {
+    fn lower_bound_m(
+        &self,
+        t_m: f64,
+        spread_m: f64,
+        turn_rad: f64,
+        centre: [f64; 2],
+        r_m: f64,
+    ) -> f64 {
         let rot = r_m * (self.turn_rad + turn_rad);
         let (dx, dy) = (centre[0] - self.centre[0], centre[1] - self.centre[1]);
-        let mut lo = fmin(self.t_m, self.border_m) - spread_m;
+        let mut lo = fmin(t_m, self.border_m) - spread_m;
         for (gap, axis) in self.gap.iter().zip(&self.axis).take(self.n as usize) {
             lo = fmin(lo, gap + dx * axis[0] + dy * axis[1] - rot);
         }
@@ -850,15 +856,15 @@ pub struct Scratch {
     hi: Vec<f64>,
     prev_lo: Vec<f64>,
     prev_hi: Vec<f64>,
-    /// The neighbours' widened brackets of the candidate being evaluated.
-    near_lo: Vec<f64>,
-    near_hi: Vec<f64>,
     /// `(sin, cos)` of the heading of pose k of ω sample iw (`iw * steps + k`), NaN until
     /// first needed: every v shares the headings, so each is computed once per cycle.
     rot: Vec<[f64; 2]>,
     /// What each pose's query learnt (current and previous v row, like the brackets).
     near: Vec<Near>,
     prev_near: Vec<Near>,
+    /// Their thresholds (`−∞`: nothing known), apart so that forgetting is dense stores.
+    near_t: Vec<f64>,
+    prev_near_t: Vec<f64>,
     /// How far pose k's points can be from pose k of the previous v (this v row) and of
     /// the previous ω (this row and Δω): `spread_v[k]`, `spread_w[k]`.
     spread_v: Vec<f64>,
@@ -883,6 +889,65 @@ fn fmin(a: f64, b: f64) -> f64 {
     } else {
         b
     }
+}
+
+/// Writes a candidate's brackets from its neighbours' (`a`, and `b` when both exist), each
+/// widened by how far their poses can be (`spread_*`): `lo = max(a_lo − sa, b_lo − sb)`,
+/// `hi = min(a_hi + sa, b_hi + sb)`, and returns the smallest `hi`. Branch-free (brackets are
+/// never NaN), in blocks of four, whose lanes keep four independent minima, not one chain of
+/// dependent compares; the same operations in any order give the same values.
+#[inline]
+// Indexed loops over slices cut to one length: no bounds checks, straight-line blocks.
+#[allow(clippy::type_complexity, clippy::needless_range_loop)]
+fn widen_brackets(
+    out: (&mut [f64], &mut [f64]),
+    a: (&[f64], &[f64]),
+    spread_a: &[f64],
+    b: Option<((&[f64], &[f64]), &[f64])>,
+) -> f64 {
+    let n = out.0.len();
+    let (lo, hi) = (out.0, &mut out.1[..n]);
+    let (a_lo, a_hi, sa) = (&a.0[..n], &a.1[..n], &spread_a[..n]);
+    let mut lanes = [f64::INFINITY; 4];
+    let blocks = n / 4 * 4;
+    match b {
+        Some(((b_lo, b_hi), sb)) => {
+            let (b_lo, b_hi, sb) = (&b_lo[..n], &b_hi[..n], &sb[..n]);
+            for k0 in (0..blocks).step_by(4) {
+                for j in 0..4 {
+                    let k = k0 + j;
+                    lo[k] = fmax(a_lo[k] - sa[k], b_lo[k] - sb[k]);
+                    let h = fmin(a_hi[k] + sa[k], b_hi[k] + sb[k]);
+                    hi[k] = h;
+                    lanes[j] = fmin(lanes[j], h);
+                }
+            }
+            for k in blocks..n {
+                lo[k] = fmax(a_lo[k] - sa[k], b_lo[k] - sb[k]);
+                let h = fmin(a_hi[k] + sa[k], b_hi[k] + sb[k]);
+                hi[k] = h;
+                lanes[k - blocks] = fmin(lanes[k - blocks], h);
+            }
+        }
+        None => {
+            for k0 in (0..blocks).step_by(4) {
+                for j in 0..4 {
+                    let k = k0 + j;
+                    lo[k] = a_lo[k] - sa[k];
+                    let h = a_hi[k] + sa[k];
+                    hi[k] = h;
+                    lanes[j] = fmin(lanes[j], h);
+                }
+            }
+            for k in blocks..n {
+                lo[k] = a_lo[k] - sa[k];
+                let h = a_hi[k] + sa[k];
+                hi[k] = h;
+                lanes[k - blocks] = fmin(lanes[k - blocks], h);
+            }
+        }
+    }
+    fmin(fmin(lanes[0], lanes[1]), fmin(lanes[2], lanes[3]))
 }
 
 /// A pose is skipped only if its lower bracket is above the bound by this much (metres).
@@ -936,8 +1001,6 @@ impl Rollouts<'_> {
         ] {
             buffer.resize(m, 0.0);
         }
-        scratch.near_lo.resize(steps, 0.0);
-        scratch.near_hi.resize(steps, 0.0);
         scratch.spread_v.resize(steps, 0.0);
         scratch.spread_w.resize(steps, 0.0);
         scratch.rot.clear();
@@ -946,6 +1009,9 @@ impl Rollouts<'_> {
         // previous row's only from the second row on), and the lists are large.
         for buffer in [&mut scratch.near, &mut scratch.prev_near] {
             buffer.resize(m, Near::NONE);
+        }
+        for buffer in [&mut scratch.near_t, &mut scratch.prev_near_t] {
+            buffer.resize(m, f64::NEG_INFINITY);
         }
         // One cap for every query of the cycle, above what any candidate needs (with
         // headroom).
@@ -973,11 +1039,11 @@ impl Rollouts<'_> {
             hi: row_hi,
             prev_lo,
             prev_hi,
-            near_lo,
-            near_hi,
             rot: rot_cache,
             near,
             prev_near,
+            near_t,
+            prev_near_t: prev_t,
             spread_v: spread_v_table,
             spread_w: spread_w_table,
         } = scratch;
@@ -1029,93 +1095,70 @@ impl Rollouts<'_> {
                 let spread_w_table = &spread_w_table[..steps];
                 let spread_v = |k: usize| spread_v_table[k];
                 let spread_w = |k: usize| spread_w_table[k];
-                {
-                    // Branch-free passes over plain slices (brackets are never NaN).
-                    let near_lo = &mut near_lo[..steps];
-                    let near_hi = &mut near_hi[..steps];
-                    if iv > 0 {
-                        let prev_lo = &prev_lo[base..base + steps];
-                        let prev_hi = &prev_hi[base..base + steps];
-                        for ((((lo, hi), &plo), &phi), &spread) in near_lo
-                            .iter_mut()
-                            .zip(near_hi.iter_mut())
-                            .zip(prev_lo)
-                            .zip(prev_hi)
-                            .zip(spread_v_table)
-                        {
-                            *lo = plo - spread;
-                            *hi = phi + spread;
+                // This candidate's brackets, written straight into its row slots (the loop
+                // below tightens them in place): the neighbours' brackets widened by how far
+                // their poses can be, in one branch-free pass (brackets are never NaN), and the
+                // smallest upper bracket in four independent lanes, not one chain of 30
+                // dependent compares. The same operations as separate passes (the previous v
+                // first, then the previous ω): the same values.
+                let best_hi = {
+                    let (left_lo, cand_lo) = row_lo.split_at_mut(base);
+                    let (left_hi, cand_hi) = row_hi.split_at_mut(base);
+                    let cand = (&mut cand_lo[..steps], &mut cand_hi[..steps]);
+                    let prev = (&prev_lo[base..base + steps], &prev_hi[base..base + steps]);
+                    let left = (
+                        &left_lo[base.saturating_sub(steps)..],
+                        &left_hi[base.saturating_sub(steps)..],
+                    );
+                    match (iv > 0, iw > 0) {
+                        (true, true) => {
+                            widen_brackets(cand, prev, spread_v_table, Some((left, spread_w_table)))
                         }
-                    } else {
-                        near_lo.fill(f64::NEG_INFINITY);
-                        near_hi.fill(f64::INFINITY);
-                    }
-                    if iw > 0 {
-                        let left_lo = &row_lo[base - steps..base];
-                        let left_hi = &row_hi[base - steps..base];
-                        for ((((lo, hi), &llo), &lhi), &spread) in near_lo
-                            .iter_mut()
-                            .zip(near_hi.iter_mut())
-                            .zip(left_lo)
-                            .zip(left_hi)
-                            .zip(spread_w_table)
-                        {
-                            *lo = fmax(*lo, llo - spread);
-                            *hi = fmin(*hi, lhi + spread);
+                        (true, false) => widen_brackets(cand, prev, spread_v_table, None),
+                        // fmax(−∞, x) = x and fmin(+∞, x) = x.
+                        (false, true) => widen_brackets(cand, left, spread_w_table, None),
+                        (false, false) => {
+                            cand.0.fill(f64::NEG_INFINITY);
+                            cand.1.fill(f64::INFINITY);
+                            f64::INFINITY
                         }
                     }
-                }
-                // Four independent minima, not one chain of 30 dependent compares.
-                let mut lanes = [f64::INFINITY; 4];
-                let chunks = near_hi[..steps].chunks_exact(4);
-                let rest = chunks.remainder();
-                for chunk in chunks {
-                    for (lane, &h) in lanes.iter_mut().zip(chunk) {
-                        *lane = fmin(*lane, h);
-                    }
-                }
-                for (lane, &h) in lanes.iter_mut().zip(rest) {
-                    *lane = fmin(*lane, h);
-                }
-                let best_hi = fmin(fmin(lanes[0], lanes[1]), fmin(lanes[2], lanes[3]));
+                };
                 // What pose k (centre at `centre`) inherits from its neighbours' queries: the
                 // list with the higher threshold, and the better directional lower bound.
                 // Pose k of the previous v has the same heading; of the previous ω, one
                 // turned by (k + 1)·Δω·dt.
                 // Which list it inherits is named, not copied: (source, spread, turn), the
                 // source 1 for the previous v, 2 for the previous ω, 0 for none.
-                let inherit = |prev_near: &[Near], near: &[Near], k: usize, centre: [f64; 2]| {
+                // The thresholds are read from their dense arrays first: the lists only when
+                // there is one.
+                let inherit = |(prev_t, prev_near): (&[f64], &[Near]),
+                               (near_t, near): (&[f64], &[Near]),
+                               k: usize,
+                               centre: [f64; 2]| {
                     let (mut from, mut t, mut lo) =
                         ((0u8, 0.0, 0.0), f64::NEG_INFINITY, f64::NEG_INFINITY);
                     if iv > 0 {
-                        let (src, spread) = (&prev_near[base + k], spread_v(k));
-                        if src.t_m > f64::NEG_INFINITY {
-                            lo = src.lower_bound_m(spread, 0.0, centre, r);
-                            t = src.t_m - spread;
+                        let (src_t, spread) = (prev_t[base + k], spread_v(k));
+                        if src_t > f64::NEG_INFINITY {
+                            let src = &prev_near[base + k];
+                            lo = src.lower_bound_m(src_t, spread, 0.0, centre, r);
+                            t = src_t - spread;
                             from = (1, spread, 0.0);
                         }
                     }
                     if iw > 0 {
-                        let (src, spread) = (&near[base - steps + k], spread_w(k));
-                        if src.t_m > f64::NEG_INFINITY {
+                        let (src_t, spread) = (near_t[base - steps + k], spread_w(k));
+                        if src_t > f64::NEG_INFINITY {
+                            let src = &near[base - steps + k];
                             let turn = (k + 1) as f64 * dw;
-                            lo = fmax(lo, src.lower_bound_m(spread, turn, centre, r));
-                            if src.t_m - spread > t {
+                            lo = fmax(lo, src.lower_bound_m(src_t, spread, turn, centre, r));
+                            if src_t - spread > t {
                                 from = (2, spread, turn);
                             }
                         }
                     }
                     (from, lo)
-                };
-                let inherited = |prev_near: &[Near],
-                                 near: &[Near],
-                                 k: usize,
-                                 from: (u8, f64, f64)| {
-                    match from.0 {
-                        1 => prev_near[base + k].moved(from.1, from.2),
-                        2 => near[base - steps + k].moved(from.1, from.2),
-                        _ => Near::NONE,
-                    }
                 };
                 let step = (vdt.abs() + r * (omega * dt).abs()) * WIDEN;
                 let mut bound = need.min(best_hi);
@@ -1127,11 +1170,14 @@ impl Rollouts<'_> {
                 let mut too_fast = best_hi < too_fast_below;
                 let limit = |bound: f64| ((bound + QUERY_HEADROOM_M) * WIDEN).min(query_cap);
                 // The pose queried before the pass below (its list is its own).
-                let mut first = usize::MAX;
+                let (mut first, mut first_t) = (usize::MAX, f64::NEG_INFINITY);
                 // The pose with the lowest upper bracket first: most likely the minimum, its
                 // value lets most others be skipped.
                 if best_hi.is_finite() && !collided && !too_fast {
-                    if let Some(k) = near_hi.iter().position(|&h| h == best_hi) {
+                    if let Some(k) = row_hi[base..base + steps]
+                        .iter()
+                        .position(|&h| h == best_hi)
+                    {
                         let mut heading = self.pose.heading_rad;
                         for _ in 0..=k {
                             heading += omega * dt;
@@ -1145,14 +1191,14 @@ impl Rollouts<'_> {
                         // Its upper bracket is below the limit, so this is exact.
                         let lim = limit(bound);
                         first = k;
-                        let (from, _) = inherit(prev_near, near, k, centre);
+                        let (from, _) = inherit((prev_t, prev_near), (near_t, near), k, centre);
                         let (done, row) = near.split_at_mut(base);
                         let known = match from.0 {
-                            1 => &prev_near[base + k],
-                            2 => &done[base - steps + k],
-                            _ => &Near::NONE,
+                            1 => (&prev_near[base + k], prev_t[base + k]),
+                            2 => (&done[base - steps + k], near_t[base - steps + k]),
+                            _ => (&Near::NONE, f64::NEG_INFINITY),
                         };
-                        let c = self.shape.clearance_near_m(
+                        let (c, found_t) = self.shape.clearance_near_m(
                             self.grid,
                             self.field,
                             centre,
@@ -1163,37 +1209,37 @@ impl Rollouts<'_> {
                             &mut row[k],
                             vertices,
                         );
+                        near_t[base + k] = found_t;
+                        first_t = found_t;
                         // The pass below finds an exact bracket closed.
                         if c < lim {
-                            near_lo[k] = c;
-                            near_hi[k] = c;
+                            row_lo[base + k] = c;
+                            row_hi[base + k] = c;
                             min_c = fmin(min_c, c);
                             bound = fmin(bound, c);
                             collided = c <= 0.0;
                             too_fast = c < too_fast_below;
                         } else {
-                            near_lo[k] = fmax(near_lo[k], lim);
+                            row_lo[base + k] = fmax(row_lo[base + k], lim);
                         }
                     }
                 }
                 // The poses before the first that the loop below would query or measure: each
-                // only copies its neighbours' brackets (no query yet, so no bound of its own),
-                // which slices do without the loop's per-pose branches.
+                // keeps its neighbours' brackets (no query yet, so no bound of its own), already
+                // in place, so the loop starts past them.
                 let k0 = if collided || too_fast {
                     0
                 } else {
-                    near_lo[..steps]
+                    row_lo[base..base + steps]
                         .iter()
-                        .zip(&near_hi[..steps])
+                        .zip(&row_hi[base..base + steps])
                         .position(|(&lo, &hi)| !(lo - BRACKET_MARGIN_M > bound || lo == hi))
                         .unwrap_or(steps)
                 };
-                row_lo[base..base + k0].copy_from_slice(&near_lo[..k0]);
-                row_hi[base..base + k0].copy_from_slice(&near_hi[..k0]);
-                for (j, slot) in near[base..base + k0].iter_mut().enumerate() {
-                    if j != first {
-                        slot.t_m = f64::NEG_INFINITY;
-                    }
+                // Their lists forgotten (but the first pose's, which is its own).
+                near_t[base..base + k0].fill(f64::NEG_INFINITY);
+                if first < k0 {
+                    near_t[base + first] = first_t;
                 }
                 // The heading after `turns` steps, summed as step_pose does, advanced only
                 // when a query needs it.
@@ -1208,13 +1254,12 @@ impl Rollouts<'_> {
                         *spread += step;
                         *turn += turn_step;
                     }
-                    let lo = fmax(near_lo[k], own_lo);
-                    let hi = near_hi[k];
+                    let lo = fmax(row_lo[base + k], own_lo);
+                    let hi = row_hi[base + k];
                     if lo - BRACKET_MARGIN_M > bound || lo == hi {
                         row_lo[base + k] = lo;
-                        row_hi[base + k] = hi;
                         if k != first {
-                            near[base + k].t_m = f64::NEG_INFINITY;
+                            near_t[base + k] = f64::NEG_INFINITY;
                         }
                         own_lo -= step;
                         k += 1;
@@ -1224,16 +1269,25 @@ impl Rollouts<'_> {
                         self.pose.x + vdt * self.shape_x[k * nw + iw],
                         self.pose.y + vdt * self.shape_y[k * nw + iw],
                     ];
-                    let (from, mut lo_dir) = inherit(prev_near, near, k, centre);
+                    let (from, mut lo_dir) =
+                        inherit((prev_t, prev_near), (near_t, near), k, centre);
                     if let Some((slot, spread, turn)) = own {
-                        lo_dir = fmax(lo_dir, near[slot].lower_bound_m(spread, turn, centre, r));
+                        let own_bound =
+                            near[slot].lower_bound_m(near_t[slot], spread, turn, centre, r);
+                        lo_dir = fmax(lo_dir, own_bound);
                     }
                     let lo = fmax(lo, lo_dir);
                     if lo - BRACKET_MARGIN_M > bound {
                         // The neighbours' gaps along their axes clear the bound.
                         row_lo[base + k] = lo;
-                        row_hi[base + k] = hi;
-                        near[base + k] = inherited(prev_near, near, k, from);
+                        // The inherited list, moved to this pose.
+                        let (list, t) = match from.0 {
+                            1 => (&prev_near[base + k], prev_t[base + k]),
+                            2 => (&near[base - steps + k], near_t[base - steps + k]),
+                            _ => (&Near::NONE, f64::NEG_INFINITY),
+                        };
+                        near[base + k] = list.moved(from.1, from.2);
+                        near_t[base + k] = t - from.1;
                         own_lo = lo - step;
                         k += 1;
                         continue;
@@ -1250,11 +1304,11 @@ impl Rollouts<'_> {
                     // The inherited list, borrowed (not copied) beside this pose's slot.
                     let (done, row) = near.split_at_mut(base);
                     let known = match from.0 {
-                        1 => &prev_near[base + k],
-                        2 => &done[base - steps + k],
-                        _ => &Near::NONE,
+                        1 => (&prev_near[base + k], prev_t[base + k]),
+                        2 => (&done[base - steps + k], near_t[base - steps + k]),
+                        _ => (&Near::NONE, f64::NEG_INFINITY),
                     };
-                    let c = self.shape.clearance_near_m(
+                    let (c, found_t) = self.shape.clearance_near_m(
                         self.grid,
                         self.field,
                         centre,
@@ -1265,6 +1319,7 @@ impl Rollouts<'_> {
                         &mut row[k],
                         vertices,
                     );
+                    near_t[base + k] = found_t;
                     if c < lim {
                         row_lo[base + k] = c;
                         row_hi[base + k] = c;
@@ -1281,13 +1336,10 @@ impl Rollouts<'_> {
                     own = Some((base + k, 0.0, 0.0));
                     k += 1;
                 }
-                // Poses not reached keep their neighbours' brackets.
-                row_lo[base + k..base + steps].copy_from_slice(&near_lo[k..steps]);
-                row_hi[base + k..base + steps].copy_from_slice(&near_hi[k..steps]);
-                for (j, slot) in near[base + k..base + steps].iter_mut().enumerate() {
-                    if k + j != first {
-                        slot.t_m = f64::NEG_INFINITY;
-                    }
+                // Poses not reached keep their neighbours' brackets (already in place).
+                near_t[base + k..base + steps].fill(f64::NEG_INFINITY);
+                if (k..steps).contains(&first) {
+                    near_t[base + first] = first_t;
                 }
                 let clearance = min_c.min(best_hi).min(need);
                 out.clearance[i] = clearance;
@@ -1301,6 +1353,7 @@ impl Rollouts<'_> {
             std::mem::swap(row_lo, prev_lo);
             std::mem::swap(row_hi, prev_hi);
             std::mem::swap(near, prev_near);
+            std::mem::swap(near_t, prev_t);
             vdt_prev = vdt;
         }
         (admissible_count, queries)
