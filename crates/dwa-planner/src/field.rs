@@ -46,6 +46,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::cell_buffer::CellBuffer;
 use crate::grid::{CellRect, Grid};
 
 /// The default radius within which answers come from the per-cell lists (metres). The planner
@@ -122,12 +123,13 @@ impl Slots for WideList {
 
     #[inline(always)]
     fn from_offsets(offsets: &[[i8; 2]; SLOTS], i: i32, j: i32) -> Self {
-        let mut s = [0; 2 * SLOTS];
-        for (k, &[a, b]) in offsets.iter().enumerate() {
-            s[2 * k] = (i + i32::from(a)) as i16;
-            s[2 * k + 1] = (j + i32::from(b)) as i16;
-        }
-        Self(s)
+        // Lane by lane over the flattened pairs, a shape the compiler turns into a few
+        // vector instructions. In range: grid sides fit `i16` (`MAX_SIDE_CELLS`).
+        let flat = offsets.as_flattened();
+        let base = [i as i16, j as i16];
+        Self(std::array::from_fn(|k| {
+            base[k % 2].wrapping_add(i16::from(flat[k]))
+        }))
     }
 
     #[inline(always)]
@@ -200,16 +202,16 @@ pub struct DistanceField {
     /// `radius_cells²` in cell units².
     radius2_cells: f64,
     /// Per cell (`iy * width + ix`).
-    lists: Vec<WideList>,
+    lists: CellBuffer<WideList>,
     /// The rest of the lists longer than the inline slots, by cell index.
     overflow: BTreeMap<u32, Box<[Square]>>,
     /// Per cell: 1 + row of the nearest obstacle at or below it in its column, 0 = none.
-    below: Vec<u16>,
+    below: CellBuffer<u16>,
     /// Per cell: row of the nearest obstacle at or above it in its column, `height` = none.
-    above: Vec<u16>,
+    above: CellBuffer<u16>,
     /// Occupancy with the border ring: `(width + 2) × (height + 2)`, cell (a, b) at
     /// `(b + 1) · (width + 2) + a + 1`.
-    padded: Vec<bool>,
+    padded: CellBuffer<bool>,
     /// How lists are computed: per cell by scanning outward (cheapest when obstacles are
     /// near everywhere) or by row sweeps (cheapest on sparse grids). Both give the same
     /// squares; chosen once from the obstacle density so that updates match the build.
@@ -280,11 +282,11 @@ impl DistanceField {
             radius_cells,
             radius2_cells: f64::from(radius_cells) * f64::from(radius_cells),
             // Grown a row at a time by the build below (each cell written once, in order).
-            lists: Vec::with_capacity(cells),
+            lists: CellBuffer::with_capacity(cells),
             overflow: BTreeMap::new(),
-            below: vec![0; cells],
-            above: vec![0; cells],
-            padded: vec![true; (width + 2) * (height + 2)],
+            below: CellBuffer::filled(cells, 0),
+            above: CellBuffer::filled(cells, 0),
+            padded: CellBuffer::filled((width + 2) * (height + 2), true),
             // At 5 % obstacles and more the outward scans stop within a few cells.
             scan_cells: grid.obstacle_count() * 20 >= cells,
         };
@@ -484,46 +486,45 @@ impl DistanceField {
     /// Recomputes `below` and `above` for the columns `[c0, c1)`, a row at a time from the
     /// row before (whole-row slices, so the selects vectorise).
     fn build_columns(&mut self, grid: &Grid, c0: usize, c1: usize) {
+        /// One row of either array: `mark` where occupied, else the row before's value. A
+        /// function of its own, so that the slices are known not to overlap and the select
+        /// vectorises (inlined into the loop below it stayed a mispredicted branch per cell,
+        /// 3x slower on random grids).
+        #[inline(never)]
+        fn mark_row(out: &mut [u16], prev: &[u16], occupied: &[bool], mark: u16) {
+            for ((o, &p), &c) in out.iter_mut().zip(prev).zip(occupied) {
+                let mask = u16::from(c).wrapping_neg();
+                *o = (mark & mask) | (p & !mask);
+            }
+        }
         let (w, h) = (self.width, self.height);
         if c0 >= c1 {
             return;
         }
         let cells = grid.cells();
+        let none_below = vec![0; c1 - c0];
+        let none_above = vec![h as u16; c1 - c0];
         for j in 0..h {
             let row = j * w;
             let occupied = &cells[row + c0..row + c1];
-            let mark = (j + 1) as u16;
-            if j == 0 {
-                let out = &mut self.below[c0..c1];
-                for (o, &c) in out.iter_mut().zip(occupied) {
-                    *o = if c { mark } else { 0 };
-                }
+            let (done, rest) = self.below.split_at_mut(row);
+            let prev = if j == 0 {
+                &none_below[..]
             } else {
-                let (done, rest) = self.below.split_at_mut(row);
-                let prev = &done[row - w + c0..row - w + c1];
-                let out = &mut rest[c0..c1];
-                for ((o, &p), &c) in out.iter_mut().zip(prev).zip(occupied) {
-                    *o = if c { mark } else { p };
-                }
-            }
+                &done[row - w + c0..row - w + c1]
+            };
+            mark_row(&mut rest[c0..c1], prev, occupied, (j + 1) as u16);
         }
         for j in (0..h).rev() {
             let row = j * w;
             let occupied = &cells[row + c0..row + c1];
-            let mark = j as u16;
-            if j + 1 == h {
-                let out = &mut self.above[row + c0..row + c1];
-                for (o, &c) in out.iter_mut().zip(occupied) {
-                    *o = if c { mark } else { h as u16 };
-                }
+            let (head, next) = self.above.split_at_mut(row + w);
+            let prev = if j + 1 == h {
+                &none_above[..]
             } else {
-                let (head, next) = self.above.split_at_mut(row + w);
-                let prev = &next[c0..c1];
-                let out = &mut head[row + c0..row + c1];
-                for ((o, &p), &c) in out.iter_mut().zip(prev).zip(occupied) {
-                    *o = if c { mark } else { p };
-                }
-            }
+                &next[c0..c1]
+            };
+            mark_row(&mut head[row + c0..row + c1], prev, occupied, j as u16);
         }
     }
 
@@ -550,7 +551,7 @@ impl<'f> ListBuilder<'f> {
         &self,
         region: CellRect,
         scan_cells: bool,
-        lists: &mut Vec<P>,
+        lists: &mut CellBuffer<P>,
         overflow: &mut BTreeMap<u32, Box<[Square]>>,
     ) {
         let width = self.width as usize;
@@ -689,11 +690,20 @@ impl<'f> ListBuilder<'f> {
                 row_lists[i as usize] = P::from_offsets(offsets, i, j);
                 continue;
             }
-            let kept = window_list(window);
+            let mut kept = window_list(window);
             // At most four squares, or the exact scan decides.
             let mut rest = kept;
             for _ in 0..SLOTS {
                 rest &= rest.wrapping_sub(1);
+            }
+            if rest != 0 {
+                // More than fit the slots: keep those no other dominates over the cell, as
+                // the scan's pruning does (rare: about 1.5 % of the cells of a 10 % grid).
+                kept = undominated(kept);
+                rest = kept;
+                for _ in 0..SLOTS {
+                    rest &= rest.wrapping_sub(1);
+                }
             }
             if kept == 0 || rest != 0 {
                 slow.push((i, kept == 0 && window != 0));
@@ -862,6 +872,38 @@ const fn window_list(window: u64) -> u64 {
         reach = if window & ring != 0 { below_u } else { reach };
     }
     candidates & reach
+}
+
+/// Per window bit: the window bits whose square it dominates over the centre cell (at least
+/// as close everywhere in the cell, [`EndGaps2::dominates`]), itself excluded.
+const WINDOW_DOMINATES: [u64; 49] = {
+    let mut table = [0u64; 49];
+    let mut k = 0;
+    while k < 49 {
+        let dominator = EndGaps2::of_offset(WINDOW_OFFSETS[k]);
+        let mut m = 0;
+        while m < 49 {
+            if m != k && dominator.dominates(&EndGaps2::of_offset(WINDOW_OFFSETS[m])) {
+                table[k] |= 1 << m;
+            }
+            m += 1;
+        }
+        k += 1;
+    }
+    table
+};
+
+/// The squares of the window list `kept` that no other of them dominates over the centre
+/// cell: what [`keep_undominated`] keeps of the same list.
+#[inline]
+fn undominated(kept: u64) -> u64 {
+    let mut dominated = 0;
+    let mut rest = kept;
+    while rest != 0 {
+        dominated |= WINDOW_DOMINATES[rest.trailing_zeros() as usize];
+        rest &= rest - 1;
+    }
+    kept & !dominated
 }
 
 /// The window bits of the cell and the four beside it: when one is an obstacle, U ≤ 1 and
@@ -1557,12 +1599,28 @@ impl EndGaps2 {
         Self([gx0 * gx0, gx1 * gx1, gy0 * gy0, gy1 * gy1])
     }
 
+    /// [`of`](Self::of) the square at `offset` (dx, dy) from the cell (the gaps depend on the
+    /// offset only).
+    const fn of_offset(offset: [i8; 2]) -> Self {
+        let [gx0, gx1] = end_gaps(offset[0] as i32, 0);
+        let [gy0, gy1] = end_gaps(offset[1] as i32, 0);
+        Self([gx0 * gx0, gx1 * gx1, gy0 * gy0, gy1 * gy1])
+    }
+
     /// Whether `self` is at least as close as `other` everywhere in the cell.
     #[inline]
-    fn dominates(&self, other: &Self) -> bool {
+    const fn dominates(&self, other: &Self) -> bool {
         let [t0, t1, t2, t3] = self.0;
         let [s0, s1, s2, s3] = other.0;
-        (t0 - s0).max(t1 - s1) + (t2 - s2).max(t3 - s3) <= 0
+        // `Ord::max` is not `const`.
+        const fn max(a: i32, b: i32) -> i32 {
+            if a > b {
+                a
+            } else {
+                b
+            }
+        }
+        max(t0 - s0, t1 - s1) + max(t2 - s2, t3 - s3) <= 0
     }
 }
 
@@ -1616,9 +1674,18 @@ fn keep_undominated(list: &mut Vec<Square>, i: i32, j: i32, u2: i32, radius2: i3
 /// Gaps of the square's interval starting at `a` to the cell's interval `[i, i + 1]`, at the
 /// cell's two ends.
 #[inline]
-fn end_gaps(a: i32, i: i32) -> [i32; 2] {
-    let gap = |t: i32| (a - t).max(t - a - 1).max(0);
-    [gap(i), gap(i + 1)]
+const fn end_gaps(a: i32, i: i32) -> [i32; 2] {
+    // `Ord::max` is not `const`.
+    const fn gap(a: i32, t: i32) -> i32 {
+        let (before, after) = (a - t, t - a - 1);
+        let g = if before > after { before } else { after };
+        if g > 0 {
+            g
+        } else {
+            0
+        }
+    }
+    [gap(a, i), gap(a, i + 1)]
 }
 
 #[cfg(test)]

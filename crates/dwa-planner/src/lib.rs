@@ -7,6 +7,7 @@
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
 
 pub mod bench;
+mod cell_buffer;
 pub mod cost;
 pub mod experiment;
 pub mod field;
