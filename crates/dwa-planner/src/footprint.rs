@@ -277,37 +277,44 @@ impl FootprintShape {
     }
 
     /// Places the polygon at `centre` with heading sine and cosine `rot` into `out`
-    /// (vertices, edges, normals) and returns it packed as [`Packed`], with the robot frame's
-    /// inverse squared edge lengths (a rotation keeps lengths).
+    /// (vertices, edges, normals, and for squares of side `side` each normal's corner
+    /// reach, see [`Packed::separation`]) and returns it packed as [`Packed`], with the
+    /// robot frame's inverse squared edge lengths (a rotation keeps lengths).
     #[inline]
     fn place_packed<'a>(
         &'a self,
         centre: [f64; 2],
         rot: [f64; 2],
+        side: f64,
         out: &'a mut Vec<[f64; 2]>,
     ) -> Packed<'a> {
         let ([x, y], [s, c]) = (centre, rot);
         let n = self.vertices.len();
-        out.resize(3 * n, [0.0; 2]);
+        out.resize(4 * n, [0.0; 2]);
         let (vertices, rest) = out.split_at_mut(n);
-        let (edges, normals) = rest.split_at_mut(n);
+        let (edges, rest) = rest.split_at_mut(n);
+        let (normals, reach) = rest.split_at_mut(n);
         for (out, v) in vertices.iter_mut().zip(&self.vertices) {
             *out = [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]];
         }
         for (out, e) in edges.iter_mut().zip(&self.edges) {
             *out = [c * e[0] - s * e[1], s * e[0] + c * e[1]];
         }
-        for (out, m) in normals.iter_mut().zip(&self.normals) {
-            *out = [c * m[0] - s * m[1], s * m[0] + c * m[1]];
+        for ((out, reach), m) in normals.iter_mut().zip(reach).zip(&self.normals) {
+            let m = [c * m[0] - s * m[1], s * m[0] + c * m[1]];
+            *out = m;
+            *reach = [side * (fmin(m[0], 0.0) + fmin(m[1], 0.0)), 0.0];
         }
         let out: &'a [[f64; 2]] = out;
         let (vertices, rest) = out.split_at(n);
-        let (edges, normals) = rest.split_at(n);
+        let (edges, rest) = rest.split_at(n);
+        let (normals, reach) = rest.split_at(n);
         Packed {
             vertices,
             edges,
             inv_len2: &self.inv_len2,
             normals,
+            corner_reach: reach,
         }
     }
 
@@ -373,17 +380,10 @@ impl FootprintShape {
         if limit_m <= 0.0 {
             return (limit_m, NOTHING);
         }
-        let packed = self.place_packed(centre, rot, scratch);
-        let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
-        let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        // Finite numbers (a finite pose; the limit may be +∞): plain min/max.
-        for v in packed.vertices {
-            lo_x = fmin(lo_x, v[0]);
-            lo_y = fmin(lo_y, v[1]);
-            hi_x = fmax(hi_x, v[0]);
-            hi_y = fmax(hi_y, v[1]);
-        }
-        let bbox = [lo_x, lo_y, hi_x, hi_y];
+        let res = grid.resolution_m();
+        let packed = self.place_packed(centre, rot, res, scratch);
+        let bbox = packed.bbox();
+        let [lo_x, lo_y, hi_x, hi_y] = bbox;
         // The map border: the polygon point nearest the outside is a vertex (0 when one is
         // outside, which is then the clearance).
         // The smallest border distance of a vertex, from the bounding box (the same numbers
@@ -394,7 +394,6 @@ impl FootprintShape {
         if best <= 0.0 {
             return (0.0, NOTHING);
         }
-        let res = grid.resolution_m();
         let (w, h) = (grid.width(), grid.height());
         // `known` as seen from this pose: its threshold lowered by how far the points moved.
         let known_t = known_t_m - known_spread_m;
@@ -415,9 +414,9 @@ impl FootprintShape {
                 if sep <= 0.0 {
                     return (0.0, NOTHING);
                 }
-                c2 = fmin(c2, packed.disjoint_square_distance2(sx, sy, res));
+                c2 = fmin(c2, packed.disjoint_square_distance2(&bbox, sx, sy, res));
             }
-            let c = fmin(c, c2.sqrt());
+            let c = min_root(c, c2);
             if c <= known_t {
                 *found = Near {
                     border_m: border,
@@ -509,7 +508,7 @@ impl FootprintShape {
                 }
                 // A square no nearer than one already measured is listed, not measured.
                 if sep * sep < best2 {
-                    best2 = fmin(best2, packed.disjoint_square_distance2(sx, sy, res));
+                    best2 = fmin(best2, packed.disjoint_square_distance2(&bbox, sx, sy, res));
                 }
                 if (list.n as usize) < NEAR {
                     let i = list.n as usize;
@@ -525,7 +524,7 @@ impl FootprintShape {
             }
         }
         *found = list;
-        (fmin(best, best2.sqrt()), list_t)
+        (min_root(best, best2), list_t)
     }
 }
 
@@ -626,12 +625,16 @@ fn push_edges(out: &mut Vec<[f64; 2]>) {
 
 /// A placed convex polygon (world frame, counter-clockwise) as packed in a scratch vector:
 /// `n` vertices, `n` edge vectors, `n` inverse squared edge lengths, then (the fast path
-/// only) `n` outward unit normals.
+/// only) `n` outward unit normals and their corner reaches.
 struct Packed<'a> {
     vertices: &'a [[f64; 2]],
     edges: &'a [[f64; 2]],
     inv_len2: &'a [[f64; 2]],
     normals: &'a [[f64; 2]],
+    /// `side · (min(m_x, 0) + min(m_y, 0))` of normal `m` for the squares of this query
+    /// (first component): how far a square's corners reach against the normal beyond its
+    /// minimum corner, which does not depend on the square.
+    corner_reach: &'a [[f64; 2]],
 }
 
 impl<'a> Packed<'a> {
@@ -644,6 +647,7 @@ impl<'a> Packed<'a> {
             edges,
             inv_len2,
             normals,
+            corner_reach: &[],
         }
     }
 
@@ -652,28 +656,45 @@ impl<'a> Packed<'a> {
     /// axes, then each edge normal); at most 0 means the two intersect. With it, the axis
     /// `u` (unit, from the square toward the polygon) it was found along: the bound is
     /// `min over the polygon of p·u − max over the square of s·u`.
+    ///
+    /// `side` must be the side the polygon was placed for (its corner reaches).
     #[inline]
     fn separation(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> (f64, [f64; 2]) {
-        let mut best = (x0 - bbox[2], [-1.0, 0.0]);
-        for (gap, axis) in [
-            (bbox[0] - (x0 + side), [1.0, 0.0]),
-            (y0 - bbox[3], [0.0, -1.0]),
-            (bbox[1] - (y0 + side), [0.0, 1.0]),
-        ] {
-            if gap > best.0 {
-                best = (gap, axis);
-            }
+        // The first largest gap wins, as an index (selects, not branches on the data); the
+        // axis is looked up once at the end.
+        let box_gaps = [
+            x0 - bbox[2],
+            bbox[0] - (x0 + side),
+            y0 - bbox[3],
+            bbox[1] - (y0 + side),
+        ];
+        let (mut best, mut at) = (box_gaps[0], 0usize);
+        for (i, &gap) in box_gaps.iter().enumerate().skip(1) {
+            let wider = gap > best;
+            best = if wider { gap } else { best };
+            at = if wider { i } else { at };
         }
-        for (a, m) in self.vertices.iter().zip(self.normals) {
+        for (j, ((a, m), reach)) in self
+            .vertices
+            .iter()
+            .zip(self.normals)
+            .zip(self.corner_reach)
+            .enumerate()
+        {
             let (px, py) = (x0 - a[0], y0 - a[1]);
             // The square's corner that reaches farthest against the normal (the polygon's
             // farthest point along it is the edge's own vertex).
-            let reach = px * m[0] + py * m[1] + side * (fmin(m[0], 0.0) + fmin(m[1], 0.0));
-            if reach > best.0 {
-                best = (reach, [-m[0], -m[1]]);
-            }
+            let gap = px * m[0] + py * m[1] + reach[0];
+            let wider = gap > best;
+            best = if wider { gap } else { best };
+            at = if wider { 4 + j } else { at };
         }
-        best
+        const BOX_AXES: [[f64; 2]; 4] = [[-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]];
+        let axis = match at.checked_sub(4) {
+            None => BOX_AXES[at],
+            Some(j) => [-self.normals[j][0], -self.normals[j][1]],
+        };
+        (best, axis)
     }
 
     /// Exact distance to the square `[x0, x0+side] × [y0, y0+side]`, known not to
@@ -685,37 +706,53 @@ impl<'a> Packed<'a> {
     /// edges are measured. Squared distances, one square root at the end (the root is
     /// monotonic and correctly rounded, so this is the minimum of the distances).
     fn disjoint_square_distance(&self, x0: f64, y0: f64, side: f64) -> f64 {
-        self.disjoint_square_distance2(x0, y0, side).sqrt()
+        self.disjoint_square_distance2(&self.bbox(), x0, y0, side)
+            .sqrt()
     }
 
-    /// The square of [`disjoint_square_distance`](Self::disjoint_square_distance).
+    /// The polygon's bounding box `[lo_x, lo_y, hi_x, hi_y]`.
     #[inline]
-    fn disjoint_square_distance2(&self, x0: f64, y0: f64, side: f64) -> f64 {
-        let (x1, y1) = (x0 + side, y0 + side);
+    fn bbox(&self) -> [f64; 4] {
         let (mut lo_x, mut lo_y) = (f64::INFINITY, f64::INFINITY);
         let (mut hi_x, mut hi_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        // Finite numbers (a placed polygon of a finite pose): plain min/max.
+        for v in self.vertices {
+            lo_x = fmin(lo_x, v[0]);
+            lo_y = fmin(lo_y, v[1]);
+            hi_x = fmax(hi_x, v[0]);
+            hi_y = fmax(hi_y, v[1]);
+        }
+        [lo_x, lo_y, hi_x, hi_y]
+    }
+
+    /// The square of [`disjoint_square_distance`](Self::disjoint_square_distance), with the
+    /// polygon's bounding box `bbox` ([`bbox`](Self::bbox)).
+    #[inline]
+    fn disjoint_square_distance2(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> f64 {
+        let (x1, y1) = (x0 + side, y0 + side);
+        let [lo_x, lo_y, hi_x, hi_y] = *bbox;
         let mut best2 = f64::INFINITY;
         // Finite numbers throughout (a placed polygon of a finite pose): plain min/max.
         for v in self.vertices {
             let dx = fmax(fmax(x0 - v[0], 0.0), v[0] - x1);
             let dy = fmax(fmax(y0 - v[1], 0.0), v[1] - y1);
             best2 = fmin(best2, dx * dx + dy * dy);
-            lo_x = fmin(lo_x, v[0]);
-            lo_y = fmin(lo_y, v[1]);
-            hi_x = fmax(hi_x, v[0]);
-            hi_y = fmax(hi_y, v[1]);
         }
         let corner_to_edges = |c: [f64; 2], best2: &mut f64| {
             for ((a, e), inv) in self.vertices.iter().zip(self.edges).zip(self.inv_len2) {
                 let [ex, ey] = *e;
                 let (px, py) = (c[0] - a[0], c[1] - a[1]);
-                // Counter-clockwise: outside the edge's line when the corner is to its right.
-                if px * ey - py * ex <= 0.0 {
-                    continue;
-                }
+                // Counter-clockwise: outside the edge's line when the corner is to its right;
+                // the other edges count as +∞ (a select, not a branch on the data).
+                let outside = px * ey - py * ex > 0.0;
                 let t = fmin(fmax((px * ex + py * ey) * inv[0], 0.0), 1.0);
                 let (dx, dy) = (px - t * ex, py - t * ey);
-                *best2 = fmin(*best2, dx * dx + dy * dy);
+                let d2 = if outside {
+                    dx * dx + dy * dy
+                } else {
+                    f64::INFINITY
+                };
+                *best2 = fmin(*best2, d2);
             }
         };
         if lo_x <= x0 && lo_y <= y0 {
@@ -804,7 +841,7 @@ pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Po
     }
     let (s, c) = pose.heading_rad.sin_cos();
     let mut buf = Vec::new();
-    let polygon = shape.place_packed([pose.x, pose.y], [s, c], &mut buf);
+    let polygon = shape.place_packed([pose.x, pose.y], [s, c], grid.resolution_m(), &mut buf);
     let res = grid.resolution_m();
     let mut best = border_distance(grid, polygon.vertices);
     for iy in 0..grid.height() {
@@ -950,6 +987,19 @@ fn widen_brackets(
     fmin(fmin(lanes[0], lanes[1]), fmin(lanes[2], lanes[3]))
 }
 
+/// `min(c, √c2)` for `c > 0`, with the root taken only where it can be the smaller: for
+/// `c2 ≥ c·c` (rounded) the root is at least `√(c·c) = c` (a correctly rounded root of a
+/// rounded square gives back `c`, away from underflow; and the root is monotonic), so the
+/// result is `c` either way: the same value as `fmin(c, c2.sqrt())`.
+#[inline]
+fn min_root(c: f64, c2: f64) -> f64 {
+    if c2 >= c * c && c > 1e-150 {
+        c
+    } else {
+        fmin(c, c2.sqrt())
+    }
+}
+
 /// A pose is skipped only if its lower bracket is above the bound by this much (metres).
 const BRACKET_MARGIN_M: f64 = 1e-9;
 /// Relative widening, so that rounding can only loosen the brackets.
@@ -960,12 +1010,20 @@ const WIDEN: f64 = 1.0 + 1e-12;
 const QUERY_HEADROOM_M: f64 = 0.15;
 
 impl Rollouts<'_> {
-    /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle).
+    /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle);
+    /// `heading_rad` gives the heading, called only when it is not cached (the sum of
+    /// headings is a chain of dependent additions, worth skipping).
     #[inline]
-    fn rotation(&self, rot: &mut [[f64; 2]], iw: usize, k: usize, heading_rad: f64) -> [f64; 2] {
+    fn rotation(
+        &self,
+        rot: &mut [[f64; 2]],
+        iw: usize,
+        k: usize,
+        heading_rad: impl FnOnce() -> f64,
+    ) -> [f64; 2] {
         let slot = &mut rot[iw * self.steps + k];
         if slot[0].is_nan() {
-            let (s, c) = heading_rad.sin_cos();
+            let (s, c) = heading_rad().sin_cos();
             *slot = [s, c];
         }
         *slot
@@ -1178,10 +1236,13 @@ impl Rollouts<'_> {
                         .iter()
                         .position(|&h| h == best_hi)
                     {
-                        let mut heading = self.pose.heading_rad;
-                        for _ in 0..=k {
-                            heading += omega * dt;
-                        }
+                        let heading = || {
+                            let mut heading = self.pose.heading_rad;
+                            for _ in 0..=k {
+                                heading += omega * dt;
+                            }
+                            heading
+                        };
                         let centre = [
                             self.pose.x + vdt * self.shape_x[k * nw + iw],
                             self.pose.y + vdt * self.shape_y[k * nw + iw],
@@ -1293,11 +1354,16 @@ impl Rollouts<'_> {
                         continue;
                     }
                     // Pose k carries the heading after k + 1 steps.
-                    while turns <= k {
-                        heading += omega * dt;
-                        turns += 1;
+                    let slot = iw * steps + k;
+                    if rot_cache[slot][0].is_nan() {
+                        while turns <= k {
+                            heading += omega * dt;
+                            turns += 1;
+                        }
+                        let (s, c) = heading.sin_cos();
+                        rot_cache[slot] = [s, c];
                     }
-                    let rot = self.rotation(rot_cache, iw, k, heading);
+                    let rot = rot_cache[slot];
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
