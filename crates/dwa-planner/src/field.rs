@@ -57,13 +57,17 @@ pub const DEFAULT_EXACT_RADIUS_M: f64 = 3.0;
 /// border ring). Map files are limited to 4096 × 4096 by the loader.
 pub const MAX_SIDE_CELLS: usize = 16_000;
 
+/// Largest exact radius in cells (list offsets are `i8`); larger radii are cut to it, which
+/// only sends more far queries to the exact column scan.
+pub const MAX_RADIUS_CELLS: i32 = 120;
+
 /// An obstacle square by cell index; `-1` and `width` / `height` are the border ring.
 type Square = [i16; 2];
 
 /// Slots per cell in the inline list.
 const SLOTS: usize = 4;
 
-/// How the inline part of a cell's list is stored ([`WideList`]; a trait, so that another
+/// How the inline part of a cell's list is stored ([`CellList`]; a trait, so that another
 /// layout can be measured against it). Unused slots repeat slot 0.
 trait Slots: Copy + Default {
     /// The list of a cell with no obstacle within the radius.
@@ -101,58 +105,54 @@ fn inline_len<P: Slots>(list: &P, i: i32, j: i32) -> usize {
     squares.len()
 }
 
-/// The candidate squares of one cell by cell index, interleaved (`a0, b0, a1, b1, …`, which
-/// the query widens to `f64` pairs with three vector instructions a slot). 16 bytes a cell,
-/// half of an `f32` layout (64 MB for a 2000² grid instead of 128 MB). 8-bit offsets from the
-/// cell would halve it again, but SSE2 has no cheap widening of bytes to `f64` and the query
-/// measured 1–2 ns slower, so the planner's cycles would pay for the smaller build.
+/// The candidate squares of one cell as offsets from the cell, interleaved (`da0, db0, da1,
+/// db1, …`). 8 bytes a cell (32 MB for a 2000² grid): the build writes each in one store and
+/// the query widens the bytes to `f64` pairs with a few vector instructions. Offsets reach
+/// at most [`MAX_RADIUS_CELLS`] + 1 cells, which an `i8` holds beside the two markers.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(16))]
-struct WideList([i16; 2 * SLOTS]);
+#[repr(C, align(8))]
+struct CellList([i8; 2 * SLOTS]);
 
-/// Slot value of a wide list with no obstacle within the radius. Queries have u, v ≥ 0, so a
-/// slot here is at least 32 767 cells away on each axis (squared: ≥ 2.1e9), farther than any
-/// radius² (≤ 2.6e8: the side is at most [`MAX_SIDE_CELLS`]) and than any listed square from
-/// any point of its cell.
-const WIDE_FAR: i16 = i16::MIN;
-/// Value of the last slot of a wide list that continues in the side table.
-const WIDE_OVERFLOW: i16 = i16::MIN + 1;
+/// Slot value of a list with no obstacle within the radius: a square 127 or more cells away
+/// on each axis from any point of the cell (squared: ≥ 32 258), farther than any radius²
+/// (≤ 14 400) and than any listed square from any point of its cell.
+const LIST_FAR: i8 = i8::MIN;
+/// Value of the last slot of a list that continues in the side table (as far as `LIST_FAR`,
+/// less one cell).
+const LIST_OVERFLOW: i8 = i8::MIN + 1;
 
-impl Slots for WideList {
-    const EMPTY: Self = Self([WIDE_FAR; 2 * SLOTS]);
+impl Slots for CellList {
+    const EMPTY: Self = Self([LIST_FAR; 2 * SLOTS]);
 
     #[inline(always)]
-    fn from_offsets(offsets: &[[i8; 2]; SLOTS], i: i32, j: i32) -> Self {
-        // Lane by lane over the flattened pairs, a shape the compiler turns into a few
-        // vector instructions. In range: grid sides fit `i16` (`MAX_SIDE_CELLS`).
-        let flat = offsets.as_flattened();
-        let base = [i as i16, j as i16];
-        Self(std::array::from_fn(|k| {
-            base[k % 2].wrapping_add(i16::from(flat[k]))
-        }))
+    fn from_offsets(offsets: &[[i8; 2]; SLOTS], _i: i32, _j: i32) -> Self {
+        let mut s = [0; 2 * SLOTS];
+        s.copy_from_slice(offsets.as_flattened());
+        Self(s)
     }
 
     #[inline(always)]
-    fn from_squares(squares: &[Square; SLOTS], overflows: bool, _i: i32, _j: i32) -> Self {
+    fn from_squares(squares: &[Square; SLOTS], overflows: bool, i: i32, j: i32) -> Self {
         let mut s = [0; 2 * SLOTS];
         for (k, &[a, b]) in squares.iter().enumerate() {
-            s[2 * k] = a;
-            s[2 * k + 1] = b;
+            // In range: lists hold squares within the radius (module docs).
+            s[2 * k] = (i32::from(a) - i) as i8;
+            s[2 * k + 1] = (i32::from(b) - j) as i8;
         }
         if overflows {
-            s[2 * SLOTS - 2] = WIDE_OVERFLOW;
-            s[2 * SLOTS - 1] = WIDE_OVERFLOW;
+            s[2 * SLOTS - 2] = LIST_OVERFLOW;
+            s[2 * SLOTS - 1] = LIST_OVERFLOW;
         }
         Self(s)
     }
 
     #[inline(always)]
     fn overflows(&self) -> bool {
-        self.0[2 * SLOTS - 2] == WIDE_OVERFLOW
+        self.0[2 * SLOTS - 2] == LIST_OVERFLOW
     }
 
-    fn inline_squares(&self, _i: i32, _j: i32) -> Vec<Square> {
-        let used = if self.0[0] == WIDE_FAR {
+    fn inline_squares(&self, i: i32, j: i32) -> Vec<Square> {
+        let used = if self.0[0] == LIST_FAR {
             0
         } else if self.overflows() {
             SLOTS - 1
@@ -160,7 +160,11 @@ impl Slots for WideList {
             SLOTS
         };
         (0..used)
-            .map(|k| [self.0[2 * k], self.0[2 * k + 1]])
+            .map(|k| {
+                let a = i + i32::from(self.0[2 * k]);
+                let b = j + i32::from(self.0[2 * k + 1]);
+                [a as i16, b as i16]
+            })
             .collect()
     }
 }
@@ -202,7 +206,7 @@ pub struct DistanceField {
     /// `radius_cells²` in cell units².
     radius2_cells: f64,
     /// Per cell (`iy * width + ix`).
-    lists: CellBuffer<WideList>,
+    lists: CellBuffer<CellList>,
     /// The rest of the lists longer than the inline slots, by cell index.
     overflow: BTreeMap<u32, Box<[Square]>>,
     /// Per cell: 1 + row of the nearest obstacle at or below it in its column, 0 = none.
@@ -243,7 +247,8 @@ impl DistanceField {
     }
 
     /// Builds the structure with lists covering distances up to at least `radius_m`
-    /// (rounded up to whole cells, at least one). Larger radii make more queries take the fast
+    /// (rounded up to whole cells, at least one, at most [`MAX_RADIUS_CELLS`]; the map's size
+    /// is enough, [`exact_radius_m`](Self::exact_radius_m) tells the result). Larger radii make more queries take the fast
     /// path and make `new` and `update` slower; [`distance_m`](Self::distance_m) is exact
     /// whatever the radius. A non-finite or non-positive radius takes the default.
     ///
@@ -263,7 +268,7 @@ impl DistanceField {
         };
         // Beyond the map's size a larger radius changes nothing: every cell is that close to
         // the border ring.
-        let limit = (width.max(height) + 2) as f64;
+        let limit = (width.max(height) + 2).min(MAX_RADIUS_CELLS as usize) as f64;
         let radius_cells = (radius_m / resolution_m).ceil();
         let radius_cells = if radius_cells.is_finite() {
             radius_cells.clamp(1.0, limit) as i32
@@ -419,7 +424,10 @@ impl DistanceField {
     fn list_min2(&self, i: usize, j: usize, u: f64, v: f64) -> f64 {
         let cell = j * self.width + i;
         let list = &self.lists[cell];
-        let best = slots_min2(list.0.map(i32::from), u, v);
+        // Relative to the cell: `u − i` is exact, and each gap `(a − i) − (u − i)` is then the
+        // same real number as `a − u`, rounded once, so the answers keep every bit.
+        let (fu, fv) = (u - f64::from(i as i32), v - f64::from(j as i32));
+        let best = slots_min2(list.0, fu, fv);
         let overflows = list.overflows();
         if overflows {
             return min(best, self.overflow_min2(cell, u, v));
@@ -1050,9 +1058,11 @@ fn wide_list(window: u128) -> u128 {
     candidates & reach
 }
 
-/// Minimum squared distance (cell units²) from (u, v) to the four interleaved slots `s`.
+/// Minimum squared distance (cell units²) from (u, v) to the four interleaved slots `s`
+/// (offsets from the cell, with (u, v) relative to it too).
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
 #[inline(always)]
-fn slots_min2(s: [i32; 2 * SLOTS], u: f64, v: f64) -> f64 {
+fn slots_min2(s: [i8; 2 * SLOTS], u: f64, v: f64) -> f64 {
     let (u1, v1) = (u - 1.0, v - 1.0);
     let mut d2 = [0.0; SLOTS];
     for (k, d) in d2.iter_mut().enumerate() {
@@ -1063,6 +1073,50 @@ fn slots_min2(s: [i32; 2 * SLOTS], u: f64, v: f64) -> f64 {
         *d = gx * gx + gy * gy;
     }
     min(min(d2[0], d2[1]), min(d2[2], d2[3]))
+}
+
+/// The same as the portable version above, written with SSE2 (the x86-64 baseline): the
+/// compiler widened the bytes with a scalar shift and insert per slot, 2 ns a query; here
+/// they take four shuffles and shifts for all eight. Each lane does the portable version's
+/// operations in its order (`max`/`min` with the same operand order, `gx² + gy²`), so the
+/// bits are the same.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+#[inline(always)]
+fn slots_min2(s: [i8; 2 * SLOTS], u: f64, v: f64) -> f64 {
+    use std::arch::x86_64::*;
+    // SAFETY: these intrinsics need SSE2 only, which this build enables (the `cfg` above);
+    // none of them touches memory.
+    unsafe {
+        let bytes = _mm_cvtsi64_si128(i64::from_le_bytes(s.map(|b| b as u8)));
+        // Bytes to i16 (each byte doubled, then shifted down with its sign), then to i32.
+        let halves = _mm_srai_epi16::<8>(_mm_unpacklo_epi8(bytes, bytes));
+        let low = _mm_srai_epi32::<16>(_mm_unpacklo_epi16(halves, halves));
+        let high = _mm_srai_epi32::<16>(_mm_unpackhi_epi16(halves, halves));
+        // (a, b) of each slot as an f64 pair.
+        let slots = [
+            _mm_cvtepi32_pd(low),
+            _mm_cvtepi32_pd(_mm_shuffle_epi32::<0b1110>(low)),
+            _mm_cvtepi32_pd(high),
+            _mm_cvtepi32_pd(_mm_shuffle_epi32::<0b1110>(high)),
+        ];
+        let point = _mm_set_pd(v, u);
+        let point1 = _mm_sub_pd(point, _mm_set1_pd(1.0));
+        let zero = _mm_setzero_pd();
+        // `_mm_max_pd(x, y)` is `if x > y { x } else { y }` per lane, as `max` below.
+        let d2 = slots.map(|ab| {
+            let g = _mm_max_pd(
+                _mm_max_pd(_mm_sub_pd(ab, point), _mm_sub_pd(point1, ab)),
+                zero,
+            );
+            let g2 = _mm_mul_pd(g, g);
+            _mm_add_sd(g2, _mm_unpackhi_pd(g2, g2))
+        });
+        // `_mm_min_sd(x, y)` is `if x < y { x } else { y }`, as `min` below.
+        _mm_cvtsd_f64(_mm_min_sd(
+            _mm_min_sd(d2[0], d2[1]),
+            _mm_min_sd(d2[2], d2[3]),
+        ))
+    }
 }
 
 /// The smaller of two numbers that are never NaN here (compiles to one instruction).
@@ -1778,6 +1832,28 @@ mod tests {
             let radius_m = [0.1, 0.6, 3.0, 50.0][rng.below(4)];
             let field = DistanceField::with_exact_radius_m(&grid, radius_m);
             check_against_naive(&field, &grid, &mut rng, 400);
+        }
+    }
+
+    #[test]
+    fn radii_beyond_the_offset_range_are_cut_and_stay_exact() {
+        // 0.01 m cells: the default 3 m would be 300 cells, more than the lists' offsets hold.
+        let mut rng = Rng(12);
+        let mut grid = Grid::new(400, 260, 0.01, [0.0, 0.0]);
+        for _ in 0..12 {
+            grid.set(rng.below(400), rng.below(260), true);
+        }
+        let field = DistanceField::new(&grid);
+        assert_eq!(field.radius_cells, MAX_RADIUS_CELLS);
+        assert!((field.exact_radius_m() - 1.2).abs() < 1e-12);
+        check_against_naive(&field, &grid, &mut rng, 3000);
+        for cap_m in [0.5, 1.2, 2.0, 3.0] {
+            for _ in 0..300 {
+                let (x, y) = (rng.unit() * 4.0, rng.unit() * 2.6);
+                let exact = naive_obstacle_distance_m(&grid, x, y).min(cap_m);
+                let capped = field.distance_capped_m(x, y, cap_m);
+                assert!((capped - exact).abs() < 1e-9, "({x}, {y}) cap {cap_m}");
+            }
         }
     }
 
