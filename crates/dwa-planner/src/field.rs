@@ -594,15 +594,16 @@ impl<'f> ListBuilder<'f> {
             let row = j * width;
             let jj = j as i32;
             if lists.len() < row + width {
-                // A full build: this row's lists come next.
+                // A full build: this row's lists come next (none continues in the table).
                 lists.resize(row + width, P::default());
-            }
-            // Lists that continued in the side table are replaced: drop their rest first
-            // (the window scan writes lists without looking at the table).
-            let span = row + region.min_ix..row + region.max_ix;
-            for (cell, list) in span.clone().zip(&lists[span]) {
-                if list.overflows() {
-                    overflow.remove(&(cell as u32));
+            } else {
+                // Lists that continued in the side table are replaced: drop their rest first
+                // (the window scan writes lists without looking at the table).
+                let span = row + region.min_ix..row + region.max_ix;
+                for (cell, list) in span.clone().zip(&lists[span]) {
+                    if list.overflows() {
+                        overflow.remove(&(cell as u32));
+                    }
                 }
             }
             let mut emit =
@@ -630,9 +631,9 @@ impl<'f> ListBuilder<'f> {
                 let wide_row = wide && jj >= WIDE_REACH - 1 && jj <= h - WIDE_REACH;
                 for k in 0..scratch.slow.len() {
                     let (i, near) = scratch.slow[k];
-                    // Worth the wide window only with an obstacle in the 7 × 7 one (else
-                    // the nearest is 4 or more cells away) and not too many squares (the
-                    // same squares would be too many again).
+                    // Worth the wide window only when the 7 × 7 one found no obstacle within
+                    // three cells (not when it found too many squares: the same squares
+                    // would be too many again).
                     let wide_cell = near && wide_row && i >= WIDE_REACH - 1 && i <= w - WIDE_REACH;
                     match wide_cell.then(|| self.wide_window(i, jj)).flatten() {
                         Some(offsets) => {
@@ -653,7 +654,7 @@ impl<'f> ListBuilder<'f> {
     /// The lists of the cells `[x0, x1)` of row `j` (`2 ≤ j ≤ height − 3`, `2 ≤ x0`,
     /// `x1 ≤ width − 2`) that fit the inline slots and have an obstacle within three cells,
     /// written into `row_lists` (the row's lists); the other cells go to `slow` (with whether
-    /// an obstacle is in the window at all).
+    /// the reason is no obstacle within three cells, which the 9 × 9 window may settle).
     ///
     /// The same squares as [`row_scan`](Self::row_scan) (see the module docs): the list of a
     /// free cell is the obstacle squares whose bounding box with the cell holds no other
@@ -714,7 +715,7 @@ impl<'f> ListBuilder<'f> {
                 }
             }
             if kept == 0 || rest != 0 {
-                slow.push((i, kept == 0 && window != 0));
+                slow.push((i, kept == 0));
                 continue;
             }
             // The squares in bit order; past the last, the first again (the lowest bit put
@@ -732,8 +733,9 @@ impl<'f> ListBuilder<'f> {
     }
 
     /// The list of cell (i, j) from its 9 × 9 window (`4 ≤ j + 1`, `j + 4 ≤ height`, same for
-    /// i and the width, radius ≥ 4), as offsets, when it has at most four squares and an
-    /// obstacle within a squared centre distance of 16; otherwise `None`.
+    /// i and the width, radius ≥ 4), as offsets, when it has at most four squares (after
+    /// dropping those another dominates) and an obstacle within a squared centre distance of
+    /// 16; otherwise `None`.
     fn wide_window(&self, i: i32, j: i32) -> Option<[[i8; 2]; SLOTS]> {
         let stride = self.width as usize + 2;
         let mut window = 0u128;
@@ -744,7 +746,11 @@ impl<'f> ListBuilder<'f> {
                 window |= u128::from(occupied) << (9 * r + c);
             }
         }
-        let kept = wide_list(window);
+        let mut kept = wide_list(window);
+        if kept.count_ones() as usize > SLOTS {
+            // As in the 7 × 7 window: only the squares no other dominates can be nearest.
+            kept = wide_undominated(kept);
+        }
         if kept == 0 || kept.count_ones() as usize > SLOTS {
             return None;
         }
@@ -1014,6 +1020,38 @@ const WIDE_RINGS: [(u128, u128); 17] = {
     }
     rings
 };
+
+/// [`WINDOW_DOMINATES`] for the 9 × 9 window.
+const WIDE_DOMINATES: [u128; 81] = {
+    const fn offset(bit: usize) -> [i8; 2] {
+        [(bit % 9) as i8 - 4, (bit / 9) as i8 - 4]
+    }
+    let mut table = [0u128; 81];
+    let mut k = 0;
+    while k < 81 {
+        let dominator = EndGaps2::of_offset(offset(k));
+        let mut m = 0;
+        while m < 81 {
+            if m != k && dominator.dominates(&EndGaps2::of_offset(offset(m))) {
+                table[k] |= 1 << m;
+            }
+            m += 1;
+        }
+        k += 1;
+    }
+    table
+};
+
+/// [`undominated`] for the 9 × 9 window.
+fn wide_undominated(kept: u128) -> u128 {
+    let mut dominated = 0;
+    let mut rest = kept;
+    while rest != 0 {
+        dominated |= WIDE_DOMINATES[rest.trailing_zeros() as usize];
+        rest &= rest - 1;
+    }
+    kept & !dominated
+}
 
 /// [`window_list`] for the 9 × 9 window (bit `9 · (dy + 4) + dx + 4`): 0 when no obstacle
 /// is within a squared centre distance of 16.
