@@ -280,7 +280,7 @@ impl FootprintShape {
     /// (vertices, edges, normals, and for squares of side `side` each normal's corner
     /// reach, see [`Packed::separation`]) and returns it packed as [`Packed`], with the
     /// robot frame's inverse squared edge lengths (a rotation keeps lengths).
-    #[inline]
+    #[inline(always)]
     fn place_packed<'a>(
         &'a self,
         centre: [f64; 2],
@@ -298,10 +298,10 @@ impl FootprintShape {
             *out = [x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]];
         }
         for (out, e) in edges.iter_mut().zip(&self.edges) {
-            *out = [c * e[0] - s * e[1], s * e[0] + c * e[1]];
+            *out = rotate_vector(*e, c, s);
         }
         for ((out, reach), m) in normals.iter_mut().zip(reach).zip(&self.normals) {
-            let m = [c * m[0] - s * m[1], s * m[0] + c * m[1]];
+            let m = rotate_vector(*m, c, s);
             *out = m;
             *reach = [side * (fmin(m[0], 0.0) + fmin(m[1], 0.0)), 0.0];
         }
@@ -331,7 +331,7 @@ impl FootprintShape {
     ) -> f64 {
         let mut found = Near::NONE;
         self.clearance_near_m(
-            grid,
+            &GridView::new(grid),
             field,
             centre,
             rot,
@@ -364,7 +364,7 @@ impl FootprintShape {
     #[allow(clippy::too_many_arguments)]
     fn clearance_near_m(
         &self,
-        grid: &Grid,
+        grid: &GridView<'_>,
         field: &DistanceField,
         centre: [f64; 2],
         rot: [f64; 2],
@@ -380,7 +380,7 @@ impl FootprintShape {
         if limit_m <= 0.0 {
             return (limit_m, NOTHING);
         }
-        let res = grid.resolution_m();
+        let res = grid.res;
         let packed = self.place_packed(centre, rot, res, scratch);
         let bbox = packed.bbox();
         let [lo_x, lo_y, hi_x, hi_y] = bbox;
@@ -388,13 +388,13 @@ impl FootprintShape {
         // outside, which is then the clearance).
         // The smallest border distance of a vertex, from the bounding box (the same numbers
         // as [`border_distance`]).
-        let ([x0, y0], [x1, y1]) = (grid.origin_m(), grid.max_corner_m());
+        let ([x0, y0], [x1, y1]) = (grid.origin, grid.max_corner);
         let border = fmin(fmin(lo_x - x0, x1 - hi_x), fmin(lo_y - y0, y1 - hi_y));
         let mut best = fmin(limit_m, fmax(border, 0.0));
         if best <= 0.0 {
             return (0.0, NOTHING);
         }
-        let (w, h) = (grid.width(), grid.height());
+        let (w, h) = (grid.width, grid.height);
         // `known` as seen from this pose: its threshold lowered by how far the points moved.
         let known_t = known_t_m - known_spread_m;
         if known_t > 0.0 {
@@ -430,13 +430,13 @@ impl FootprintShape {
                 return (c, known_t);
             }
         }
-        let [ox, oy] = grid.origin_m();
+        let [ox, oy] = grid.origin;
         // Cells [a, b) that overlap [lo, hi]; a conversion truncates toward 0 and saturates,
         // which is the floor for the non-negative values that matter (no libm call).
         // A product, not a quotient (a division's latency is on the query's path); its
         // rounding (a few units in the last place) is covered by widening the range by a
         // relative 1e-12, so the cells are those of the quotient or more.
-        let inv_res = 1.0 / res;
+        let inv_res = grid.inv_res;
         let span = |lo: f64, hi: f64, origin: f64, n: usize| -> (usize, usize) {
             let a = (lo - origin) * inv_res * (1.0 - 1e-12);
             let b = (hi - origin) * inv_res * (1.0 + 1e-12);
@@ -478,7 +478,7 @@ impl FootprintShape {
         };
         // The measured squares' smallest squared distance (its root taken once, at the end).
         let mut best2 = f64::INFINITY;
-        let cells = grid.cells();
+        let cells = grid.cells;
         for iy in ys.0..ys.1 {
             let row = &cells[iy * w + xs.0..iy * w + xs.1];
             for (ix, &occupied) in (xs.0..xs.1).zip(row) {
@@ -525,6 +525,61 @@ impl FootprintShape {
         }
         *found = list;
         (min_root(best, best2), list_t)
+    }
+}
+
+/// What a query reads of the grid, with the derived numbers (far corner, 1/resolution) worked
+/// out once per cycle, not per query.
+#[derive(Clone, Copy)]
+struct GridView<'a> {
+    origin: [f64; 2],
+    max_corner: [f64; 2],
+    res: f64,
+    inv_res: f64,
+    width: usize,
+    height: usize,
+    cells: &'a [bool],
+}
+
+impl<'a> GridView<'a> {
+    fn new(grid: &'a Grid) -> Self {
+        let res = grid.resolution_m();
+        Self {
+            origin: grid.origin_m(),
+            max_corner: grid.max_corner_m(),
+            res,
+            inv_res: 1.0 / res,
+            width: grid.width(),
+            height: grid.height(),
+            cells: grid.cells(),
+        }
+    }
+
+    /// [`Grid::cell_min_corner_m`], the same numbers: the indices (below the field's limit
+    /// of 16 000 cells a side) converted through `u32`, one instruction where `usize` to
+    /// `f64` takes several.
+    #[inline]
+    fn cell_min_corner_m(&self, ix: usize, iy: usize) -> [f64; 2] {
+        [
+            self.origin[0] + f64::from(ix as u32) * self.res,
+            self.origin[1] + f64::from(iy as u32) * self.res,
+        ]
+    }
+}
+
+/// `[c·x − s·y, s·x + c·y]`, skipping the products with a component that is exactly 0 (the
+/// edges and normals of a rectangle, and of any polygon's axis-parallel edges): a product
+/// with 0 is ±0 and adding or subtracting ±0 leaves a number's value unchanged, so the
+/// values are those of the full formula (at most the sign of a zero differs, which no later
+/// comparison or sum can tell). The branches go the same way for every pose of a shape.
+#[inline]
+fn rotate_vector([x, y]: [f64; 2], c: f64, s: f64) -> [f64; 2] {
+    if y == 0.0 {
+        [c * x, s * x]
+    } else if x == 0.0 {
+        [-(s * y), c * y]
+    } else {
+        [c * x - s * y, s * x + c * y]
     }
 }
 
@@ -906,6 +961,9 @@ pub struct Scratch {
     /// the previous ω (this row and Δω): `spread_v[k]`, `spread_w[k]`.
     spread_v: Vec<f64>,
     spread_w: Vec<f64>,
+    /// The angular parts of each ω sample's needed and admissible clearance.
+    need_w: Vec<f64>,
+    adm_w: Vec<f64>,
 }
 
 /// `max` for numbers known not to be NaN (one instruction, no NaN handling).
@@ -1104,13 +1162,38 @@ impl Rollouts<'_> {
             prev_near_t: prev_t,
             spread_v: spread_v_table,
             spread_w: spread_w_table,
+            need_w,
+            adm_w,
         } = scratch;
+        let grid_view = GridView::new(self.grid);
+        // What a candidate needs is the larger of a linear part (of v) and an angular part
+        // (of ω): `clearance_that_matters_m(v, ω) = max(its value at (v, 0), at (0, ω))`,
+        // and the same for `admissible_clearance_m` (each is a max of a floor, a v term and
+        // an ω term, and the terms at 0 are at most the others), so the divisions are made
+        // once per v and once per ω, not per candidate: the same values.
+        need_w.clear();
+        need_w.extend(
+            self.omega
+                .iter()
+                .map(|&w| cost::clearance_that_matters_m(0.0, w, p)),
+        );
+        adm_w.clear();
+        adm_w.extend(
+            self.omega
+                .iter()
+                .map(|&w| cost::admissible_clearance_m(0.0, w, p)),
+        );
         let mut admissible_count = 0;
         let mut queries = 0;
         let mut vdt_prev = 0.0f64;
         for (iv, &v) in self.v.iter().enumerate() {
             let vdt = v * dt;
             let dv = (vdt - vdt_prev).abs() * WIDEN;
+            // The linear parts of what each candidate of this row needs (see `need_w`).
+            let (need_v, adm_v) = (
+                cost::clearance_that_matters_m(v, 0.0, p),
+                cost::admissible_clearance_m(v, 0.0, p),
+            );
             // Through i32 (a pose index is small): a packed conversion, where usize to f64
             // takes a sequence of instructions; the same values.
             for (k, out) in spread_v_table[..steps].iter_mut().enumerate() {
@@ -1124,8 +1207,8 @@ impl Rollouts<'_> {
                     (f64::INFINITY, f64::NEG_INFINITY)
                 } else {
                     (
-                        cost::clearance_that_matters_m(v, omega, p),
-                        cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9,
+                        need_v.max(need_w[iw]),
+                        adm_v.max(adm_w[iw]) * (1.0 - 1e-9) - 1e-9,
                     )
                 };
                 // The neighbours' brackets, widened by how far their poses can be.
@@ -1260,7 +1343,7 @@ impl Rollouts<'_> {
                             _ => (&Near::NONE, f64::NEG_INFINITY),
                         };
                         let (c, found_t) = self.shape.clearance_near_m(
-                            self.grid,
+                            &grid_view,
                             self.field,
                             centre,
                             rot,
@@ -1375,7 +1458,7 @@ impl Rollouts<'_> {
                         _ => (&Near::NONE, f64::NEG_INFINITY),
                     };
                     let (c, found_t) = self.shape.clearance_near_m(
-                        self.grid,
+                        &grid_view,
                         self.field,
                         centre,
                         rot,
