@@ -101,6 +101,15 @@ impl<T: Copy> CellBuffer<T> {
     }
 }
 
+impl CellBuffer<bool> {
+    /// The flags as bytes (0 or 1), for reading eight at a time.
+    pub(crate) fn as_bytes(&self) -> &[u8] {
+        // SAFETY: `bool` has the size and alignment of `u8` and every `bool` is a valid `u8`;
+        // the shared borrow keeps the flags from changing meanwhile.
+        unsafe { std::slice::from_raw_parts(self.ptr.as_ptr().cast::<u8>(), self.len) }
+    }
+}
+
 impl<T: Copy> Deref for CellBuffer<T> {
     type Target = [T];
 
@@ -202,6 +211,15 @@ mod tests {
         assert!(buffer.iter().all(|&v| v == [1; 8]));
         let small = CellBuffer::<u8>::filled(100, 3);
         assert_eq!(&small[..], &[3; 100][..]);
+    }
+
+    #[test]
+    fn flags_read_as_bytes() {
+        let mut flags = CellBuffer::filled(10, false);
+        flags[3] = true;
+        flags[9] = true;
+        let expected: Vec<u8> = flags.iter().map(|&f| u8::from(f)).collect();
+        assert_eq!(flags.as_bytes(), &expected[..]);
     }
 
     #[test]
