@@ -213,8 +213,10 @@ pub struct DistanceField {
     below: CellBuffer<u16>,
     /// Per cell: row of the nearest obstacle at or above it in its column, `height` = none.
     above: CellBuffer<u16>,
-    /// Occupancy with the border ring: `(width + 2) × (height + 2)`, cell (a, b) at
-    /// `(b + 1) · (width + 2) + a + 1`.
+    /// Occupancy with a border of [`PAD`] cells, all obstacles: `(width + 2 PAD) × (height +
+    /// 2 PAD)`, cell (a, b) at `(b + PAD) · (width + 2 PAD) + a + PAD`. Only the ring next to
+    /// the grid matters to any list (it lies between every cell and what is beyond it, and
+    /// is nearer); the rest lets the 9 × 9 window run up to the grid's edge.
     padded: CellBuffer<bool>,
     /// How lists are computed: per cell by scanning outward (cheapest when obstacles are
     /// near everywhere) or by row sweeps (cheapest on sparse grids). Both give the same
@@ -291,7 +293,7 @@ impl DistanceField {
             overflow: BTreeMap::new(),
             below: CellBuffer::filled(cells, 0),
             above: CellBuffer::filled(cells, 0),
-            padded: CellBuffer::filled((width + 2) * (height + 2), true),
+            padded: CellBuffer::filled((width + 2 * PAD) * (height + 2 * PAD), true),
             // At 5 % obstacles and more the outward scans stop within a few cells.
             scan_cells: grid.obstacle_count() * 20 >= cells,
         };
@@ -482,11 +484,11 @@ impl DistanceField {
 
     /// Copies the cells of `rect` into the padded occupancy.
     fn copy_cells(&mut self, grid: &Grid, rect: CellRect) {
-        let stride = self.width + 2;
+        let stride = self.width + 2 * PAD;
         let cells = grid.cells();
         for j in rect.min_iy..rect.max_iy {
             let src = &cells[j * self.width + rect.min_ix..j * self.width + rect.max_ix];
-            let dst = (j + 1) * stride + rect.min_ix + 1;
+            let dst = (j + PAD) * stride + rect.min_ix + PAD;
             self.padded[dst..dst + src.len()].copy_from_slice(src);
         }
     }
@@ -580,12 +582,10 @@ impl<'f> ListBuilder<'f> {
         }
         let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
         let mut scratch = RowScratch::default();
-        // The window scan needs the 7 × 7 cells around a cell inside the padded grid, and
-        // a radius of at least three cells (it never stops early for the radius).
-        let (w, h) = (self.width, self.height);
-        let fast = scan_cells && self.radius >= WINDOW_REACH && w >= 6 && h >= 6;
+        // The windows need a radius of at least three (four) cells: they never stop early
+        // for the radius. The padding holds their cells beyond the grid.
+        let fast = scan_cells && self.radius >= WINDOW_REACH;
         let wide = self.radius >= WIDE_REACH;
-        let (f0, f1) = (x0.max(WINDOW_REACH - 1), x1.min(w - WINDOW_REACH + 1));
         // Rows where most cells are far from obstacles (open floor) are cheaper by the
         // per-cell scan alone: after a row where the window settled less than half the
         // cells, the next rows take the scan, then the window is tried again. (Both give the
@@ -607,35 +607,28 @@ impl<'f> ListBuilder<'f> {
                     }
                 }
             }
-            let mut emit =
+            let emit =
                 |i: i32, list: &[Square]| store(lists, overflow, row + i as usize, i, jj, list);
-            let fast_row = fast
-                && jj >= WINDOW_REACH - 1
-                && jj <= h - WINDOW_REACH
-                && f0 < f1
-                && legacy_rows == 0;
+            let fast_row = fast && x0 < x1 && legacy_rows == 0;
             legacy_rows = legacy_rows.saturating_sub(1);
             if !scan_cells {
                 self.row_lists(jj, x0, x1, &mut scratch, emit);
             } else if !fast_row {
                 self.row_scan(jj, x0, x1, &mut scratch.list, emit);
             } else {
-                self.row_scan(jj, x0, f0, &mut scratch.list, &mut emit);
-                self.row_scan(jj, f1, x1, &mut scratch.list, &mut emit);
                 scratch.slow.clear();
-                self.row_window(jj, f0, f1, &mut lists[row..row + width], &mut scratch.slow);
+                self.row_window(jj, x0, x1, &mut lists[row..row + width], &mut scratch.slow);
                 // The cells the window could not settle (lists longer than the slots, or no
                 // obstacle within three cells): the 9 × 9 window, else the per-cell scan.
-                if 3 * scratch.slow.len() > (f1 - f0) as usize {
+                if 3 * scratch.slow.len() > (x1 - x0) as usize {
                     legacy_rows = OPEN_FLOOR_ROWS;
                 }
-                let wide_row = wide && jj >= WIDE_REACH - 1 && jj <= h - WIDE_REACH;
                 for k in 0..scratch.slow.len() {
                     let (i, near) = scratch.slow[k];
                     // Worth the wide window only when the 7 × 7 one found no obstacle within
                     // three cells (not when it found too many squares: the same squares
                     // would be too many again).
-                    let wide_cell = near && wide_row && i >= WIDE_REACH - 1 && i <= w - WIDE_REACH;
+                    let wide_cell = near && wide;
                     match wide_cell.then(|| self.wide_window(i, jj)).flatten() {
                         Some(offsets) => {
                             lists[row + i as usize] = P::from_offsets(&offsets, i, jj);
@@ -652,8 +645,7 @@ impl<'f> ListBuilder<'f> {
         }
     }
 
-    /// The lists of the cells `[x0, x1)` of row `j` (`2 ≤ j ≤ height − 3`, `2 ≤ x0`,
-    /// `x1 ≤ width − 2`) that fit the inline slots and have an obstacle within three cells,
+    /// The lists of the cells `[x0, x1)` of row `j` that fit the inline slots and have an obstacle within three cells,
     /// written into `row_lists` (the row's lists); the other cells go to `slow` (with whether
     /// the reason is no obstacle within three cells, which the 9 × 9 window may settle).
     ///
@@ -672,25 +664,25 @@ impl<'f> ListBuilder<'f> {
         row_lists: &mut [P],
         slow: &mut Vec<(i32, bool)>,
     ) {
-        let stride = self.width as usize + 2;
-        // Padded rows j − 3 … j + 3 (the ring is obstacles, so it needs no special case).
+        let stride = self.width as usize + 2 * PAD;
+        // Padded rows of grid rows j − 3 … j + 3 (the padding is obstacles, so the edges need
+        // no special case).
         let rows: [&[bool]; 7] = std::array::from_fn(|r| {
-            let start = (j as usize + r - 2) * stride;
+            let start = (j as usize + r + PAD - 3) * stride;
             &self.padded[start..start + stride]
         });
-        // The window of the cell before x0 (grid columns x0 − 4 … x0 + 2, padded x0 − 3 …),
-        // less its column 0, which the first slide drops anyway (and which may lie
-        // outside the ring).
+        // The window of the cell before x0 (grid columns x0 − 4 … x0 + 2), less its column 0,
+        // which the first slide drops anyway (and which may lie outside the padding).
         let mut window = 0u64;
         for (r, row) in rows.iter().enumerate() {
             for c in 1..7 {
-                window |= u64::from(row[x0 as usize + c - 3]) << (7 * r + c);
+                window |= u64::from(row[x0 as usize + c + PAD - 4]) << (7 * r + c);
             }
         }
         for i in x0..x1 {
-            // Slide one column: drop column 0, add the new column 6 (padded i + 4).
+            // Slide one column: drop column 0, add the new column 6 (grid column i + 3).
             window = (window >> 1) & !WINDOW_COLUMN[6];
-            let p = i as usize + 4;
+            let p = i as usize + 3 + PAD;
             for (r, row) in rows.iter().enumerate() {
                 window |= u64::from(row[p]) << (7 * r + 6);
             }
@@ -738,11 +730,11 @@ impl<'f> ListBuilder<'f> {
     /// dropping those another dominates) and an obstacle within a squared centre distance of
     /// 16; otherwise `None`.
     fn wide_window(&self, i: i32, j: i32) -> Option<[[i8; 2]; SLOTS]> {
-        let stride = self.width as usize + 2;
+        let stride = self.width as usize + 2 * PAD;
         let mut window = 0u128;
         for r in 0..9 {
             // Padded row of grid row j − 4 + r, from padded column of grid column i − 4.
-            let start = (j as usize + r - 3) * stride + i as usize - 3;
+            let start = (j as usize + r + PAD - 4) * stride + i as usize + PAD - 4;
             let bytes = &self.padded_bytes[start..start + 9];
             window |= u128::from(row_bits(bytes)) << (9 * r);
         }
@@ -766,6 +758,9 @@ impl<'f> ListBuilder<'f> {
         Some(offsets)
     }
 }
+
+/// Width of the obstacle border around the padded occupancy: the 9 × 9 window's reach.
+const PAD: usize = 4;
 
 /// Rows taken by the per-cell scan after a row the window mostly could not settle.
 const OPEN_FLOOR_ROWS: u32 = 7;
@@ -1235,7 +1230,8 @@ impl<'f> ListBuilder<'f> {
     /// ring around the grid is).
     #[inline]
     fn obstacle(&self, a: i32, b: i32) -> bool {
-        self.padded[((b + 1) * (self.width + 2) + a + 1) as usize]
+        let pad = PAD as i32;
+        self.padded[((b + pad) * (self.width + 2 * pad) + a + pad) as usize]
     }
 
     /// Row of the nearest obstacle at or below cell (a, b) in its column (`-1`: the ring).
@@ -1365,10 +1361,10 @@ impl<'f> ListBuilder<'f> {
         mut emit: impl FnMut(i32, &[Square]),
     ) {
         let (w, h) = (self.width as usize, self.height as usize);
-        let stride = w + 2;
+        let stride = w + 2 * PAD;
         let jr = j as usize;
-        // Padded rows j − 1, j, j + 1: square (a, ·) at index a + 1.
-        let base = (jr + 1) * stride;
+        // Padded rows j − 1, j, j + 1: square (a, ·) at index a + PAD.
+        let base = (jr + PAD) * stride;
         let row = &self.padded[base..base + stride];
         let row_down = &self.padded[base - stride..base];
         let row_up = &self.padded[base + stride..base + 2 * stride];
@@ -1392,7 +1388,7 @@ impl<'f> ListBuilder<'f> {
         let mut cand: Vec<(Square, i32)> = Vec::new();
         for i in x0..x1 {
             out.clear();
-            let p = (i + 1) as usize;
+            let p = i as usize + PAD;
             let ii = i as i16;
             if row[p] {
                 out.push([ii, jj]);
@@ -1465,7 +1461,7 @@ impl<'f> ListBuilder<'f> {
                     if !alive[side] {
                         continue;
                     }
-                    if row[(a + 1) as usize] {
+                    if row[(a + PAD as i32) as usize] {
                         // The row blocker (the ring, at the latest).
                         cand.push(([a as i16, jj], gap_x * gap_x));
                         u2 = u2.min(d * d);
