@@ -28,11 +28,16 @@
 //! the nearest obstacle centre. On dense grids that gives the fastest build: where an obstacle
 //! is within three cells (`U² ≤ 9`), the whole list lies in the 7 × 7 cells around the cell,
 //! which the build keeps as a 49-bit mask sliding along the row and turns into the list with a
-//! few dozen bit operations (`window_list`); the rest take the outward scan (tested to agree
+//! few dozen bit operations (`window_list`); cells with more than four such squares keep those
+//! no other dominates (a compile-time table per window bit); cells 3–4 cells from the nearest
+//! obstacle take a 9 × 9 window the same way; the rest take the outward scan (tested to agree
 //! cell by cell).
 //!
 //! A query is one cell lookup and a branch-free min over four slots (longer lists, rare,
-//! continue in a side table); obstacle cells hold themselves and give 0.
+//! continue in a side table); obstacle cells hold themselves and give 0. A cell's slots are
+//! `i8` offsets from it, 8 bytes a cell, and the per-cell arrays sit on huge pages where the
+//! system has them (`cell_buffer.rs`): at 2000² the build is about as much memory
+//! traffic as list computation.
 //!
 //! Lists only hold squares within `exact_radius_m` of their cell. That keeps the structure
 //! local: an edit changes only cells within that radius, so [`DistanceField::update`] rebuilds a
