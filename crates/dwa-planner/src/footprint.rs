@@ -340,6 +340,7 @@ impl FootprintShape {
             0.0,
             &mut found,
             scratch,
+            &mut RowMasks::default(),
         )
         .0
     }
@@ -373,6 +374,7 @@ impl FootprintShape {
         known_spread_m: f64,
         found: &mut Near,
         scratch: &mut Vec<[f64; 2]>,
+        masks: &mut RowMasks,
     ) -> (f64, f64) {
         // Nothing known (threshold −∞), unless set below.
         const NOTHING: f64 = f64::NEG_INFINITY;
@@ -478,48 +480,76 @@ impl FootprintShape {
         };
         // The measured squares' smallest squared distance (its root taken once, at the end).
         let mut best2 = f64::INFINITY;
+        // One occupied cell of the scan: measured (or listed) when it can be within `t`;
+        // true when it overlaps the polygon (the clearance is then 0).
+        let mut visit = |ix: usize, iy: usize| -> bool {
+            let [sx, sy] = grid.cell_min_corner_m(ix, iy);
+            // The gap between the square and the bounding box bounds the polygon's.
+            let gx = fmax(sx - hi_x, lo_x - (sx + res));
+            let gy = fmax(sy - hi_y, lo_y - (sy + res));
+            let (gx0, gy0) = (fmax(gx, 0.0), fmax(gy, 0.0));
+            if gx0 * gx0 + gy0 * gy0 >= t * t {
+                return false;
+            }
+            // Every point of the polygon is within R of the centre.
+            let cx = fmax(fmax(sx - centre[0], 0.0), centre[0] - (sx + res));
+            let cy = fmax(fmax(sy - centre[1], 0.0), centre[1] - (sy + res));
+            if cx * cx + cy * cy >= reach * reach {
+                return false;
+            }
+            let (sep, axis) = packed.separation(&bbox, sx, sy, res);
+            if sep >= t {
+                return false;
+            }
+            if sep <= 0.0 {
+                return true;
+            }
+            // A square no nearer than one already measured is listed, not measured.
+            if sep * sep < best2 {
+                best2 = fmin(best2, packed.disjoint_square_distance2(&bbox, sx, sy, res));
+            }
+            if (list.n as usize) < NEAR {
+                let i = list.n as usize;
+                // Grid sides fit in u16 (the field's limit is 16 000 cells).
+                list.cells[i] = [ix as u16, iy as u16];
+                list.gap[i] = sep;
+                list.axis[i] = axis;
+                list.n += 1;
+            } else {
+                // Too many to keep: nothing is known for the neighbours.
+                list_t = NOTHING;
+            }
+            false
+        };
+        // The occupied cells, row by row, left to right: from the rows' occupancy bits when
+        // the span lies in their window (a row without obstacles costs one test), else from
+        // the cells.
         let cells = grid.cells;
-        for iy in ys.0..ys.1 {
-            let row = &cells[iy * w + xs.0..iy * w + xs.1];
-            for (ix, &occupied) in (xs.0..xs.1).zip(row) {
-                if !occupied {
-                    continue;
+        let window = masks.first_col..masks.first_col + masks.cols;
+        if masks.cols > 0 && xs.0 >= window.start && xs.1 <= window.end {
+            let (a, b) = (xs.0 - window.start, xs.1 - window.start);
+            let span = if b - a == 64 {
+                u64::MAX
+            } else {
+                ((1u64 << (b - a)) - 1) << a
+            };
+            for iy in ys.0..ys.1 {
+                let mut bits = masks.row(cells, w, iy) & span;
+                while bits != 0 {
+                    let ix = window.start + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if visit(ix, iy) {
+                        return (0.0, NOTHING);
+                    }
                 }
-                let [sx, sy] = grid.cell_min_corner_m(ix, iy);
-                // The gap between the square and the bounding box bounds the polygon's.
-                let gx = fmax(sx - hi_x, lo_x - (sx + res));
-                let gy = fmax(sy - hi_y, lo_y - (sy + res));
-                let (gx0, gy0) = (fmax(gx, 0.0), fmax(gy, 0.0));
-                if gx0 * gx0 + gy0 * gy0 >= t * t {
-                    continue;
-                }
-                // Every point of the polygon is within R of the centre.
-                let cx = fmax(fmax(sx - centre[0], 0.0), centre[0] - (sx + res));
-                let cy = fmax(fmax(sy - centre[1], 0.0), centre[1] - (sy + res));
-                if cx * cx + cy * cy >= reach * reach {
-                    continue;
-                }
-                let (sep, axis) = packed.separation(&bbox, sx, sy, res);
-                if sep >= t {
-                    continue;
-                }
-                if sep <= 0.0 {
-                    return (0.0, NOTHING);
-                }
-                // A square no nearer than one already measured is listed, not measured.
-                if sep * sep < best2 {
-                    best2 = fmin(best2, packed.disjoint_square_distance2(&bbox, sx, sy, res));
-                }
-                if (list.n as usize) < NEAR {
-                    let i = list.n as usize;
-                    // Grid sides fit in u16 (the field's limit is 16 000 cells).
-                    list.cells[i] = [ix as u16, iy as u16];
-                    list.gap[i] = sep;
-                    list.axis[i] = axis;
-                    list.n += 1;
-                } else {
-                    // Too many to keep: nothing is known for the neighbours.
-                    list_t = NOTHING;
+            }
+        } else {
+            for iy in ys.0..ys.1 {
+                let row = &cells[iy * w + xs.0..iy * w + xs.1];
+                for (ix, &occupied) in (xs.0..xs.1).zip(row) {
+                    if occupied && visit(ix, iy) {
+                        return (0.0, NOTHING);
+                    }
                 }
             }
         }
@@ -580,6 +610,54 @@ fn rotate_vector([x, y]: [f64; 2], c: f64, s: f64) -> [f64; 2] {
         [-(s * y), c * y]
     } else {
         [c * x - s * y, s * x + c * y]
+    }
+}
+
+/// The occupancy of up to 64 grid columns from `first_col`, one word per row, each built on
+/// its first use in a cycle (rows carry the cycle's stamp): a scan reads a row's obstacles
+/// as bits instead of testing every cell. `cols == 0`: no window (every scan reads cells).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RowMasks {
+    first_col: usize,
+    cols: usize,
+    cycle: u32,
+    stamp: Vec<u32>,
+    bits: Vec<u64>,
+}
+
+impl RowMasks {
+    /// The bits of row `iy` (cell `first_col + j` is bit j); `cells`, `width`: the grid's.
+    #[inline]
+    fn row(&mut self, cells: &[bool], width: usize, iy: usize) -> u64 {
+        if self.stamp[iy] != self.cycle {
+            let start = iy * width + self.first_col;
+            let mut bits = 0u64;
+            for (j, &occupied) in cells[start..start + self.cols].iter().enumerate() {
+                bits |= u64::from(occupied) << j;
+            }
+            self.bits[iy] = bits;
+            self.stamp[iy] = self.cycle;
+        }
+        self.bits[iy]
+    }
+}
+
+/// Starts a cycle of `masks` on `grid` with the window about column `centre_col`: every
+/// row's bits are rebuilt on first use (the grid may have changed since the last cycle).
+fn scratch_masks_start(masks: &mut RowMasks, grid: &Grid, centre_col: usize) {
+    let (w, h) = (grid.width(), grid.height());
+    masks.cols = w.min(64);
+    masks.first_col = centre_col.saturating_sub(32).min(w - masks.cols);
+    if masks.stamp.len() != h {
+        masks.stamp.clear();
+        masks.stamp.resize(h, 0);
+        masks.bits.resize(h, 0);
+    }
+    masks.cycle = masks.cycle.wrapping_add(1);
+    if masks.cycle == 0 {
+        // Wrapped: no stale stamp may match.
+        masks.stamp.fill(0);
+        masks.cycle = 1;
     }
 }
 
@@ -964,6 +1042,8 @@ pub struct Scratch {
     /// The angular parts of each ω sample's needed and admissible clearance.
     need_w: Vec<f64>,
     adm_w: Vec<f64>,
+    /// The grid's occupancy bits near the robot, for the queries' scans.
+    row_masks: RowMasks,
 }
 
 /// `max` for numbers known not to be NaN (one instruction, no NaN handling).
@@ -989,58 +1069,58 @@ fn fmin(a: f64, b: f64) -> f64 {
 /// Writes a candidate's brackets from its neighbours' (`a`, and `b` when both exist), each
 /// widened by how far their poses can be (`spread_*`): `lo = max(a_lo − sa, b_lo − sb)`,
 /// `hi = min(a_hi + sa, b_hi + sb)`, and returns the smallest `hi`. Branch-free (brackets are
-/// never NaN), in blocks of four, whose lanes keep four independent minima, not one chain of
-/// dependent compares; the same operations in any order give the same values.
+/// never NaN), in blocks of four poses as arrays (packed operations, no bounds checks),
+/// whose lanes keep four independent minima, not one chain of dependent compares; the same
+/// operations in any order give the same values.
 #[inline]
-// Indexed loops over slices cut to one length: no bounds checks, straight-line blocks.
-#[allow(clippy::type_complexity, clippy::needless_range_loop)]
+#[allow(clippy::type_complexity)]
 fn widen_brackets(
     out: (&mut [f64], &mut [f64]),
     a: (&[f64], &[f64]),
     spread_a: &[f64],
     b: Option<((&[f64], &[f64]), &[f64])>,
 ) -> f64 {
+    const L: usize = 4;
     let n = out.0.len();
     let (lo, hi) = (out.0, &mut out.1[..n]);
     let (a_lo, a_hi, sa) = (&a.0[..n], &a.1[..n], &spread_a[..n]);
-    let mut lanes = [f64::INFINITY; 4];
-    let blocks = n / 4 * 4;
-    match b {
-        Some(((b_lo, b_hi), sb)) => {
-            let (b_lo, b_hi, sb) = (&b_lo[..n], &b_hi[..n], &sb[..n]);
-            for k0 in (0..blocks).step_by(4) {
-                for j in 0..4 {
-                    let k = k0 + j;
-                    lo[k] = fmax(a_lo[k] - sa[k], b_lo[k] - sb[k]);
-                    let h = fmin(a_hi[k] + sa[k], b_hi[k] + sb[k]);
-                    hi[k] = h;
-                    lanes[j] = fmin(lanes[j], h);
-                }
-            }
-            for k in blocks..n {
-                lo[k] = fmax(a_lo[k] - sa[k], b_lo[k] - sb[k]);
-                let h = fmin(a_hi[k] + sa[k], b_hi[k] + sb[k]);
-                hi[k] = h;
-                lanes[k - blocks] = fmin(lanes[k - blocks], h);
+    // With no second neighbour, one that changes nothing: fmax(x, −∞) = x, fmin(x, +∞) = x.
+    let (b_lo, b_hi, sb): (&[f64], &[f64], &[f64]) = match b {
+        Some(((b_lo, b_hi), sb)) => (&b_lo[..n], &b_hi[..n], &sb[..n]),
+        None => (&[], &[], &[]),
+    };
+    let two = !b_lo.is_empty();
+    let mut lanes = [f64::INFINITY; L];
+    let blocks = n / L * L;
+    let mut k = 0;
+    while k < blocks {
+        let (mut l, mut h) = ([0.0; L], [0.0; L]);
+        for j in 0..L {
+            l[j] = a_lo[k + j] - sa[k + j];
+            h[j] = a_hi[k + j] + sa[k + j];
+        }
+        if two {
+            for j in 0..L {
+                l[j] = fmax(l[j], b_lo[k + j] - sb[k + j]);
+                h[j] = fmin(h[j], b_hi[k + j] + sb[k + j]);
             }
         }
-        None => {
-            for k0 in (0..blocks).step_by(4) {
-                for j in 0..4 {
-                    let k = k0 + j;
-                    lo[k] = a_lo[k] - sa[k];
-                    let h = a_hi[k] + sa[k];
-                    hi[k] = h;
-                    lanes[j] = fmin(lanes[j], h);
-                }
-            }
-            for k in blocks..n {
-                lo[k] = a_lo[k] - sa[k];
-                let h = a_hi[k] + sa[k];
-                hi[k] = h;
-                lanes[k - blocks] = fmin(lanes[k - blocks], h);
-            }
+        lo[k..k + L].copy_from_slice(&l);
+        hi[k..k + L].copy_from_slice(&h);
+        for j in 0..L {
+            lanes[j] = fmin(lanes[j], h[j]);
         }
+        k += L;
+    }
+    for k in blocks..n {
+        let (mut l, mut h) = (a_lo[k] - sa[k], a_hi[k] + sa[k]);
+        if two {
+            l = fmax(l, b_lo[k] - sb[k]);
+            h = fmin(h, b_hi[k] + sb[k]);
+        }
+        lo[k] = l;
+        hi[k] = h;
+        lanes[k - blocks] = fmin(lanes[k - blocks], h);
     }
     fmin(fmin(lanes[0], lanes[1]), fmin(lanes[2], lanes[3]))
 }
@@ -1164,8 +1244,14 @@ impl Rollouts<'_> {
             spread_w: spread_w_table,
             need_w,
             adm_w,
+            row_masks,
         } = scratch;
         let grid_view = GridView::new(self.grid);
+        // The occupancy window: 64 columns about the robot (every scan near it).
+        let robot_col = (self.pose.x - grid_view.origin[0]) * grid_view.inv_res;
+        // A conversion saturates (and maps NaN to 0): any column is correct, a scan outside
+        // the window reads the cells.
+        scratch_masks_start(row_masks, self.grid, robot_col as usize);
         // What a candidate needs is the larger of a linear part (of v) and an angular part
         // (of ω): `clearance_that_matters_m(v, ω) = max(its value at (v, 0), at (0, ω))`,
         // and the same for `admissible_clearance_m` (each is a max of a floor, a v term and
@@ -1352,6 +1438,7 @@ impl Rollouts<'_> {
                             from.1,
                             &mut row[k],
                             vertices,
+                            row_masks,
                         );
                         near_t[base + k] = found_t;
                         first_t = found_t;
@@ -1467,6 +1554,7 @@ impl Rollouts<'_> {
                         from.1,
                         &mut row[k],
                         vertices,
+                        row_masks,
                     );
                     near_t[base + k] = found_t;
                     if c < lim {
