@@ -9,7 +9,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use dwa_planner::bench::{
     brush_rect, brush_stroke, dense_state, field_grid, fuzzy_inputs, many_obstacles_state, map1,
-    naive_check, paper_state, CycleState,
+    naive_check, paper_state, rect_state, CycleState,
 };
 use dwa_planner::experiment::try_experiment_on;
 use dwa_planner::naive::naive_plan;
@@ -29,8 +29,10 @@ fn bench_cycle(c: &mut Criterion, name: &str, state: &CycleState) {
         Err(message) => panic!("planner: {message}"),
     };
     let request = state.request();
+    // As `dwa-studio bench` times it: the grid gives a non-disc footprint its exact
+    // clearance (without it the planner would plan for the circumscribed disc).
     c.bench_function(name, |b| {
-        b.iter(|| black_box(planner.plan(black_box(&request))))
+        b.iter(|| black_box(planner.plan_with_grid(black_box(&request), Some(&state.grid))))
     });
 }
 
@@ -40,6 +42,11 @@ fn cycles(c: &mut Criterion) {
         panic!("{message}");
     }
     bench_cycle(c, "cycle_paper_us", &paper);
+    let rect = state(rect_state);
+    if let Err(message) = naive_check(&rect) {
+        panic!("{message}");
+    }
+    bench_cycle(c, "cycle_paper_rect_us", &rect);
     bench_cycle(c, "cycle_dense_us", &state(dense_state));
     bench_cycle(c, "cycle_many_obstacles_us", &state(many_obstacles_state));
 
