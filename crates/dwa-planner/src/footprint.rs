@@ -1044,6 +1044,9 @@ pub struct Scratch {
     adm_w: Vec<f64>,
     /// The grid's occupancy bits near the robot, for the queries' scans.
     row_masks: RowMasks,
+    /// The heading of pose k of ω sample iw (`iw * steps + k`), summed step by step as
+    /// `step_pose` does (every v shares them).
+    headings: Vec<f64>,
 }
 
 /// `max` for numbers known not to be NaN (one instruction, no NaN handling).
@@ -1148,23 +1151,15 @@ const WIDEN: f64 = 1.0 + 1e-12;
 const QUERY_HEADROOM_M: f64 = 0.15;
 
 impl Rollouts<'_> {
-    /// The sine and cosine of the heading of pose k of ω sample `iw` (cached per cycle);
-    /// `heading_rad` gives the heading, called only when it is not cached (the sum of
-    /// headings is a chain of dependent additions, worth skipping).
+    /// The sine and cosine of heading `headings[slot]` (cached per cycle in `rot`).
     #[inline]
-    fn rotation(
-        &self,
-        rot: &mut [[f64; 2]],
-        iw: usize,
-        k: usize,
-        heading_rad: impl FnOnce() -> f64,
-    ) -> [f64; 2] {
-        let slot = &mut rot[iw * self.steps + k];
-        if slot[0].is_nan() {
-            let (s, c) = heading_rad().sin_cos();
-            *slot = [s, c];
+    fn rotation(rot: &mut [[f64; 2]], headings: &[f64], slot: usize) -> [f64; 2] {
+        let cached = &mut rot[slot];
+        if cached[0].is_nan() {
+            let (s, c) = headings[slot].sin_cos();
+            *cached = [s, c];
         }
-        *slot
+        *cached
     }
 
     /// Clearance, endpoint, collision and admissibility of every candidate; returns the
@@ -1245,7 +1240,19 @@ impl Rollouts<'_> {
             need_w,
             adm_w,
             row_masks,
+            headings,
         } = scratch;
+        // Every pose's heading, once per cycle: pose k carries the heading after k + 1 steps,
+        // the same sums in the same order as the rollouts, and no chain of additions waits
+        // in front of a query.
+        headings.clear();
+        for &omega in self.omega {
+            let mut heading = self.pose.heading_rad;
+            headings.extend((0..steps).map(|_| {
+                heading += omega * dt;
+                heading
+            }));
+        }
         let grid_view = GridView::new(self.grid);
         // The occupancy window: 64 columns about the robot (every scan near it).
         let robot_col = (self.pose.x - grid_view.origin[0]) * grid_view.inv_res;
@@ -1405,18 +1412,11 @@ impl Rollouts<'_> {
                         .iter()
                         .position(|&h| h == best_hi)
                     {
-                        let heading = || {
-                            let mut heading = self.pose.heading_rad;
-                            for _ in 0..=k {
-                                heading += omega * dt;
-                            }
-                            heading
-                        };
                         let centre = [
                             self.pose.x + vdt * self.shape_x[k * nw + iw],
                             self.pose.y + vdt * self.shape_y[k * nw + iw],
                         ];
-                        let rot = self.rotation(rot_cache, iw, k, heading);
+                        let rot = Self::rotation(rot_cache, headings, base + k);
                         queries += 1;
                         // Its upper bracket is below the limit, so this is exact.
                         let lim = limit(bound);
@@ -1472,9 +1472,6 @@ impl Rollouts<'_> {
                 if first < k0 {
                     near_t[base + first] = first_t;
                 }
-                // The heading after `turns` steps, summed as step_pose does, advanced only
-                // when a query needs it.
-                let (mut heading, mut turns) = (self.pose.heading_rad, 0);
                 // The last pose of this rollout that was queried (its slot), and how far the
                 // poses since can have moved and turned from it.
                 let mut own: Option<(usize, f64, f64)> = None;
@@ -1523,17 +1520,7 @@ impl Rollouts<'_> {
                         k += 1;
                         continue;
                     }
-                    // Pose k carries the heading after k + 1 steps.
-                    let slot = iw * steps + k;
-                    if rot_cache[slot][0].is_nan() {
-                        while turns <= k {
-                            heading += omega * dt;
-                            turns += 1;
-                        }
-                        let (s, c) = heading.sin_cos();
-                        rot_cache[slot] = [s, c];
-                    }
-                    let rot = rot_cache[slot];
+                    let rot = Self::rotation(rot_cache, headings, base + k);
                     queries += 1;
                     // min(exact, limit): exact wherever it is below what can matter.
                     let lim = limit(bound);
