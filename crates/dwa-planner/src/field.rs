@@ -697,7 +697,11 @@ impl<'f> ListBuilder<'f> {
                 row_lists[i as usize] = P::from_offsets(offsets, i, j);
                 continue;
             }
-            let mut kept = window_list(window);
+            let mut kept = if window & WINDOW_DIAGONAL != 0 {
+                diagonal_list(window)
+            } else {
+                window_list(window)
+            };
             // At most four squares, or the exact scan decides.
             let mut rest = kept;
             for _ in 0..SLOTS {
@@ -918,6 +922,35 @@ fn undominated(kept: u64) -> u64 {
         rest &= rest - 1;
     }
     kept & !dominated
+}
+
+/// Window bit of offset (dx, dy), for the tables below.
+const fn bit(dx: i32, dy: i32) -> u64 {
+    1 << (7 * (dy + 3) + dx + 3)
+}
+
+/// The four cells diagonal to the centre: with one an obstacle and none beside the cell,
+/// U² = 2.
+const WINDOW_DIAGONAL: u64 = bit(1, 1) | bit(-1, 1) | bit(1, -1) | bit(-1, -1);
+
+/// [`window_list`] of a window with no obstacle in or beside the centre and one diagonal to
+/// it (U² = 2): the squares with a gap below √2 are the diagonal four (their box holds only
+/// free cells) and those at gap 1: the four two cells away on an axis (same) and the eight
+/// beside those, each blocked by its neighbour toward the centre in x or in y. A dozen bit
+/// operations instead of a hundred, for about two cells in five of those the window settles.
+#[inline(always)]
+const fn diagonal_list(window: u64) -> u64 {
+    const AXIS: u64 = bit(2, 0) | bit(-2, 0) | bit(0, 2) | bit(0, -2);
+    // The eight off the axes, by the side their x and y neighbours toward the centre lie on.
+    const RIGHT: u64 = bit(2, 1) | bit(2, -1) | bit(1, 2) | bit(1, -2);
+    const LEFT: u64 = bit(-2, 1) | bit(-2, -1) | bit(-1, 2) | bit(-1, -2);
+    const UP: u64 = bit(2, 1) | bit(-2, 1) | bit(1, 2) | bit(-1, 2);
+    const DOWN: u64 = bit(2, -1) | bit(-2, -1) | bit(1, -2) | bit(-1, -2);
+    let blocked = ((window << 1) & RIGHT)
+        | ((window >> 1) & LEFT)
+        | ((window << 7) & UP)
+        | ((window >> 7) & DOWN);
+    window & (WINDOW_DIAGONAL | AXIS | RIGHT | LEFT) & !blocked
 }
 
 /// The window bits of the cell and the four beside it: when one is an obstacle, U ≤ 1 and
