@@ -1075,7 +1075,7 @@ fn fmin(a: f64, b: f64) -> f64 {
 /// never NaN), in blocks of four poses as arrays (packed operations, no bounds checks),
 /// whose lanes keep four independent minima, not one chain of dependent compares; the same
 /// operations in any order give the same values.
-#[inline]
+#[inline(always)]
 #[allow(clippy::type_complexity)]
 fn widen_brackets(
     out: (&mut [f64], &mut [f64]),
