@@ -699,6 +699,8 @@ impl<'f> ListBuilder<'f> {
             }
             let mut kept = if window & WINDOW_DIAGONAL != 0 {
                 diagonal_list(window)
+            } else if window & WINDOW_AXIS2 != 0 {
+                axis2_list(window)
             } else {
                 window_list(window)
             };
@@ -951,6 +953,41 @@ const fn diagonal_list(window: u64) -> u64 {
         | ((window << 7) & UP)
         | ((window >> 7) & DOWN);
     window & (WINDOW_DIAGONAL | AXIS | RIGHT | LEFT) & !blocked
+}
+
+/// The four cells two away from the centre on an axis: with one an obstacle and none in the
+/// 3 × 3 cells around the centre but the centre's, U² = 4.
+const WINDOW_AXIS2: u64 = bit(2, 0) | bit(-2, 0) | bit(0, 2) | bit(0, -2);
+
+/// [`window_list`] of a window whose nearest obstacle is two cells away on an axis (U² = 4,
+/// the 3 × 3 cells around the centre free): the squares with a gap below 2 are those at gap 1
+/// (as in [`diagonal_list`]: the four on the axes always, the eight beside them unless the
+/// axis cell next to them is an obstacle) and the four at (±2, ±2), blocked by any obstacle
+/// in their box, which outside the free 3 × 3 is (±2, ±1), (±1, ±2), (±2, 0) and (0, ±2).
+#[inline(always)]
+fn axis2_list(window: u64) -> u64 {
+    const RIGHT: u64 = bit(2, 1) | bit(2, -1) | bit(1, 2) | bit(1, -2);
+    const LEFT: u64 = bit(-2, 1) | bit(-2, -1) | bit(-1, 2) | bit(-1, -2);
+    const UP: u64 = bit(2, 1) | bit(-2, 1) | bit(1, 2) | bit(-1, 2);
+    const DOWN: u64 = bit(2, -1) | bit(-2, -1) | bit(1, -2) | bit(-1, -2);
+    const CORNERS_RIGHT: u64 = bit(2, 2) | bit(2, -2);
+    const CORNERS_LEFT: u64 = bit(-2, 2) | bit(-2, -2);
+    const CORNERS_UP: u64 = bit(2, 2) | bit(-2, 2);
+    const CORNERS_DOWN: u64 = bit(-2, -2) | bit(2, -2);
+    // Gap-1 squares beside the axes: blocked by their neighbour toward the centre on the axis
+    // (the other one is diagonal to the centre, free here), as in `diagonal_list`.
+    let side_blocked = ((window << 1) & RIGHT)
+        | ((window >> 1) & LEFT)
+        | ((window << 7) & UP)
+        | ((window >> 7) & DOWN);
+    // The corners: by the cells one and two steps toward the centre in x and in y (the rest
+    // of their box is the free 3 × 3).
+    let corner_blocked = (((window << 1) | (window << 2)) & CORNERS_RIGHT)
+        | (((window >> 1) | (window >> 2)) & CORNERS_LEFT)
+        | (((window << 7) | (window << 14)) & CORNERS_UP)
+        | (((window >> 7) | (window >> 14)) & CORNERS_DOWN);
+    let squares = WINDOW_AXIS2 | RIGHT | LEFT | CORNERS_RIGHT | CORNERS_LEFT;
+    window & squares & !(side_blocked | corner_blocked)
 }
 
 /// The window bits of the cell and the four beside it: when one is an obstacle, U ≤ 1 and
@@ -2088,11 +2125,22 @@ mod tests {
     #[test]
     fn built_lists_match_the_per_cell_reference() {
         let mut rng = Rng(45);
-        for case in 0..60 {
-            let (w, h) = (1 + rng.below(45), 1 + rng.below(45));
+        for case in 0..64 {
+            // Small grids of every kind, and a few as large and dense as the benchmark's
+            // (every path of the window build, many times over).
+            let large = case >= 60;
+            let (w, h) = if large {
+                (150 + rng.below(100), 150 + rng.below(100))
+            } else {
+                (1 + rng.below(45), 1 + rng.below(45))
+            };
             let density = [0.05, 0.1, 0.2, 0.4, 0.7, 0.06][case % 6];
             let grid = random_grid(&mut rng, w, h, density);
-            let radius_m = [0.2, 0.7, 3.0, 50.0][rng.below(4)];
+            let radius_m = if large {
+                3.0
+            } else {
+                [0.2, 0.7, 3.0, 50.0][rng.below(4)]
+            };
             let field = DistanceField::with_exact_radius_m(&grid, radius_m);
             let builder = ListBuilder {
                 padded: &field.padded,
