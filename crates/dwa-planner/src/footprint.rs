@@ -1385,7 +1385,7 @@ impl Rollouts<'_> {
                         let (src_t, spread) = (near_t[base - steps + k], spread_w(k));
                         if src_t > f64::NEG_INFINITY {
                             let src = &near[base - steps + k];
-                            let turn = (k + 1) as f64 * dw;
+                            let turn = f64::from((k + 1) as u32) * dw;
                             lo = fmax(lo, src.lower_bound_m(src_t, spread, turn, centre, r));
                             if src_t - spread > t {
                                 from = (2, spread, turn);
@@ -1402,7 +1402,7 @@ impl Rollouts<'_> {
                 // needs, a certain refusal: nothing to query either way.
                 let mut collided = best_hi <= 0.0;
                 let mut too_fast = best_hi < too_fast_below;
-                let limit = |bound: f64| ((bound + QUERY_HEADROOM_M) * WIDEN).min(query_cap);
+                let limit = |bound: f64| fmin((bound + QUERY_HEADROOM_M) * WIDEN, query_cap);
                 // The pose queried before the pass below (its list is its own).
                 let (mut first, mut first_t) = (usize::MAX, f64::NEG_INFINITY);
                 // The pose with the lowest upper bracket first: most likely the minimum, its
@@ -1474,14 +1474,14 @@ impl Rollouts<'_> {
                 }
                 // The last pose of this rollout that was queried (its slot), and how far the
                 // poses since can have moved and turned from it.
-                let mut own: Option<(usize, f64, f64)> = None;
+                // (`usize::MAX`: none yet; the distances are kept up from any start, and only
+                // read from the first query on, which resets them.)
+                let (mut own, mut own_spread, mut own_turn) = (usize::MAX, 0.0, 0.0);
                 let turn_step = (omega * dt).abs() * WIDEN;
                 let mut k = k0;
                 while k < steps && !collided && !too_fast {
-                    if let Some((_, spread, turn)) = &mut own {
-                        *spread += step;
-                        *turn += turn_step;
-                    }
+                    own_spread += step;
+                    own_turn += turn_step;
                     let lo = fmax(row_lo[base + k], own_lo);
                     let hi = row_hi[base + k];
                     if lo - BRACKET_MARGIN_M > bound || lo == hi {
@@ -1499,9 +1499,9 @@ impl Rollouts<'_> {
                     ];
                     let (from, mut lo_dir) =
                         inherit((prev_t, prev_near), (near_t, near), k, centre);
-                    if let Some((slot, spread, turn)) = own {
+                    if own != usize::MAX {
                         let own_bound =
-                            near[slot].lower_bound_m(near_t[slot], spread, turn, centre, r);
+                            near[own].lower_bound_m(near_t[own], own_spread, own_turn, centre, r);
                         lo_dir = fmax(lo_dir, own_bound);
                     }
                     let lo = fmax(lo, lo_dir);
@@ -1553,11 +1553,11 @@ impl Rollouts<'_> {
                         too_fast = c < too_fast_below;
                         own_lo = c - step;
                     } else {
+                        // (The upper bracket stays.)
                         row_lo[base + k] = fmax(lo, lim);
-                        row_hi[base + k] = hi;
                         own_lo = lim - step;
                     }
-                    own = Some((base + k, 0.0, 0.0));
+                    (own, own_spread, own_turn) = (base + k, 0.0, 0.0);
                     k += 1;
                 }
                 // Poses not reached keep their neighbours' brackets (already in place).
