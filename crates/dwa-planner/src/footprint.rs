@@ -860,7 +860,7 @@ impl<'a> Packed<'a> {
 
     /// The square of [`disjoint_square_distance`](Self::disjoint_square_distance), with the
     /// polygon's bounding box `bbox` ([`bbox`](Self::bbox)).
-    #[inline]
+    #[inline(always)]
     fn disjoint_square_distance2(&self, bbox: &[f64; 4], x0: f64, y0: f64, side: f64) -> f64 {
         let (x1, y1) = (x0 + side, y0 + side);
         let [lo_x, lo_y, hi_x, hi_y] = *bbox;
