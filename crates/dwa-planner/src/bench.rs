@@ -225,8 +225,11 @@ impl Timer {
                 batch_s: 2e-4,
             }
         } else {
+            // 401 batches: 0.2 s a figure, so that a slow spell of the machine shorter than
+            // 0.1 s (seen here: 50–200 ms, a whole figure at 101 batches) cannot move the
+            // median.
             Self {
-                batches: 101,
+                batches: 401,
                 slow_batches: 51,
                 slow_budget_s: 3.0,
                 batch_s: 5e-4,
@@ -299,10 +302,15 @@ fn load_average() -> Option<String> {
     (parts.len() == 3).then(|| parts.join(" "))
 }
 
+/// Rounds of every figure in a full run (see `run_benchmarks`).
+const ROUNDS: usize = 3;
+
 /// Collects the on-CPU times next to the figures.
 struct Recorder {
     timer: Timer,
     cpu: Vec<(&'static str, f64)>,
+    /// The lowest wall-clock figure so far per key.
+    walls: Vec<(&'static str, f64)>,
 }
 
 impl Recorder {
@@ -310,10 +318,27 @@ impl Recorder {
     /// (e.g. 1e6 for µs, or 1e9 / 256 for ns per inference of a 256-inference call).
     fn figure(&mut self, key: &'static str, scale: f64, work: impl FnMut()) -> f64 {
         let timing = self.timer.time(work);
+        let wall = timing.wall_s * scale;
+        // A figure timed again (in rounds) keeps the on-CPU time of its best round.
+        let best_so_far = self.walls.iter().find(|(k, _)| *k == key).map(|&(_, w)| w);
+        if best_so_far.is_some_and(|best| best <= wall) {
+            return wall;
+        }
+        self.walls.retain(|(k, _)| *k != key);
+        self.walls.push((key, wall));
+        self.cpu.retain(|(k, _)| *k != key);
         if let Some(cpu_s) = timing.cpu_s {
             self.cpu.push((key, cpu_s * scale));
         }
-        timing.wall_s * scale
+        wall
+    }
+
+    /// The lowest figure timed for `key` (NaN if it never was).
+    fn best(&self, key: &str) -> f64 {
+        self.walls
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map_or(f64::NAN, |&(_, wall)| wall)
     }
 }
 
@@ -634,6 +659,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let mut rec = Recorder {
         timer: Timer::new(options),
         cpu: Vec::new(),
+        walls: Vec::new(),
     };
     let mut notes = Vec::new();
     if let Some(load) = load_average() {
@@ -643,8 +669,6 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     // Cycles.
     let paper = paper_state()?;
     naive_check(&paper)?;
-    let cycle_paper_us = time_cycle_us(&mut rec, "cycle_paper_us", &paper)?;
-    let cycle_paper_naive_us = time_naive_us(&mut rec, "cycle_paper_naive_us", &paper)?;
     notes.push(format!(
         "{} ({} candidates); naive check: same command",
         paper.label,
@@ -653,14 +677,12 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
 
     let rect = rect_state()?;
     naive_check(&rect)?;
-    let cycle_paper_rect_us = time_cycle_us(&mut rec, "cycle_paper_rect_us", &rect)?;
     notes.push(format!(
         "{} (0.5 x 0.3 m rectangle); naive check: same command",
         rect.label
     ));
 
     let dense = dense_state()?;
-    let cycle_dense_us = time_cycle_us(&mut rec, "cycle_dense_us", &dense)?;
     notes.push(format!(
         "dense window: {} candidates",
         dense.plan_once()?.candidate_count
@@ -671,7 +693,6 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         // A scan of 57 600 cells per pose: seconds in a debug build, so full runs only.
         naive_check(&many)?;
     }
-    let cycle_many_obstacles_us = time_cycle_us(&mut rec, "cycle_many_obstacles_us", &many)?;
     notes.push(format!(
         "{}{}",
         many.label,
@@ -682,26 +703,15 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         }
     ));
 
-    // Distance field.
+    // Distance field: the build grids, and a copy for the update figure to paint on.
     let grid_240 = field_grid(240);
-    let field_build_ms_240 = rec.figure("field_build_ms_240", 1e3, || {
-        black_box(DistanceField::new(black_box(&grid_240)));
-    });
     // A debug-build test cannot afford 2000² builds: quick runs time a 400² grid instead.
     let large_side = if options.quick { 400 } else { 2000 };
-    let mut grid_2000 = field_grid(large_side);
-    let field_build_ms_2000 = rec.figure("field_build_ms_2000", 1e3, || {
-        black_box(DistanceField::new(black_box(&grid_2000)));
-    });
-    let mut field_2000 = DistanceField::new(&grid_2000);
-    let rect = brush_rect(&grid_2000);
+    let grid_2000 = field_grid(large_side);
+    let mut painted_2000 = grid_2000.clone();
+    let mut field_2000 = DistanceField::new(&painted_2000);
+    let brush = brush_rect(&painted_2000);
     let mut paint = true;
-    // Alternately paint and erase the square, so that every update has a real change.
-    let field_update_ms_2000 = rec.figure("field_update_ms_2000", 1e3, || {
-        brush_stroke(&mut grid_2000, &mut field_2000, rect, paint);
-        paint = !paint;
-        black_box(&field_2000);
-    });
     notes.push(format!(
         "fields: random grids at {FIELD_RESOLUTION_M} m, {:.0} % obstacles; update: a 10x10 square painted/erased alternately{}",
         FIELD_DENSITY * 100.0,
@@ -712,29 +722,11 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let controller = FuzzyController::new(&FuzzySystem::paper()).map_err(|e| e.to_string())?;
     let inputs = fuzzy_inputs(256);
     let mut strengths = vec![0.0; controller.rule_count()];
-    let fuzzy_infer_ns = rec.figure("fuzzy_infer_ns", 1e9 / inputs.len() as f64, || {
-        for &(d_o, d_g) in &inputs {
-            black_box(controller.infer_into(black_box(d_o), black_box(d_g), &mut strengths));
-        }
-    });
 
-    // Whole runs.
+    // Whole runs. Construction cannot fail for the paper parameters; make sure it did not.
     let map = map1();
     let params = Params::paper_improved();
     let fuzzy = FuzzySystem::paper();
-    let run_map1_ms = rec.figure("run_map1_ms", 1e3, || {
-        let run = Run::from_parts(
-            map.grid.clone(),
-            map.start,
-            map.goal,
-            params.clone(),
-            fuzzy.clone(),
-        );
-        if let Ok(mut run) = run {
-            black_box(run.run_to_end());
-        }
-    });
-    // Construction cannot fail for the paper parameters; make sure it did not.
     Run::from_parts(
         map.grid.clone(),
         map.start,
@@ -743,32 +735,76 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         fuzzy.clone(),
     )
     .map_err(|e| e.to_string())?;
-    let experiment_map1_ms = rec.figure("experiment_map1_ms", 1e3, || {
-        black_box(try_experiment_on(&map.grid, map.start, map.goal, &params, &fuzzy).ok());
-    });
     notes.push(format!(
         "runs on {}: improved planner; experiment: 5 fixed pairs + improved, one thread",
         map.name
     ));
 
+    // Every figure in rounds, each keeping its lowest median: this machine has slow spells
+    // of up to a second or two (every figure in them 25–60 % slower, the naive reference
+    // too), and rounds seconds apart leave each figure at least one undisturbed median.
+    let rounds = if options.quick { 1 } else { ROUNDS };
+    for _ in 0..rounds {
+        time_cycle_us(&mut rec, "cycle_paper_us", &paper)?;
+        time_naive_us(&mut rec, "cycle_paper_naive_us", &paper)?;
+        time_cycle_us(&mut rec, "cycle_paper_rect_us", &rect)?;
+        time_cycle_us(&mut rec, "cycle_dense_us", &dense)?;
+        time_cycle_us(&mut rec, "cycle_many_obstacles_us", &many)?;
+        rec.figure("field_build_ms_240", 1e3, || {
+            black_box(DistanceField::new(black_box(&grid_240)));
+        });
+        rec.figure("field_build_ms_2000", 1e3, || {
+            black_box(DistanceField::new(black_box(&grid_2000)));
+        });
+        // Alternately paint and erase the square, so that every update has a real change.
+        rec.figure("field_update_ms_2000", 1e3, || {
+            brush_stroke(&mut painted_2000, &mut field_2000, brush, paint);
+            paint = !paint;
+            black_box(&field_2000);
+        });
+        rec.figure("fuzzy_infer_ns", 1e9 / inputs.len() as f64, || {
+            for &(d_o, d_g) in &inputs {
+                black_box(controller.infer_into(black_box(d_o), black_box(d_g), &mut strengths));
+            }
+        });
+        rec.figure("run_map1_ms", 1e3, || {
+            let run = Run::from_parts(
+                map.grid.clone(),
+                map.start,
+                map.goal,
+                params.clone(),
+                fuzzy.clone(),
+            );
+            if let Ok(mut run) = run {
+                black_box(run.run_to_end());
+            }
+        });
+        rec.figure("experiment_map1_ms", 1e3, || {
+            black_box(try_experiment_on(&map.grid, map.start, map.goal, &params, &fuzzy).ok());
+        });
+    }
+    let cycle_paper_us = rec.best("cycle_paper_us");
+    let cycle_paper_naive_us = rec.best("cycle_paper_naive_us");
+    let cycle_many_obstacles_us = rec.best("cycle_many_obstacles_us");
+
     if let Some(load) = load_average() {
         notes.push(format!("load average at the end: {load}"));
     }
     Ok(BenchReport {
-        cpu: rec.cpu,
         cycle_paper_us,
-        cycle_paper_rect_us,
-        cycle_dense_us,
+        cycle_paper_rect_us: rec.best("cycle_paper_rect_us"),
+        cycle_dense_us: rec.best("cycle_dense_us"),
         cycle_paper_naive_us,
         speedup_vs_naive: cycle_paper_naive_us / cycle_paper_us,
         cycle_many_obstacles_us,
         cycle_many_obstacles_ratio: cycle_many_obstacles_us / cycle_paper_us,
-        field_build_ms_240,
-        field_build_ms_2000,
-        field_update_ms_2000,
-        fuzzy_infer_ns,
-        run_map1_ms,
-        experiment_map1_ms,
+        field_build_ms_240: rec.best("field_build_ms_240"),
+        field_build_ms_2000: rec.best("field_build_ms_2000"),
+        field_update_ms_2000: rec.best("field_update_ms_2000"),
+        fuzzy_infer_ns: rec.best("fuzzy_infer_ns"),
+        run_map1_ms: rec.best("run_map1_ms"),
+        experiment_map1_ms: rec.best("experiment_map1_ms"),
+        cpu: rec.cpu,
         notes,
     })
 }
