@@ -164,7 +164,7 @@ impl BenchReport {
         }
         let _ = writeln!(
             out,
-            "value: median wall-clock time over short batches; on-CPU: mean time this thread ran"
+            "value: median wall-clock time over short batches, the lowest of the rounds (three; one when quick); on-CPU: mean time this thread ran in that round"
         );
         for note in &self.notes {
             let _ = writeln!(out, "  {note}");
