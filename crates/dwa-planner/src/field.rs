@@ -254,11 +254,12 @@ impl DistanceField {
         Self::with_exact_radius_m(grid, DEFAULT_EXACT_RADIUS_M)
     }
 
-    /// Builds the structure with lists covering distances up to at least `radius_m`
-    /// (rounded up to whole cells, at least one, at most [`MAX_RADIUS_CELLS`]; the map's size
-    /// is enough, [`exact_radius_m`](Self::exact_radius_m) tells the result). Larger radii make more queries take the fast
-    /// path and make `new` and `update` slower; [`distance_m`](Self::distance_m) is exact
-    /// whatever the radius. A non-finite or non-positive radius takes the default.
+    /// Builds the structure with lists covering distances up to at least `radius_m`, rounded
+    /// up to whole cells: at least one, at most [`MAX_RADIUS_CELLS`] and at most the map's
+    /// size ([`exact_radius_m`](Self::exact_radius_m) tells the result). Larger radii make
+    /// more queries take the fast path and make `new` and `update` slower;
+    /// [`distance_m`](Self::distance_m) is exact whatever the radius. A non-finite or
+    /// non-positive radius takes the default.
     ///
     /// # Panics
     /// If a side of the grid exceeds [`MAX_SIDE_CELLS`].
@@ -651,9 +652,10 @@ impl<'f> ListBuilder<'f> {
         }
     }
 
-    /// The lists of the cells `[x0, x1)` of row `j` that fit the inline slots and have an obstacle within three cells,
-    /// written into `row_lists` (the row's lists); the other cells go to `slow` (with whether
-    /// the reason is no obstacle within three cells, which the 9 × 9 window may settle).
+    /// The lists of the cells `[x0, x1)` of row `j` that fit the inline slots and have an
+    /// obstacle within three cells, written into `row_lists` (the row's lists); the other cells
+    /// go to `slow` (with whether the reason is no obstacle within three cells, which the
+    /// 9 × 9 window may settle).
     ///
     /// The same squares as [`row_scan`](Self::row_scan) (see the module docs): the list of a
     /// free cell is the obstacle squares whose bounding box with the cell holds no other
