@@ -1096,7 +1096,7 @@ const WIDE_RINGS: [(u128, u128); 17] = {
 
 /// Nine occupancy bytes (0 or 1) as bits, the first lowest: eight at once by a multiply that
 /// gathers each byte's low bit into the top byte (every partial product lands on a bit of
-/// its own, so nothing carries), nine times faster than a shift and or per cell.
+/// its own, so nothing carries) instead of a shift and an or per cell.
 #[inline(always)]
 fn row_bits(bytes: &[u8]) -> u16 {
     let mut eight = [0; 8];
