@@ -1,12 +1,13 @@
 //! A growable buffer for the distance field's per-cell arrays, backed by 2 MB pages where the
 //! operating system offers them (Linux transparent huge pages).
 //!
-//! Why: a 2000² field holds about 84 MB of per-cell arrays. Fresh memory reaches a process one
-//! page at a time through page faults; with 4 KB pages that is about 21 000 faults, measured at
-//! 20–25 ms of a 2000² build (a fifth of it), against about 7 ms with 2 MB pages (42 faults,
-//! mostly the kernel zeroing them). So buffers of at least one huge page are aligned to 2 MB
-//! and advised as huge (`madvise(MADV_HUGEPAGE)`); where that advice is not available the
-//! buffer works the same with ordinary pages.
+//! Why: a 2000² field holds about 52 MB of per-cell arrays. Fresh memory reaches a process one
+//! page at a time through page faults, about 13 000 of them with 4 KB pages; measured, a
+//! whole 2000² build now takes about 500 faults, and the advice saves about 10 ms of it
+//! (106 → 96 ms when it was switched off and on; what is left is mostly the kernel zeroing
+//! the pages). So buffers of at least one huge page are aligned to 2 MB and advised as huge
+//! (`madvise(MADV_HUGEPAGE)`); where that advice is not available the buffer works the same
+//! with ordinary pages.
 //!
 //! It is a `Vec` with a chosen alignment (which `Vec` cannot have: it must free with the
 //! element type's layout), limited to what the field needs: a fixed capacity, `resize`,
