@@ -945,22 +945,32 @@ const WINDOW_DIAGONAL: u64 = bit(1, 1) | bit(-1, 1) | bit(1, -1) | bit(-1, -1);
 /// operations instead of a hundred, for about two cells in five of those the window settles.
 #[inline(always)]
 const fn diagonal_list(window: u64) -> u64 {
-    const AXIS: u64 = bit(2, 0) | bit(-2, 0) | bit(0, 2) | bit(0, -2);
-    // The eight off the axes, by the side their x and y neighbours toward the centre lie on.
-    const RIGHT: u64 = bit(2, 1) | bit(2, -1) | bit(1, 2) | bit(1, -2);
-    const LEFT: u64 = bit(-2, 1) | bit(-2, -1) | bit(-1, 2) | bit(-1, -2);
-    const UP: u64 = bit(2, 1) | bit(-2, 1) | bit(1, 2) | bit(-1, 2);
-    const DOWN: u64 = bit(2, -1) | bit(-2, -1) | bit(1, -2) | bit(-1, -2);
-    let blocked = ((window << 1) & RIGHT)
-        | ((window >> 1) & LEFT)
-        | ((window << 7) & UP)
-        | ((window >> 7) & DOWN);
-    window & (WINDOW_DIAGONAL | AXIS | RIGHT | LEFT) & !blocked
+    let squares = WINDOW_DIAGONAL | WINDOW_AXIS2 | BESIDE_AXIS2;
+    window & squares & !beside_axis2_blocked(window)
 }
 
 /// The four cells two away from the centre on an axis: with one an obstacle and none in the
 /// 3 × 3 cells around the centre but the centre's, U² = 4.
 const WINDOW_AXIS2: u64 = bit(2, 0) | bit(-2, 0) | bit(0, 2) | bit(0, -2);
+
+/// The eight cells beside those ((±2, ±1) and (±1, ±2)), and by the side their neighbours
+/// toward the centre in x and in y lie on.
+const BESIDE_AXIS2: u64 = BESIDE_AXIS2_RIGHT | BESIDE_AXIS2_LEFT;
+const BESIDE_AXIS2_RIGHT: u64 = bit(2, 1) | bit(2, -1) | bit(1, 2) | bit(1, -2);
+const BESIDE_AXIS2_LEFT: u64 = bit(-2, 1) | bit(-2, -1) | bit(-1, 2) | bit(-1, -2);
+const BESIDE_AXIS2_UP: u64 = bit(2, 1) | bit(-2, 1) | bit(1, 2) | bit(-1, 2);
+const BESIDE_AXIS2_DOWN: u64 = bit(2, -1) | bit(-2, -1) | bit(1, -2) | bit(-1, -2);
+
+/// Of [`BESIDE_AXIS2`], those whose neighbour toward the centre in x or in y is an obstacle:
+/// the rest of their box is the centre and the cells beside it, free wherever this is used,
+/// so these are exactly the blocked ones.
+#[inline(always)]
+const fn beside_axis2_blocked(window: u64) -> u64 {
+    ((window << 1) & BESIDE_AXIS2_RIGHT)
+        | ((window >> 1) & BESIDE_AXIS2_LEFT)
+        | ((window << 7) & BESIDE_AXIS2_UP)
+        | ((window >> 7) & BESIDE_AXIS2_DOWN)
+}
 
 /// [`window_list`] of a window whose nearest obstacle is two cells away on an axis (U² = 4,
 /// the 3 × 3 cells around the centre free): the squares with a gap below 2 are those at gap 1
@@ -969,28 +979,18 @@ const WINDOW_AXIS2: u64 = bit(2, 0) | bit(-2, 0) | bit(0, 2) | bit(0, -2);
 /// in their box, which outside the free 3 × 3 is (±2, ±1), (±1, ±2), (±2, 0) and (0, ±2).
 #[inline(always)]
 fn axis2_list(window: u64) -> u64 {
-    const RIGHT: u64 = bit(2, 1) | bit(2, -1) | bit(1, 2) | bit(1, -2);
-    const LEFT: u64 = bit(-2, 1) | bit(-2, -1) | bit(-1, 2) | bit(-1, -2);
-    const UP: u64 = bit(2, 1) | bit(-2, 1) | bit(1, 2) | bit(-1, 2);
-    const DOWN: u64 = bit(2, -1) | bit(-2, -1) | bit(1, -2) | bit(-1, -2);
     const CORNERS_RIGHT: u64 = bit(2, 2) | bit(2, -2);
     const CORNERS_LEFT: u64 = bit(-2, 2) | bit(-2, -2);
     const CORNERS_UP: u64 = bit(2, 2) | bit(-2, 2);
     const CORNERS_DOWN: u64 = bit(-2, -2) | bit(2, -2);
-    // Gap-1 squares beside the axes: blocked by their neighbour toward the centre on the axis
-    // (the other one is diagonal to the centre, free here), as in `diagonal_list`.
-    let side_blocked = ((window << 1) & RIGHT)
-        | ((window >> 1) & LEFT)
-        | ((window << 7) & UP)
-        | ((window >> 7) & DOWN);
     // The corners: by the cells one and two steps toward the centre in x and in y (the rest
     // of their box is the free 3 × 3).
     let corner_blocked = (((window << 1) | (window << 2)) & CORNERS_RIGHT)
         | (((window >> 1) | (window >> 2)) & CORNERS_LEFT)
         | (((window << 7) | (window << 14)) & CORNERS_UP)
         | (((window >> 7) | (window >> 14)) & CORNERS_DOWN);
-    let squares = WINDOW_AXIS2 | RIGHT | LEFT | CORNERS_RIGHT | CORNERS_LEFT;
-    window & squares & !(side_blocked | corner_blocked)
+    let squares = WINDOW_AXIS2 | BESIDE_AXIS2 | CORNERS_RIGHT | CORNERS_LEFT;
+    window & squares & !(beside_axis2_blocked(window) | corner_blocked)
 }
 
 /// The window bits of the cell and the four beside it: when one is an obstacle, U ≤ 1 and
