@@ -308,9 +308,8 @@ const ROUNDS: usize = 3;
 /// Collects the on-CPU times next to the figures.
 struct Recorder {
     timer: Timer,
-    cpu: Vec<(&'static str, f64)>,
-    /// The lowest wall-clock figure so far per key.
-    walls: Vec<(&'static str, f64)>,
+    /// Per key, its best round so far: the wall-clock figure and that round's on-CPU time.
+    best: Vec<(&'static str, f64, Option<f64>)>,
 }
 
 impl Recorder {
@@ -318,27 +317,33 @@ impl Recorder {
     /// (e.g. 1e6 for µs, or 1e9 / 256 for ns per inference of a 256-inference call).
     fn figure(&mut self, key: &'static str, scale: f64, work: impl FnMut()) -> f64 {
         let timing = self.timer.time(work);
-        let wall = timing.wall_s * scale;
-        // A figure timed again (in rounds) keeps the on-CPU time of its best round.
-        let best_so_far = self.walls.iter().find(|(k, _)| *k == key).map(|&(_, w)| w);
-        if best_so_far.is_some_and(|best| best <= wall) {
-            return wall;
+        let round = (
+            key,
+            timing.wall_s * scale,
+            timing.cpu_s.map(|cpu_s| cpu_s * scale),
+        );
+        match self.best.iter_mut().find(|(k, _, _)| *k == key) {
+            Some(best) if best.1 <= round.1 => {}
+            Some(best) => *best = round,
+            None => self.best.push(round),
         }
-        self.walls.retain(|(k, _)| *k != key);
-        self.walls.push((key, wall));
-        self.cpu.retain(|(k, _)| *k != key);
-        if let Some(cpu_s) = timing.cpu_s {
-            self.cpu.push((key, cpu_s * scale));
-        }
-        wall
+        round.1
     }
 
     /// The lowest figure timed for `key` (NaN if it never was).
     fn best(&self, key: &str) -> f64 {
-        self.walls
+        self.best
             .iter()
-            .find(|(k, _)| *k == key)
-            .map_or(f64::NAN, |&(_, wall)| wall)
+            .find(|(k, _, _)| *k == key)
+            .map_or(f64::NAN, |&(_, wall, _)| wall)
+    }
+
+    /// The on-CPU time of each figure's best round, where the system reports it.
+    fn cpu(&self) -> Vec<(&'static str, f64)> {
+        self.best
+            .iter()
+            .filter_map(|&(key, _, cpu)| Some((key, cpu?)))
+            .collect()
     }
 }
 
@@ -658,8 +663,7 @@ pub fn fuzzy_inputs(count: usize) -> Vec<(f64, f64)> {
 pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let mut rec = Recorder {
         timer: Timer::new(options),
-        cpu: Vec::new(),
-        walls: Vec::new(),
+        best: Vec::new(),
     };
     let mut notes = Vec::new();
     if let Some(load) = load_average() {
@@ -804,7 +808,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         fuzzy_infer_ns: rec.best("fuzzy_infer_ns"),
         run_map1_ms: rec.best("run_map1_ms"),
         experiment_map1_ms: rec.best("experiment_map1_ms"),
-        cpu: rec.cpu,
+        cpu: rec.cpu(),
         notes,
     })
 }
