@@ -64,15 +64,7 @@ pub fn is_installed(render_state: &egui_wgpu::RenderState) -> bool {
 /// The paint callback that draws `scene` through `camera` (in points, origin at `rect.min`)
 /// into `rect`. Add it with `ui.painter().add(...)`.
 pub fn canvas_callback(rect: egui::Rect, scene: Arc<Scene>, camera: Camera) -> egui::PaintCallback {
-    egui_wgpu::Callback::new_paint_callback(
-        rect,
-        CanvasCallback {
-            scene,
-            camera,
-            rect,
-            report: None,
-        },
-    )
+    paint_callback(rect, scene, camera, None)
 }
 
 /// Like [`canvas_callback`], and the renderer's [`PrepareStats`] of this frame are left in
@@ -84,13 +76,22 @@ pub fn canvas_callback_reporting(
     camera: Camera,
     report: Arc<PrepareReport>,
 ) -> egui::PaintCallback {
+    paint_callback(rect, scene, camera, Some(report))
+}
+
+fn paint_callback(
+    rect: egui::Rect,
+    scene: Arc<Scene>,
+    camera: Camera,
+    report: Option<Arc<PrepareReport>>,
+) -> egui::PaintCallback {
     egui_wgpu::Callback::new_paint_callback(
         rect,
         CanvasCallback {
             scene,
             camera,
             rect,
-            report: Some(report),
+            report,
         },
     )
 }
