@@ -1,8 +1,9 @@
-//! The real app window under a virtual X server (issue 6, "the window survives what windows
-//! do"): the binary is started on a private `Xvfb`, its window is resized in a storm (down to
-//! 1 × 1 pixel), unmapped and mapped again, and closed the way a window manager closes it
-//! (`WM_DELETE_WINDOW`). The app must draw at the final size afterwards and exit 0 with
-//! nothing on stderr but its frame trace.
+//! The real app window under a virtual X server: the binary is started on a private `Xvfb`.
+//! - Its window is resized in a storm (down to 1 × 1 pixel), unmapped and mapped again, and
+//!   closed the way a window manager closes it (`WM_DELETE_WINDOW`). The app must draw at the
+//!   final size afterwards and exit 0 with nothing on stderr but its frame trace.
+//! - Left alone it draws nothing; playing at ×1 it draws at the run's rate of change (ten
+//!   cycles a second), counted from the frames it presents.
 //!
 //! The decisions behind this (minimised, resized, lost, outdated, suboptimal, timeout,
 //! occluded, device lost) are unit-tested in `src/app/surface.rs`; this test shows that the
@@ -177,6 +178,78 @@ fn frames_at(lines: &Lines, from: usize, size: &str) -> usize {
 
 fn line_count(lines: &Lines) -> usize {
     lines.lock().expect("lines").len()
+}
+
+/// Starts the app with `args` on `display` with the frame trace on, settings and recovery
+/// in private folders named after `label`.
+fn spawn_app(display: &str, label: &str, args: &[&str]) -> (Killed, Lines) {
+    let home = private_dir(&format!("{label}-home"));
+    let runtime = private_dir(&format!("{label}-runtime"));
+    let mut app = Killed(
+        Command::new(BIN)
+            .args(args)
+            .env("DISPLAY", display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("XDG_RUNTIME_DIR", &runtime)
+            .env("HOME", &home)
+            .env("XDG_CONFIG_HOME", home.join("config"))
+            .env("DWA_STUDIO_TRACE_FRAMES", "1")
+            .env("RUST_BACKTRACE", "1")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary starts"),
+    );
+    let lines = collect_lines(app.0.stderr.take().expect("piped stderr"));
+    (app, lines)
+}
+
+/// Frames presented (any size) among `lines` from index `from`.
+fn frames_since(lines: &Lines, from: usize) -> usize {
+    lines.lock().expect("lines")[from..]
+        .iter()
+        .filter(|line| line.starts_with("dwa-studio: frame presented"))
+        .count()
+}
+
+/// Waits for the first frame, lets start-up settle for `settle`, then counts the frames
+/// presented in `window`.
+fn frames_in(lines: &Lines, settle: Duration, window: Duration) -> usize {
+    assert!(
+        wait_until(Duration::from_secs(60), || frames_since(lines, 0) > 0),
+        "the app drew no frame within 60 s: {:?}",
+        lines.lock().expect("lines")
+    );
+    std::thread::sleep(settle);
+    let from = line_count(lines);
+    std::thread::sleep(window);
+    frames_since(lines, from)
+}
+
+#[test]
+fn the_app_at_rest_draws_nothing_and_plays_at_the_cycle_rate() {
+    let (_xvfb, display) = start_xvfb();
+    // At rest: paused, no input. Start-up frames (fonts, the first layout passes) settle
+    // within a few seconds; after that nothing changes, so nothing may be drawn.
+    let (mut idle, idle_lines) = spawn_app(&display, "idle", &[]);
+    let at_rest = frames_in(&idle_lines, Duration::from_secs(3), Duration::from_secs(2));
+    assert!(
+        idle.0.try_wait().expect("try_wait").is_none(),
+        "the app ended: {:?}",
+        idle_lines.lock().expect("lines")
+    );
+    drop(idle);
+    assert!(at_rest <= 2, "{at_rest} frames in 2 s at rest (at most 2)");
+
+    // Playing at x1: the run changes 10 times a second (dt = 0.1 s), and so does the window.
+    let (playing, play_lines) = spawn_app(&display, "play", &["--play"]);
+    let frames = frames_in(&play_lines, Duration::from_secs(2), Duration::from_secs(3));
+    drop(playing);
+    assert!(
+        (15..=45).contains(&frames),
+        "{frames} frames in 3 s playing at x1 (about 30 expected)"
+    );
 }
 
 #[test]

@@ -56,6 +56,9 @@ pub struct App {
     /// A recovery file from an earlier session, offered at start.
     recovery_offer: Option<Found>,
     last_autosave: Instant,
+    /// Whether the run was playing at the end of the last frame (a frame that starts playing
+    /// owes the run no time yet).
+    was_playing: bool,
     /// Hide timings in the status bar (snapshot tests need identical frames).
     pub deterministic: bool,
     /// The last frame's work as measured by the shell (ui + tessellation + GPU submit).
@@ -92,6 +95,7 @@ impl App {
             },
             recovery_offer,
             last_autosave: Instant::now(),
+            was_playing: false,
             deterministic: false,
             frame_work: None,
             app_work: None,
@@ -136,13 +140,17 @@ impl App {
 
         self.take_dropped_files(&ctx);
         self.shortcuts(&ctx);
-        let frame_s = ctx.input(|i| f64::from(i.stable_dt));
+        // The wall time since the last frame: frames come only when something changes, so
+        // egui's smoothed frame time would not measure it. Playing started in this frame
+        // (or in a control drawn last frame) owes the run nothing yet.
+        let frame_s = if self.was_playing {
+            ctx.input(|i| f64::from(i.unstable_dt))
+        } else {
+            0.0
+        };
         let planner_started = Instant::now();
         self.state.advance(frame_s);
         self.planner_work = Some(planner_started.elapsed());
-        if self.state.playback.playing {
-            ctx.request_repaint();
-        }
 
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar_ui(ui));
         egui::Panel::bottom("status")
@@ -209,15 +217,36 @@ impl App {
         }
         self.dialogs_ui(&ctx);
 
-        if self.last_autosave.elapsed() >= AUTOSAVE_INTERVAL {
-            self.last_autosave = Instant::now();
-            self.state.autosave();
-        }
-        // Keep waking up for the autosave while there are unsaved edits.
-        if self.state.dirty && self.state.recovery.is_some() {
-            ctx.request_repaint_after(AUTOSAVE_INTERVAL);
+        self.autosave_if_due();
+        // The next frame: when the next cycle is due while playing (controls drawn this
+        // frame may have started or stopped it), else on input only.
+        self.was_playing = self.state.playback.playing && !self.state.finished();
+        if self.was_playing {
+            let dt_s = self.state.run.params().dt_s;
+            match self.state.playback.until_next_cycle_s(dt_s) {
+                Some(wait_s) => ctx.request_repaint_after(Duration::from_secs_f64(wait_s)),
+                None => ctx.request_repaint(),
+            }
         }
         self.app_work = Some(started.elapsed());
+    }
+
+    /// When unsaved edits are next due in the recovery file (`None`: nothing to save).
+    pub fn next_autosave(&self) -> Option<Instant> {
+        (self.state.dirty && self.state.recovery.is_some())
+            .then(|| self.last_autosave + AUTOSAVE_INTERVAL)
+    }
+
+    /// Writes the recovery file when an autosave is due. Returns whether it left a notice
+    /// to show (an error).
+    pub fn autosave_if_due(&mut self) -> bool {
+        if self.last_autosave.elapsed() < AUTOSAVE_INTERVAL {
+            return false;
+        }
+        self.last_autosave = Instant::now();
+        let notices = self.state.notices.items().len();
+        self.state.autosave();
+        self.state.notices.items().len() != notices
     }
 
     /// Files dropped onto the window open through the same path as the file dialog.

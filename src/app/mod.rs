@@ -39,6 +39,8 @@ pub struct AppOptions {
     pub start: Option<[f64; 3]>,
     /// Overrides the map's goal: `[x_m, y_m]`.
     pub goal: Option<[f64; 2]>,
+    /// Start playing the run at once.
+    pub play: bool,
 }
 
 /// Builds the app for `opts`: the map (a file that does not load leaves a notice and the
@@ -58,6 +60,9 @@ pub fn build_app(opts: &AppOptions, recovery: Option<Recovery>) -> App {
         }
         let file = state.file.clone();
         state.install_map(map, file);
+    }
+    if opts.play && !state.playback.playing {
+        state.playback.toggle();
     }
     App::new(state)
 }
@@ -102,6 +107,14 @@ impl shell::ShellApp for App {
 
     fn frame_work(&mut self, work: Duration) {
         self.frame_work = Some(work);
+    }
+
+    fn next_wake(&self) -> Option<std::time::Instant> {
+        App::next_autosave(self)
+    }
+
+    fn wake(&mut self) -> bool {
+        App::autosave_if_due(self)
     }
 
     fn exiting(&mut self) {

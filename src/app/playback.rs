@@ -91,6 +91,17 @@ impl Playback {
         self.carry_s = 0.0;
     }
 
+    /// Seconds of wall time until the next cycle is due while playing at a fixed speed with
+    /// cycles of `dt_s`; `None` at "max" speed (every frame steps) or when paused.
+    pub fn until_next_cycle_s(&self, dt_s: f64) -> Option<f64> {
+        match self.speed() {
+            Speed::Times(factor) if self.playing && factor > 0.0 && dt_s > 0.0 => {
+                Some(((dt_s - self.carry_s) / factor).clamp(0.0, dt_s / factor))
+            }
+            _ => None,
+        }
+    }
+
     /// The cycles to run for a frame that took `frame_s` seconds, with cycles of `dt_s`.
     pub fn steps_for_frame(&mut self, frame_s: f64, dt_s: f64) -> FrameSteps {
         if !self.playing {

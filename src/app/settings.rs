@@ -355,6 +355,14 @@ impl ShellApp for PersistentApp {
         self.loaded.window_size_pt
     }
 
+    fn next_wake(&self) -> Option<std::time::Instant> {
+        self.app.next_wake()
+    }
+
+    fn wake(&mut self) -> bool {
+        self.app.wake()
+    }
+
     fn exiting(&mut self) {
         self.app.exiting();
         if let Err(message) = self.save() {

@@ -38,6 +38,16 @@ pub trait ShellApp {
     fn frame_work(&mut self, work: Duration);
     /// The loop is ending (for a last autosave).
     fn exiting(&mut self);
+    /// When the app next wants to do background work without drawing (an autosave);
+    /// `None`: never by itself.
+    fn next_wake(&self) -> Option<Instant> {
+        None
+    }
+    /// The time from [`ShellApp::next_wake`] has come. Returns whether the window must be
+    /// drawn again (the work changed what it shows).
+    fn wake(&mut self) -> bool {
+        false
+    }
     /// The window's inner size at start, in logical points.
     fn initial_size_pt(&self) -> [f32; 2] {
         [1440.0, 900.0]
@@ -525,16 +535,26 @@ impl<A: ShellApp> ApplicationHandler<ShellEvent> for Shell<A> {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        let Some(window) = &self.window else {
+        let Some(window) = self.window.clone() else {
             return;
         };
-        match self.next_repaint {
-            Some(at) if at <= Instant::now() => {
-                self.next_repaint = None;
-                window.request_redraw();
-                event_loop.set_control_flow(ControlFlow::Wait);
-            }
-            Some(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at)),
+        let now = Instant::now();
+        // Background work that is due runs here, without a frame unless it asks for one.
+        if self.app.next_wake().is_some_and(|at| at <= now) && self.app.wake() {
+            self.next_repaint = Some(now);
+        }
+        if self.next_repaint.is_some_and(|at| at <= now) {
+            self.next_repaint = None;
+            window.request_redraw();
+        }
+        // Sleep until the next frame egui asked for or the app's next wake, whichever is
+        // first; with neither, until input arrives.
+        let wake_at = match (self.next_repaint, self.app.next_wake()) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        match wake_at {
+            Some(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at.max(now))),
             None => event_loop.set_control_flow(ControlFlow::Wait),
         }
     }

@@ -32,6 +32,10 @@ pub struct ExperimentArgs {
     /// Print a JSON list of run objects (as `run --json`) instead of the table.
     #[arg(long)]
     pub json: bool,
+
+    /// Guided navigation for every row (off: the paper's purely local planner).
+    #[command(flatten)]
+    pub guide: super::run::GuideArgs,
 }
 
 /// One row of the table: its label and the run's report.
@@ -53,6 +57,7 @@ pub fn experiment_rows(map: &Map, base: &Params) -> Result<Vec<TableRow>, CliErr
     experiment_params(base)
         .into_par_iter()
         .map(|(row, params)| {
+            let guided = params.guided;
             let mut run = start_run(map, params, fuzzy.clone())
                 .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
             let metrics = run.run_to_end();
@@ -64,7 +69,7 @@ pub fn experiment_rows(map: &Map, base: &Params) -> Result<Vec<TableRow>, CliErr
             };
             Ok(TableRow {
                 label,
-                report: RunReport::new(&metrics, &row.planner, fixed),
+                report: RunReport::new(&metrics, &row.planner, fixed, guided),
             })
         })
         .collect()
@@ -108,6 +113,9 @@ pub fn run(arguments: &ExperimentArgs) -> Result<(), CliError> {
     if let Some(footprint) = &arguments.footprint {
         base.footprint = footprint.clone();
     }
+    arguments.guide.apply(&mut base)?;
+    base.validate()
+        .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
     let rows = experiment_rows(&map, &base)?;
     if arguments.json {
         let reports: Vec<&RunReport> = rows.iter().map(|row| &row.report).collect();

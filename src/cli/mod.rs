@@ -48,6 +48,10 @@ pub struct Cli {
     #[command(flatten)]
     pub overrides: args::PoseOverrides,
 
+    /// Start playing the run as soon as the app opens.
+    #[arg(long)]
+    pub play: bool,
+
     /// A headless command; without one the app opens.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -99,7 +103,7 @@ where
 /// Runs the parsed command line.
 pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
-        None => open::open_app(cli.map, &cli.overrides),
+        None => open::open_app(cli.map, &cli.overrides, cli.play),
         Some(Command::Run(arguments)) => run::run(&arguments),
         Some(Command::Experiment(arguments)) => experiment::run(&arguments),
         Some(Command::Info(arguments)) => info::run(&arguments),

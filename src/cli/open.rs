@@ -10,7 +10,11 @@ use crate::app::{run_app, AppOptions};
 ///
 /// A map the user named is checked first, so that a bad file is the same one-line error with
 /// exit code 2 as for every other command; the app itself then loads it.
-pub fn open_app(map: Option<PathBuf>, overrides: &PoseOverrides) -> Result<(), CliError> {
+pub fn open_app(
+    map: Option<PathBuf>,
+    overrides: &PoseOverrides,
+    play: bool,
+) -> Result<(), CliError> {
     if let Some(path) = &map {
         load_map_with_overrides(path, overrides, None)?;
     }
@@ -20,6 +24,7 @@ pub fn open_app(map: Option<PathBuf>, overrides: &PoseOverrides) -> Result<(), C
             .start
             .map(|start| [start.x_m, start.y_m, start.heading_deg]),
         goal: overrides.goal.map(|goal| [goal.x_m, goal.y_m]),
+        play,
     };
     run_app(options).map_err(CliError::failure)
 }

@@ -104,6 +104,7 @@ fn render_window(arguments: &RenderArgs, params: Params) -> Result<(), CliError>
             .start
             .map(|start| [start.x_m, start.y_m, start.heading_deg]),
         goal: overrides.goal.map(|goal| [goal.x_m, goal.y_m]),
+        play: false,
     };
     // No recovery: a screenshot must neither offer nor write an autosave.
     let mut app = build_app(&options, None);

@@ -66,6 +66,76 @@ pub struct PlannerArgs {
     /// width_m: 0.3, center_offset_m: 0.0)`.
     #[arg(long, value_name = "SHAPE", value_parser = super::footprint_arg::parse_footprint, allow_hyphen_values = true)]
     pub footprint: Option<dwa_planner::Footprint>,
+
+    /// Guided navigation: follow a global path planned on the known grid (replanned as the
+    /// map becomes known), with recovery from stalls.
+    #[command(flatten)]
+    pub guide: GuideArgs,
+}
+
+/// The guided-navigation flags shared by every command that runs the planner.
+#[derive(Clone, Debug, Default, Args)]
+pub struct GuideArgs {
+    /// Follow a global path to the goal instead of heading straight for it.
+    #[arg(long)]
+    pub guided: bool,
+
+    /// Under --guided: recover from stalls by turning, backing up and replanning (default on).
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    pub recovery: Option<bool>,
+
+    /// Under --guided: how far along the path the local goal lies ahead (metres, default 1.5).
+    #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub lookahead: Option<f64>,
+
+    /// Under --guided: path steps cost more where clearance is below this (metres, default 0.6).
+    #[arg(long, value_name = "M", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub inflation: Option<f64>,
+
+    /// Under --guided: the weight of the path term (default 0: none).
+    #[arg(long, value_name = "W", value_parser = parse_non_negative, allow_hyphen_values = true)]
+    pub path_weight: Option<f64>,
+}
+
+impl GuideArgs {
+    /// Applies the flags to `params`. The guidance flags need `--guided`.
+    pub fn apply(&self, params: &mut Params) -> Result<(), CliError> {
+        if !self.guided {
+            let stray = [
+                ("--recovery", self.recovery.is_some()),
+                ("--lookahead", self.lookahead.is_some()),
+                ("--inflation", self.inflation.is_some()),
+                ("--path-weight", self.path_weight.is_some()),
+            ];
+            if let Some((flag, _)) = stray.iter().find(|(_, set)| *set) {
+                return Err(CliError::bad_input(format!("{flag} needs --guided")));
+            }
+            return Ok(());
+        }
+        params.guided = true;
+        if let Some(on) = self.recovery {
+            params.recovery = on;
+        }
+        if let Some(m) = self.lookahead {
+            params.lookahead_m = m;
+        }
+        if let Some(m) = self.inflation {
+            params.inflation_m = m;
+        }
+        if let Some(w) = self.path_weight {
+            params.path_weight = w;
+        }
+        Ok(())
+    }
+}
+
+/// `on` or `off`.
+fn parse_on_off(text: &str) -> Result<bool, String> {
+    match text {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("expected on or off, got {text:?}")),
+    }
 }
 
 /// Flags of `dwa-studio run`.
@@ -143,6 +213,7 @@ pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> 
     if let Some(footprint) = &arguments.footprint {
         params.footprint = footprint.clone();
     }
+    arguments.guide.apply(&mut params)?;
     params
         .validate()
         .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
@@ -158,7 +229,7 @@ pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> 
 /// if `Metrics` grows.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
-    /// `reached`, `collided`, `stuck` or `timeout`.
+    /// `reached`, `collided`, `stuck`, `timeout` or `no_path`.
     pub outcome: String,
     /// Control cycles executed.
     pub steps: usize,
@@ -184,11 +255,22 @@ pub struct RunReport {
     /// γ where it is fixed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gamma: Option<f64>,
+    /// Whether the run followed a global path.
+    pub guided: bool,
+    /// Recoveries started (guided runs).
+    pub recoveries: usize,
+    /// Global paths planned after the first (guided runs).
+    pub replans: usize,
 }
 
 impl RunReport {
     /// The report of finished metrics.
-    pub fn new(metrics: &Metrics, planner: &str, fixed_beta_gamma: Option<(f64, f64)>) -> Self {
+    pub fn new(
+        metrics: &Metrics,
+        planner: &str,
+        fixed_beta_gamma: Option<(f64, f64)>,
+        guided: bool,
+    ) -> Self {
         Self {
             outcome: metrics
                 .outcome
@@ -204,6 +286,9 @@ impl RunReport {
             planner: planner.to_string(),
             beta: fixed_beta_gamma.map(|pair| pair.0),
             gamma: fixed_beta_gamma.map(|pair| pair.1),
+            guided,
+            recoveries: metrics.recoveries,
+            replans: metrics.replans,
         }
     }
 
@@ -245,6 +330,12 @@ impl RunReport {
             "total_turn_rad              {:.3}\n",
             self.total_turn_rad
         ));
+        if self.guided {
+            text.push_str(&format!(
+                "guided                      recoveries {}, replans {}\n",
+                self.recoveries, self.replans
+            ));
+        }
         text
     }
 }
@@ -259,7 +350,12 @@ pub fn run_once(map: &Map, setup: &PlannerSetup) -> Result<(Run, RunReport), Cli
     let mut run = start_run(map, setup.params.clone(), FuzzySystem::paper())
         .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
     let metrics = run.run_to_end();
-    let report = RunReport::new(&metrics, setup.planner, setup.fixed_beta_gamma);
+    let report = RunReport::new(
+        &metrics,
+        setup.planner,
+        setup.fixed_beta_gamma,
+        setup.params.guided,
+    );
     Ok((run, report))
 }
 

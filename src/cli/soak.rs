@@ -46,6 +46,10 @@ pub struct SoakArgs {
     #[arg(long)]
     pub show_failing_maps: bool,
 
+    /// Also soak this map file with every planner (repeatable; any format `run` reads).
+    #[arg(long = "map", value_name = "FILE")]
+    pub extra_maps: Vec<std::path::PathBuf>,
+
     /// For tests of the soak itself: break the improved run of map 0 on purpose, to show
     /// that a violation is reported and exits 1. Not a user feature, hidden from --help.
     #[arg(long, value_enum, hide = true, value_name = "FAULT")]
@@ -223,13 +227,23 @@ pub fn random_map_ron(seed: u64, index: u64) -> String {
 enum SoakPlanner {
     Improved,
     Original(f64, f64),
+    /// The improved planner following a global path.
+    GuidedImproved,
+    /// The original planner following a global path.
+    GuidedOriginal(f64, f64),
 }
+
+/// The planners every soak map is run with, in report order.
+const SOAK_PLANNER_NAMES: [&str; 4] =
+    ["improved", "original", "guided improved", "guided original"];
 
 impl SoakPlanner {
     fn name(self) -> &'static str {
         match self {
-            SoakPlanner::Improved => "improved",
-            SoakPlanner::Original(..) => "original",
+            SoakPlanner::Improved => SOAK_PLANNER_NAMES[0],
+            SoakPlanner::Original(..) => SOAK_PLANNER_NAMES[1],
+            SoakPlanner::GuidedImproved => SOAK_PLANNER_NAMES[2],
+            SoakPlanner::GuidedOriginal(..) => SOAK_PLANNER_NAMES[3],
         }
     }
 
@@ -237,6 +251,14 @@ impl SoakPlanner {
         match self {
             SoakPlanner::Improved => Params::paper_improved(),
             SoakPlanner::Original(beta, gamma) => Params::paper_original(beta, gamma),
+            SoakPlanner::GuidedImproved => Params {
+                guided: true,
+                ..Params::paper_improved()
+            },
+            SoakPlanner::GuidedOriginal(beta, gamma) => Params {
+                guided: true,
+                ..Params::paper_original(beta, gamma)
+            },
         }
     }
 }
@@ -269,9 +291,40 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
             [
                 (index, SoakPlanner::Improved),
                 (index, SoakPlanner::Original(beta, gamma)),
+                (index, SoakPlanner::GuidedImproved),
+                (index, SoakPlanner::GuidedOriginal(beta, gamma)),
             ]
         })
         .collect();
+
+    // The extra maps are loaded first: one that cannot be read is a bad input (exit 2).
+    let mut extra = Vec::new();
+    for path in &arguments.extra_maps {
+        extra.push(super::maps::load_map(path)?);
+    }
+    let extra_jobs: Vec<(u64, SoakPlanner)> = (0..extra.len() as u64)
+        .flat_map(|k| {
+            let index = arguments.maps + k;
+            let (beta, gamma) = PAPER_PAIRS[0];
+            [
+                (index, SoakPlanner::Improved),
+                (index, SoakPlanner::Original(beta, gamma)),
+                (index, SoakPlanner::GuidedImproved),
+                (index, SoakPlanner::GuidedOriginal(beta, gamma)),
+            ]
+        })
+        .collect();
+    let jobs: Vec<(u64, SoakPlanner)> = jobs.into_iter().chain(extra_jobs).collect();
+    let map_of = |index: u64| -> Result<Map, String> {
+        match index.checked_sub(arguments.maps) {
+            Some(k) => Ok(extra[k as usize].clone()),
+            None => parse_map_ron(
+                &random_map_ron(seed, index),
+                &format!("soak-{seed}-{index}.ron"),
+            )
+            .map_err(|error| format!("generated map refused by the parser: {error}")),
+        }
+    };
 
     let fuzzy = FuzzySystem::paper();
     let mut results: Vec<RunResult> = jobs
@@ -280,7 +333,7 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
             let fault = arguments
                 .inject_fault
                 .filter(|_| index == 0 && planner == SoakPlanner::Improved);
-            soak_one(seed, index, planner, max_steps, &fuzzy, fault)
+            soak_one(map_of(index), index, planner, max_steps, &fuzzy, fault)
         })
         .collect();
     results.sort_by_key(|result| (result.map_index, result.planner.name()));
@@ -288,11 +341,12 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
     let mut report = String::new();
     let _ = writeln!(
         report,
-        "soak: {} maps from seed {seed}, {} runs (improved and original)",
+        "soak: {} maps from seed {seed} and {} named, {} runs (improved and original, local and guided)",
         arguments.maps,
+        extra.len(),
         results.len()
     );
-    for planner in ["improved", "original"] {
+    for planner in SOAK_PLANNER_NAMES {
         let count = |wanted: Option<Outcome>| {
             results
                 .iter()
@@ -301,11 +355,12 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
         };
         let _ = writeln!(
             report,
-            "{planner:<9} reached {:>4}  collided {:>4}  stuck {:>4}  timeout {:>4}  unfinished {:>4}",
+            "{planner:<16} reached {:>4}  collided {:>4}  stuck {:>4}  timeout {:>4}  no_path {:>4}  unfinished {:>4}",
             count(Some(Outcome::Reached)),
             count(Some(Outcome::Collided)),
             count(Some(Outcome::Stuck)),
             count(Some(Outcome::Timeout)),
+            count(Some(Outcome::NoPath)),
             count(None),
         );
     }
@@ -329,7 +384,14 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
             let _ = writeln!(report, "  … and {} more", result.violations.len() - 5);
         }
         if arguments.show_failing_maps {
-            let _ = writeln!(report, "{}", random_map_ron(seed, result.map_index));
+            match result.map_index.checked_sub(arguments.maps) {
+                Some(k) => {
+                    let _ = writeln!(report, "{}", arguments.extra_maps[k as usize].display());
+                }
+                None => {
+                    let _ = writeln!(report, "{}", random_map_ron(seed, result.map_index));
+                }
+            }
         }
     }
     print_stdout(&report)?;
@@ -345,14 +407,16 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
 
 fn planner_label(planner: SoakPlanner) -> String {
     match planner {
-        SoakPlanner::Improved => "improved".to_string(),
-        SoakPlanner::Original(beta, gamma) => format!("original β = {beta}, γ = {gamma}"),
+        SoakPlanner::Improved | SoakPlanner::GuidedImproved => planner.name().to_string(),
+        SoakPlanner::Original(beta, gamma) | SoakPlanner::GuidedOriginal(beta, gamma) => {
+            format!("{} β = {beta}, γ = {gamma}", planner.name())
+        }
     }
 }
 
 /// One run, every cycle checked; a panic becomes a violation.
 fn soak_one(
-    seed: u64,
+    map: Result<Map, String>,
     index: u64,
     planner: SoakPlanner,
     max_steps: Option<usize>,
@@ -365,13 +429,10 @@ fn soak_one(
         outcome: None,
         violations: Vec::new(),
     };
-    let text = random_map_ron(seed, index);
-    let map = match parse_map_ron(&text, &format!("soak-{seed}-{index}.ron")) {
+    let map = match map {
         Ok(map) => map,
         Err(error) => {
-            result
-                .violations
-                .push(format!("generated map refused by the parser: {error}"));
+            result.violations.push(error);
             return result;
         }
     };
@@ -427,6 +488,7 @@ fn drive_and_check(
     run.set_capture_candidates(true);
     let mut previous = Twist::default();
     let mut checked_cycles = 0usize;
+    let mut stall_watch = StallWatch::default();
     // The planner must end every run by max_steps; the bound guards the soak against a
     // planner that never does.
     let cycle_limit = checked_params.max_steps.saturating_add(1);
@@ -446,6 +508,7 @@ fn drive_and_check(
                 &checked_params,
                 &mut violations,
             );
+            stall_watch.check(checked_cycles, record, &mut violations);
             previous = record.twist;
             checked_cycles += 1;
         }
@@ -483,6 +546,53 @@ fn drive_and_check(
     (outcome, violations)
 }
 
+/// Checks that a guided run starts a recovery only after a stall: no progress of
+/// `guide::PROGRESS_M` along the path over the last `guide::STALL_CYCLES` cycles (since the
+/// path was last planned), or no admissible command at rest.
+#[derive(Default)]
+struct StallWatch {
+    /// Path to go per cycle since the last replan or recovery.
+    to_go: Vec<f64>,
+    /// The previous cycle's recovery phase.
+    recovering: bool,
+}
+
+impl StallWatch {
+    fn check(&mut self, cycle: usize, record: &CycleRecord, violations: &mut Vec<String>) {
+        use dwa_planner::guide::{RecoveryPhase, PROGRESS_M, STALL_CYCLES};
+        let Some(guide) = &record.guide else {
+            return;
+        };
+        let recovering = guide.recovery != RecoveryPhase::None;
+        if guide.replanned {
+            self.to_go.clear();
+        }
+        if recovering && !self.recovering {
+            let at_rest = record.braked;
+            let window = &self.to_go[self.to_go.len().saturating_sub(STALL_CYCLES)..];
+            let best_before = window.iter().copied().fold(f64::INFINITY, f64::min);
+            let progressed = window.len() >= STALL_CYCLES
+                && window
+                    .first()
+                    .is_some_and(|&first| first - best_before >= PROGRESS_M + 1e-9);
+            if !at_rest && (window.len() < STALL_CYCLES || progressed) {
+                violations.push(format!(
+                    "cycle {cycle}: a recovery started without a stall ({} cycles on this path, \
+                     {:.3} m of progress in the last ones)",
+                    window.len(),
+                    window.first().map_or(0.0, |&first| first - best_before)
+                ));
+            }
+        }
+        if !recovering && self.recovering {
+            // The stall clock starts again after a recovery.
+            self.to_go.clear();
+        }
+        self.recovering = recovering;
+        self.to_go.push(guide.path_to_go_m);
+    }
+}
+
 /// The invariants of one control cycle.
 fn check_cycle(
     cycle: usize,
@@ -517,20 +627,38 @@ fn check_cycle(
         fail("a rule strength is NaN".to_string());
     }
 
-    // Vs ∩ Vd from the previous command, computed here independently of the planner.
+    // Vs ∩ Vd from the previous command, computed here independently of the planner. A
+    // recovery may back up (below Vs, at most the back-up speed); after it, while the
+    // velocity is still outside Vs, the window is the reachable value nearest to Vs.
+    let recovering = record
+        .guide
+        .is_some_and(|g| g.recovery != dwa_planner::guide::RecoveryPhase::None);
     let dt_s = params.dt_s;
-    let v_lo = params
-        .v_min_mps
-        .max(previous.v_mps - params.accel_v_mps2 * dt_s);
-    let v_hi = params
-        .v_max_mps
-        .min(previous.v_mps + params.accel_v_mps2 * dt_s);
-    let w_lo = params
-        .omega_min_radps
-        .max(previous.omega_radps - params.accel_omega_radps2 * dt_s);
-    let w_hi = params
-        .omega_max_radps
-        .min(previous.omega_radps + params.accel_omega_radps2 * dt_s);
+    let v_min = if recovering {
+        params
+            .v_min_mps
+            .min(-dwa_planner::guide::recovery::BACKUP_SPEED_MPS)
+    } else {
+        params.v_min_mps
+    };
+    let axis = |now: f64, accel: f64, min: f64, max: f64| {
+        let (reach_lo, reach_hi) = (now - accel * dt_s, now + accel * dt_s);
+        let (lo, hi) = (min.max(reach_lo), max.min(reach_hi));
+        if lo <= hi {
+            (lo, hi)
+        } else if reach_hi < min {
+            (reach_hi, reach_hi)
+        } else {
+            (reach_lo, reach_lo)
+        }
+    };
+    let (v_lo, v_hi) = axis(previous.v_mps, params.accel_v_mps2, v_min, params.v_max_mps);
+    let (w_lo, w_hi) = axis(
+        previous.omega_radps,
+        params.accel_omega_radps2,
+        params.omega_min_radps,
+        params.omega_max_radps,
+    );
     let twist = record.twist;
     let inside = twist.v_mps >= v_lo - WINDOW_TOLERANCE
         && twist.v_mps <= v_hi + WINDOW_TOLERANCE
@@ -585,6 +713,13 @@ fn check_cycle(
         }
     }
 
+    if recovering {
+        // The recovery's command replaces the planner's choice.
+        if record.chosen_index.is_some() {
+            fail("a candidate is chosen during a recovery".to_string());
+        }
+        return;
+    }
     match (admissible.is_empty(), record.chosen_index) {
         (false, None) => fail(format!(
             "{} admissible candidates but none chosen",

@@ -17,6 +17,7 @@ pub fn outcome_text(outcome: Option<Outcome>) -> (&'static str, Color32) {
         Some(Outcome::Collided) => ("collided", palette::BAD),
         Some(Outcome::Stuck) => ("stuck", palette::WARN),
         Some(Outcome::Timeout) => ("timeout", palette::WARN),
+        Some(Outcome::NoPath) => ("no path", palette::BAD),
     }
 }
 
@@ -130,7 +131,9 @@ pub fn metrics_table_ui(ui: &mut Ui, id_salt: &str, runs: &[(&str, &Metrics)]) {
                 for (_, metrics) in runs {
                     let failed = matches!(
                         metrics.outcome,
-                        Some(Outcome::Collided | Outcome::Stuck | Outcome::Timeout)
+                        Some(
+                            Outcome::Collided | Outcome::Stuck | Outcome::Timeout | Outcome::NoPath
+                        )
                     );
                     let text = if failed && row.name != "steps" && row.name != "time" {
                         "/".to_owned()

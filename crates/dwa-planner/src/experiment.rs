@@ -79,6 +79,8 @@ fn empty_metrics() -> Metrics {
         mean_abs_dv: 0.0,
         accel_sign_changes_per_100: 0.0,
         total_turn_rad: 0.0,
+        recoveries: 0,
+        replans: 0,
     }
 }
 

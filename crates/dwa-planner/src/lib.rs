@@ -15,6 +15,7 @@ pub mod footprint;
 pub mod formats;
 pub mod fuzzy;
 pub mod grid;
+pub mod guide;
 pub mod map;
 pub mod naive;
 pub mod params;
@@ -36,7 +37,7 @@ pub use map::{
     builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map, validate_map, Map, MapError,
 };
 pub use params::{Improvements, Normalization, ParamError, Params};
-pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner};
+pub use planner::{Candidate, CycleRecord, Decision, Guidance, PlanRequest, Planner};
 pub use robot::{Pose, Twist};
 pub use run::{Metrics, Outcome, Run};
 pub use window::Window;

@@ -107,6 +107,17 @@ pub struct Params {
     pub angular_admissibility: bool,
     /// The paper's improvements.
     pub improvements: Improvements,
+    /// Follow a global path planned on the known grid instead of heading straight for the
+    /// goal (off in the paper's presets).
+    pub guided: bool,
+    /// Under guidance, recover from stalls (turn, back up, replan).
+    pub recovery: bool,
+    /// Under guidance, how far along the path the local goal lies ahead of the robot.
+    pub lookahead_m: f64,
+    /// Under guidance, path steps cost more where clearance is below this.
+    pub inflation_m: f64,
+    /// Under guidance, the weight of the path term (0: no path term).
+    pub path_weight: f64,
 }
 
 impl Default for Params {
@@ -131,6 +142,13 @@ impl fmt::Display for ParamError {
 }
 
 impl std::error::Error for ParamError {}
+
+/// The default look-ahead of the local goal under guidance.
+pub const DEFAULT_LOOKAHEAD_M: f64 = 1.5;
+/// The default inflation distance of the global path.
+pub const DEFAULT_INFLATION_M: f64 = 0.6;
+/// The default weight of the path term.
+pub const DEFAULT_PATH_WEIGHT: f64 = 0.0;
 
 /// At most this many samples per window axis, so a tiny resolution cannot exhaust memory.
 pub const MAX_SAMPLES_PER_AXIS: usize = 100_000;
@@ -170,6 +188,11 @@ impl Params {
             normalization: Normalization::Sum,
             angular_admissibility: false,
             improvements: Improvements::ALL,
+            guided: false,
+            recovery: true,
+            lookahead_m: DEFAULT_LOOKAHEAD_M,
+            inflation_m: DEFAULT_INFLATION_M,
+            path_weight: DEFAULT_PATH_WEIGHT,
         }
     }
 
@@ -202,7 +225,7 @@ impl Params {
                 message: message.into(),
             })
         }
-        let finite: [(&'static str, f64); 20] = [
+        let finite: [(&'static str, f64); 23] = [
             ("v_min_mps", self.v_min_mps),
             ("v_max_mps", self.v_max_mps),
             ("omega_min_radps", self.omega_min_radps),
@@ -223,6 +246,9 @@ impl Params {
             ("k_goal", self.k_goal),
             ("dist_cap_m", self.dist_cap_m),
             ("sensor_range_m", self.sensor_range_m.unwrap_or(1.0)),
+            ("lookahead_m", self.lookahead_m),
+            ("inflation_m", self.inflation_m),
+            ("path_weight", self.path_weight),
         ];
         for (name, value) in finite {
             if !value.is_finite() {
@@ -359,6 +385,24 @@ impl Params {
                     "must be in [0, 1) (with l ≥ 1 a robot at rest never accelerates), got {}",
                     self.l_penalty
                 ),
+            );
+        }
+        if self.lookahead_m <= 0.0 {
+            return err(
+                "lookahead_m",
+                format!("must be positive, got {}", self.lookahead_m),
+            );
+        }
+        if self.inflation_m <= 0.0 {
+            return err(
+                "inflation_m",
+                format!("must be positive, got {}", self.inflation_m),
+            );
+        }
+        if self.path_weight < 0.0 {
+            return err(
+                "path_weight",
+                format!("weights must not be negative, got {}", self.path_weight),
             );
         }
         if self.dist_cap_m <= 0.0 {

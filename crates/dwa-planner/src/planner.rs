@@ -34,7 +34,7 @@ use crate::field::DistanceField;
 use crate::footprint::{self, FootprintShape};
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::Grid;
-use crate::params::{ParamError, Params};
+use crate::params::{Normalization, ParamError, Params};
 use crate::robot::{Pose, Twist};
 use crate::window::{push_samples, Window};
 
@@ -112,6 +112,9 @@ pub struct CycleRecord {
     pub chosen_index: Option<usize>,
     /// Every candidate, when capture is on.
     pub candidates: Option<Vec<Candidate>>,
+    /// The guidance of this cycle (guided runs only).
+    #[serde(default)]
+    pub guide: Option<crate::guide::GuideRecord>,
 }
 
 /// What one cycle needs to know about the world.
@@ -126,6 +129,31 @@ pub struct PlanRequest<'a> {
     pub start_goal_m: f64,
     /// Distances of what the planner knows.
     pub field: &'a DistanceField,
+}
+
+/// What guidance changes in a cycle (see [`crate::guide`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Guidance<'a> {
+    /// The fuzzy input d_g: the path length still to go.
+    pub d_g_m: f64,
+    /// The part of the path ahead that the path term measures against (a polyline).
+    pub path: &'a [[f64; 2]],
+    /// The weight of the path term (0: none).
+    pub path_weight: f64,
+    /// An endpoint this far from the path, or farther, scores 0 in the path term (positive).
+    pub path_scale_m: f64,
+}
+
+/// Distance from `p` to the polyline through `points`.
+fn distance_to_polyline(p: [f64; 2], points: &[[f64; 2]]) -> f64 {
+    match points {
+        [] => f64::INFINITY,
+        [only] => (p[0] - only[0]).hypot(p[1] - only[1]),
+        _ => points
+            .windows(2)
+            .map(|w| crate::guide::path::segment_projection(p, w[0], w[1]).1)
+            .fold(f64::INFINITY, f64::min),
+    }
 }
 
 /// Reused per-cycle buffers, structure-of-arrays.
@@ -159,6 +187,8 @@ struct Workspace {
     vel: Vec<f64>,
     goal: Vec<f64>,
     score: Vec<f64>,
+    /// Per candidate: the raw path term (guided cycles with a path weight only).
+    path: Vec<f64>,
     rule_strengths: Vec<f64>,
     /// Distance queries of the last cycle.
     queries: usize,
@@ -311,6 +341,27 @@ impl Planner {
     /// One planning cycle; `grid` (the grid of `req.field`) gives a non-disc footprint its
     /// exact polygon clearance (see [`crate::footprint`]). The disc ignores it.
     pub fn plan_with_grid(&mut self, req: &PlanRequest<'_>, grid: Option<&Grid>) -> Decision {
+        self.plan_cycle(req, grid, None)
+    }
+
+    /// One guided planning cycle: as [`plan_with_grid`](Self::plan_with_grid) with the
+    /// request's goal the local goal, the fuzzy input d_g the path length still to go, and
+    /// the path term added when its weight is positive.
+    pub fn plan_guided(
+        &mut self,
+        req: &PlanRequest<'_>,
+        grid: Option<&Grid>,
+        guidance: &Guidance<'_>,
+    ) -> Decision {
+        self.plan_cycle(req, grid, Some(guidance))
+    }
+
+    fn plan_cycle(
+        &mut self,
+        req: &PlanRequest<'_>,
+        grid: Option<&Grid>,
+        guidance: Option<&Guidance<'_>>,
+    ) -> Decision {
         let pose = req.pose;
         let radius = match &self.footprint {
             None => self.params.robot_radius_m,
@@ -326,7 +377,10 @@ impl Planner {
             ),
             _ => req.field.distance_m(pose.x, pose.y) - radius,
         };
-        let goal_distance_m = pose.distance_to_point(req.goal);
+        let goal_distance_m = match guidance {
+            Some(g) => g.d_g_m,
+            None => pose.distance_to_point(req.goal),
+        };
         let (d_o_m, d_g_m, weights) = self.weights(clearance_m, goal_distance_m);
         let polygon = match (&self.footprint, grid) {
             (Some(shape), Some(grid)) => Some((shape, grid)),
@@ -666,6 +720,28 @@ impl Planner {
             }
         }
         let scale = Scale::new(p.normalization, sums, p.dist_cap_m);
+        // The path term: how close each endpoint ends to the path ahead.
+        let path_term = guidance.filter(|g| g.path_weight > 0.0 && !g.path.is_empty());
+        let mut path_divisor = 0.0;
+        if let Some(g) = path_term {
+            resize(&mut ws.path, n);
+            let mut sum = 0.0;
+            for i in 0..n {
+                if !ws.admissible[i] && !capture {
+                    continue;
+                }
+                let d = distance_to_polyline([ws.end_x[i], ws.end_y[i]], g.path);
+                let term = 1.0 - d.min(g.path_scale_m) / g.path_scale_m;
+                ws.path[i] = term;
+                if ws.admissible[i] {
+                    sum += term;
+                }
+            }
+            path_divisor = match p.normalization {
+                Normalization::Sum => sum,
+                Normalization::Bounds => 1.0,
+            };
+        }
 
         // Scores; the first maximum in lattice order wins.
         let mut best: Option<(usize, f64)> = None;
@@ -674,9 +750,14 @@ impl Planner {
                 ws.score[i] = f64::NEG_INFINITY;
                 continue;
             }
-            let g = cost::score(
+            let mut g = cost::score(
                 &weights, &scale, ws.head[i], ws.dist[i], ws.vel[i], ws.goal[i],
             );
+            if let Some(guide) = path_term {
+                if path_divisor != 0.0 {
+                    g += guide.path_weight * ws.path[i] / path_divisor;
+                }
+            }
             ws.score[i] = g;
             match best {
                 _ if g.is_nan() => {}

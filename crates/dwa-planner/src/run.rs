@@ -14,10 +14,11 @@ use crate::field::DistanceField;
 use crate::footprint::FootprintShape;
 use crate::fuzzy::FuzzySystem;
 use crate::grid::{CellRect, Grid};
+use crate::guide::{inscribed_radius_m, Guide, Verdict};
 use crate::map::Map;
 use crate::naive::distance_point_square;
 use crate::params::{ParamError, Params};
-use crate::planner::{CycleRecord, PlanRequest, Planner};
+use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner};
 use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
 
 /// How a run ended.
@@ -33,16 +34,20 @@ pub enum Outcome {
     Stuck,
     /// `max_steps` cycles without any of the above.
     Timeout,
+    /// Guided runs: no global path from the robot to the goal on the known grid.
+    #[serde(rename = "no_path")]
+    NoPath,
 }
 
 impl Outcome {
-    /// The lowercase name (`reached`, `collided`, `stuck`, `timeout`).
+    /// The lowercase name (`reached`, `collided`, `stuck`, `timeout`, `no_path`).
     pub fn as_str(&self) -> &'static str {
         match self {
             Outcome::Reached => "reached",
             Outcome::Collided => "collided",
             Outcome::Stuck => "stuck",
             Outcome::Timeout => "timeout",
+            Outcome::NoPath => "no_path",
         }
     }
 }
@@ -74,6 +79,12 @@ pub struct Metrics {
     pub accel_sign_changes_per_100: f64,
     /// Σ |Δθ| = Σ |ω| dt.
     pub total_turn_rad: f64,
+    /// Guided runs: recoveries started (0 otherwise).
+    #[serde(default)]
+    pub recoveries: usize,
+    /// Guided runs: global paths planned after the first (0 otherwise).
+    #[serde(default)]
+    pub replans: usize,
 }
 
 /// |Δv| at or below this is "no change" for counting acceleration sign flips (the lattice
@@ -82,6 +93,8 @@ const DV_EPS_MPS: f64 = 1e-9;
 /// Stuck: moved less than this over `STUCK_CYCLES`.
 const STUCK_DISTANCE_M: f64 = 0.1;
 const STUCK_CYCLES: usize = 100;
+/// The exact radius of the known distance field of a guided run with a sensor range.
+const KNOWN_FIELD_RADIUS_M: f64 = 1.0;
 /// Captured candidates are kept for this many most recent cycles by default (a dense window
 /// captures about half a megabyte per cycle).
 pub const DEFAULT_CAPTURE_HISTORY: usize = 500;
@@ -107,6 +120,8 @@ pub struct Run {
     world: Grid,
     world_field: DistanceField,
     known: Option<Known>,
+    /// Guided runs: the global path and recovery state.
+    guide: Option<Guide>,
     pose: Pose,
     twist: Twist,
     steps: usize,
@@ -167,6 +182,7 @@ impl Run {
         let mut run = Run {
             start_goal_m: start.distance_to_point(goal),
             known: None,
+            guide: None,
             world: grid,
             world_field,
             planner,
@@ -194,8 +210,16 @@ impl Run {
         Ok(run)
     }
 
-    /// Rebuilds the known grid from nothing (sensor) or drops it (no sensor).
+    /// Rebuilds the known grid from nothing (sensor) or drops it (no sensor), and starts the
+    /// guidance afresh.
     fn reset_knowledge(&mut self) {
+        self.guide = self.params.guided.then(|| {
+            let inscribed_m = match &self.footprint {
+                None => self.params.robot_radius_m,
+                Some(shape) => inscribed_radius_m(shape),
+            };
+            Guide::new(&self.world, inscribed_m, &self.params)
+        });
         self.known = self.params.sensor_range_m.map(|_| {
             let grid = Grid::new(
                 self.world.width(),
@@ -203,7 +227,14 @@ impl Run {
                 self.world.resolution_m(),
                 self.world.origin_m(),
             );
-            let field = DistanceField::new(&grid);
+            // Guided runs update the known field every cycle as walls come into view; a
+            // smaller exact radius keeps each update local (queries stay exact, farther
+            // ones take the slower column scan).
+            let field = if self.params.guided {
+                DistanceField::with_exact_radius_m(&grid, KNOWN_FIELD_RADIUS_M)
+            } else {
+                DistanceField::new(&grid)
+            };
             Known { grid, field }
         });
         self.sense(None);
@@ -248,6 +279,9 @@ impl Run {
         }
         if !changed.is_empty() {
             known.field.update(&known.grid, changed);
+            if let Some(guide) = self.guide.as_mut() {
+                guide.known_changed(&known.grid, &known.field, changed, also.is_some());
+            }
         }
     }
 
@@ -318,7 +352,64 @@ impl Run {
             Some(known) => &known.grid,
             None => &self.world,
         };
-        let decision = self.planner.plan_with_grid(&request, Some(grid));
+        let (decision, guide_record) = match self.guide.as_mut() {
+            None => (self.planner.plan_with_grid(&request, Some(grid)), None),
+            Some(guide) => {
+                let aim = match guide.prepare(
+                    self.steps,
+                    self.pose,
+                    field,
+                    self.goal,
+                    self.params.goal_tolerance_m,
+                ) {
+                    Ok(aim) => aim,
+                    Err(_) => {
+                        self.outcome = Some(Outcome::NoPath);
+                        return self.outcome;
+                    }
+                };
+                let request = PlanRequest {
+                    goal: aim.local_goal,
+                    start_goal_m: aim.local_goal_distance_m,
+                    ..request
+                };
+                let path_ahead = guide.path_ahead(&aim);
+                let guidance = Guidance {
+                    d_g_m: aim.path_to_go_m,
+                    path: path_ahead,
+                    path_weight: self.params.path_weight,
+                    path_scale_m: self.params.lookahead_m,
+                };
+                let mut decision = self.planner.plan_guided(&request, Some(grid), &guidance);
+                let footprint = self.footprint.as_ref();
+                let radius = self.params.robot_radius_m;
+                let clearance = |pose: Pose| match footprint {
+                    None => field.distance_m(pose.x, pose.y) - radius,
+                    Some(shape) => shape.clearance_m(grid, field, pose),
+                };
+                let verdict = guide.after_plan(
+                    self.steps,
+                    self.pose,
+                    self.twist,
+                    &aim,
+                    decision.braked,
+                    &self.params,
+                    &clearance,
+                );
+                match verdict {
+                    Verdict::Planner => {}
+                    Verdict::Recovery(twist) => {
+                        decision.twist = twist;
+                        decision.chosen_index = None;
+                    }
+                    Verdict::Stuck => {
+                        self.outcome = Some(Outcome::Stuck);
+                        return self.outcome;
+                    }
+                }
+                (decision, Some(guide.record(&aim)))
+            }
+        };
         let candidates = self.capture.then(|| self.planner.candidates());
         self.trace.push(CycleRecord {
             time_s: self.steps as f64 * self.params.dt_s,
@@ -335,6 +426,7 @@ impl Run {
             braked: decision.braked,
             chosen_index: decision.chosen_index,
             candidates,
+            guide: guide_record,
         });
         if self.capture {
             self.drop_old_candidates();
@@ -362,7 +454,10 @@ impl Run {
 
         let clearance = self.clearance_at(next);
         self.min_clearance_m = self.min_clearance_m.min(clearance);
-        let stuck = self.steps >= STUCK_CYCLES
+        // With recovery on, a guided run is stuck only when its recoveries fail.
+        let recovering = self.params.guided && self.params.recovery;
+        let stuck = !recovering
+            && self.steps >= STUCK_CYCLES
             && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
         let _ = self.end_if(clearance.is_nan() || clearance <= 0.0, Outcome::Collided)
             || self.end_if(
@@ -408,7 +503,14 @@ impl Run {
             mean_abs_dv: per_step(self.sum_abs_dv),
             accel_sign_changes_per_100: per_step(100.0 * self.sign_changes as f64),
             total_turn_rad: self.total_turn_rad,
+            recoveries: self.guide.as_ref().map_or(0, Guide::recoveries),
+            replans: self.guide.as_ref().map_or(0, Guide::replans),
         }
+    }
+
+    /// The guidance (guided runs only): the global path and recovery state.
+    pub fn guide(&self) -> Option<&Guide> {
+        self.guide.as_ref()
     }
 
     /// The outcome, `None` while running.
@@ -510,6 +612,11 @@ impl Run {
         }
         if changed {
             self.world_field.update(&self.world, rect);
+            if self.known.is_none() {
+                if let Some(guide) = self.guide.as_mut() {
+                    guide.known_changed(&self.world, &self.world_field, rect, true);
+                }
+            }
         }
         let mut known_changed = None;
         if let Some(known) = self.known.as_mut() {

@@ -1,0 +1,474 @@
+//! The global path: the cheapest 8-connected chain of cells from the robot's cell to the
+//! goal's on the known grid, A* with an octile heuristic.
+//!
+//! - A cell can be entered when the robot's inscribed disc at its centre has positive exact
+//!   clearance (the distance structure's distance less the inscribed radius).
+//! - A diagonal step needs both cells it passes beside to be enterable: no corner cutting.
+//! - A step costs its length times `1 + INFLATION_WEIGHT · ((inflation − c) / inflation)²`
+//!   for a destination cell of clearance `c` below `inflation_m`: like a costmap's inflation,
+//!   the path keeps away from walls where there is room, and still passes narrow doors.
+//!
+//! Clearances are computed lazily, capped at `inflation_m` (so the queries stay in the
+//! distance structure's fast path), and kept between plans: after the known grid changes,
+//! [`GlobalPlanner::invalidate`] forgets only the cells within reach of the change. Every
+//! array is sized once per grid; a plan allocates nothing but the path it returns.
+//!
+//! Determinism: a fixed neighbour order and ties in the open list broken by cell index.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::path::GuidePath;
+use crate::field::DistanceField;
+use crate::grid::{CellRect, Grid};
+
+/// How much a step next to an obstacle costs beyond its length, at zero clearance.
+pub const INFLATION_WEIGHT: f64 = 4.0;
+
+/// Not yet computed (a clearance is never NaN once computed).
+const UNKNOWN: f32 = f32::NAN;
+
+/// Neighbour offsets: the four axis steps, then the four diagonals.
+const STEPS: [(i32, i32); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (-1, 1),
+    (1, -1),
+    (-1, -1),
+];
+
+/// The search state of one cell.
+#[derive(Clone, Copy, Debug, Default)]
+struct Node {
+    /// Cost from the start (valid when `stamp` is of the current plan).
+    cost: f64,
+    parent: u32,
+    /// `2·generation` when reached, `2·generation + 1` when expanded.
+    stamp: u32,
+}
+
+/// Why no path was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoPath {
+    /// The start lies outside the grid.
+    StartOutside,
+    /// No enterable cell within the goal tolerance of the goal.
+    GoalBlocked,
+    /// The goal cannot be reached from the start.
+    Unreachable,
+}
+
+/// The planner's reusable state for one grid size.
+#[derive(Clone, Debug)]
+pub struct GlobalPlanner {
+    width: usize,
+    height: usize,
+    resolution_m: f64,
+    origin_m: [f64; 2],
+    inscribed_m: f64,
+    inflation_m: f64,
+    /// Per cell: clearance capped at `inflation_m`, or [`UNKNOWN`].
+    clearance: Vec<f32>,
+    /// Per cell: the search state of the current plan.
+    nodes: Vec<Node>,
+    /// Stamps of the current plan: a node is open at `2·generation`, closed one above.
+    generation: u32,
+    /// The open list, ordered by f, then by larger g (deeper first: fewer expansions in
+    /// open space), then by cell index.
+    open: BinaryHeap<Reverse<(u64, u64, u32)>>,
+    /// Cells expanded by the last plan.
+    expanded: usize,
+}
+
+impl GlobalPlanner {
+    /// A planner for grids like `grid`, for a robot whose inscribed radius is `inscribed_m`,
+    /// with inflation up to `inflation_m` (positive).
+    pub fn new(grid: &Grid, inscribed_m: f64, inflation_m: f64) -> Self {
+        let cells = grid.width() * grid.height();
+        Self {
+            width: grid.width(),
+            height: grid.height(),
+            resolution_m: grid.resolution_m(),
+            origin_m: grid.origin_m(),
+            inscribed_m,
+            inflation_m,
+            clearance: vec![UNKNOWN; cells],
+            nodes: vec![Node::default(); cells],
+            generation: 0,
+            open: BinaryHeap::new(),
+            expanded: 0,
+        }
+    }
+
+    /// Whether this planner was made for grids of `grid`'s size, resolution and origin.
+    pub fn fits(&self, grid: &Grid) -> bool {
+        self.width == grid.width()
+            && self.height == grid.height()
+            && self.resolution_m == grid.resolution_m()
+            && self.origin_m == grid.origin_m()
+    }
+
+    /// Cells expanded by the last plan (a diagnostic).
+    pub fn expanded(&self) -> usize {
+        self.expanded
+    }
+
+    /// Forgets the clearances that a change of the cells in `changed` can affect.
+    pub fn invalidate(&mut self, changed: CellRect) {
+        let margin =
+            ((self.inscribed_m + self.inflation_m) / self.resolution_m).ceil() as usize + 2;
+        let rect = CellRect {
+            min_ix: changed.min_ix.saturating_sub(margin),
+            min_iy: changed.min_iy.saturating_sub(margin),
+            max_ix: (changed.max_ix + margin).min(self.width),
+            max_iy: (changed.max_iy + margin).min(self.height),
+        };
+        for iy in rect.min_iy..rect.max_iy {
+            let row = iy * self.width;
+            self.clearance[row + rect.min_ix..row + rect.max_ix].fill(UNKNOWN);
+        }
+    }
+
+    /// Forgets every clearance.
+    pub fn invalidate_all(&mut self) {
+        self.clearance.fill(UNKNOWN);
+    }
+
+    /// The capped clearance of cell `index`, computed on first use.
+    #[inline]
+    pub fn clearance_of(&mut self, field: &DistanceField, index: usize) -> f32 {
+        let c = self.clearance[index];
+        if !c.is_nan() {
+            return c;
+        }
+        let (ix, iy) = (index % self.width, index / self.width);
+        let x = self.origin_m[0] + (ix as f64 + 0.5) * self.resolution_m;
+        let y = self.origin_m[1] + (iy as f64 + 0.5) * self.resolution_m;
+        let cap = self.inscribed_m + self.inflation_m;
+        let c = (field.distance_capped_m(x, y, cap) - self.inscribed_m) as f32;
+        self.clearance[index] = c;
+        c
+    }
+
+    /// Whether the robot may stand at the centre of cell `index`.
+    #[inline]
+    pub fn enterable(&mut self, field: &DistanceField, index: usize) -> bool {
+        self.clearance_of(field, index) > 0.0
+    }
+
+    /// The cost factor of entering a cell of clearance `c`: 1 away from obstacles, rising to
+    /// `1 + INFLATION_WEIGHT` at zero clearance. Never increases with `c`.
+    #[inline]
+    pub fn cost_factor(&self, c: f32) -> f64 {
+        let c = f64::from(c);
+        if c >= self.inflation_m {
+            1.0
+        } else {
+            let t = (self.inflation_m - c.max(0.0)) / self.inflation_m;
+            1.0 + INFLATION_WEIGHT * t * t
+        }
+    }
+
+    /// The cell to aim for: the goal's own cell when enterable, else the enterable cell
+    /// nearest the goal whose centre lies within `tolerance_m` of it.
+    fn target_cell(
+        &mut self,
+        field: &DistanceField,
+        goal: [f64; 2],
+        tolerance_m: f64,
+    ) -> Option<usize> {
+        let res = self.resolution_m;
+        let to_cell = |v: f64, o: f64| ((v - o) / res).floor();
+        let (gx, gy) = (
+            to_cell(goal[0], self.origin_m[0]),
+            to_cell(goal[1], self.origin_m[1]),
+        );
+        if !(gx.is_finite() && gy.is_finite()) {
+            return None;
+        }
+        let inside = |x: f64, n: usize| x >= 0.0 && x < n as f64;
+        if inside(gx, self.width) && inside(gy, self.height) {
+            let index = gy as usize * self.width + gx as usize;
+            if self.enterable(field, index) {
+                return Some(index);
+            }
+        }
+        let reach = (tolerance_m / res).ceil() + 1.0;
+        let lo_x = (gx - reach).max(0.0) as usize;
+        let lo_y = (gy - reach).max(0.0) as usize;
+        let hi_x = ((gx + reach + 1.0).max(0.0) as usize).min(self.width);
+        let hi_y = ((gy + reach + 1.0).max(0.0) as usize).min(self.height);
+        let mut best: Option<(f64, usize)> = None;
+        for iy in lo_y..hi_y {
+            for ix in lo_x..hi_x {
+                let cx = self.origin_m[0] + (ix as f64 + 0.5) * res;
+                let cy = self.origin_m[1] + (iy as f64 + 0.5) * res;
+                let d = (cx - goal[0]).hypot(cy - goal[1]);
+                let index = iy * self.width + ix;
+                if d <= tolerance_m
+                    && best.is_none_or(|(b, _)| d < b)
+                    && self.enterable(field, index)
+                {
+                    best = Some((d, index));
+                }
+            }
+        }
+        best.map(|(_, index)| index)
+    }
+
+    /// The cheapest path from `start` to `goal` on the grid that `field` was built from (the
+    /// planner's grid size), ending within `tolerance_m` of the goal. The robot's own cell
+    /// may be one it could not enter (it starts there); every other cell is enterable.
+    pub fn plan(
+        &mut self,
+        field: &DistanceField,
+        start: [f64; 2],
+        goal: [f64; 2],
+        tolerance_m: f64,
+    ) -> Result<GuidePath, NoPath> {
+        self.expanded = 0;
+        let res = self.resolution_m;
+        let (w, h) = (self.width, self.height);
+        let cell_of = |p: [f64; 2]| -> Option<usize> {
+            let u = ((p[0] - self.origin_m[0]) / res).floor();
+            let v = ((p[1] - self.origin_m[1]) / res).floor();
+            (u >= 0.0 && v >= 0.0 && u < w as f64 && v < h as f64)
+                .then(|| v as usize * w + u as usize)
+        };
+        let source = cell_of(start).ok_or(NoPath::StartOutside)?;
+        let target = self
+            .target_cell(field, goal, tolerance_m)
+            .ok_or(NoPath::GoalBlocked)?;
+
+        self.generation += 1;
+        if self.generation >= u32::MAX / 2 {
+            // Old stamps could collide with the new generation.
+            self.nodes.fill(Node::default());
+            self.generation = 1;
+        }
+        let reached = 2 * self.generation;
+        let expanded = reached + 1;
+        let (tx, ty) = ((target % w) as i64, (target / w) as i64);
+        let diagonal = std::f64::consts::SQRT_2 * res;
+        let heuristic = |index: usize| -> f64 {
+            let dx = ((index % w) as i64 - tx).unsigned_abs() as f64;
+            let dy = ((index / w) as i64 - ty).unsigned_abs() as f64;
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            ((hi - lo) * res) + lo * diagonal
+        };
+        self.open.clear();
+        self.nodes[source] = Node {
+            cost: 0.0,
+            parent: source as u32,
+            stamp: reached,
+        };
+        self.open.push(Reverse((
+            heuristic(source).to_bits(),
+            u64::MAX,
+            source as u32,
+        )));
+        let mut found = false;
+        while let Some(Reverse((_, _, index))) = self.open.pop() {
+            let index = index as usize;
+            if self.nodes[index].stamp == expanded {
+                continue;
+            }
+            self.nodes[index].stamp = expanded;
+            self.expanded += 1;
+            if index == target {
+                found = true;
+                break;
+            }
+            let (ix, iy) = ((index % w) as i32, (index / w) as i32);
+            let base = self.nodes[index].cost;
+            // Axis neighbours first: the diagonals need to know whether they are open.
+            let mut open_axis = [false; 4];
+            for (k, &(dx, dy)) in STEPS.iter().enumerate() {
+                let (nx, ny) = (ix + dx, iy + dy);
+                if nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 {
+                    continue;
+                }
+                let next = ny as usize * w + nx as usize;
+                let step_m = if k < 4 {
+                    res
+                } else {
+                    // No corner cutting: both cells beside the diagonal must be open.
+                    let beside_x = if dx > 0 { 0 } else { 1 };
+                    let beside_y = if dy > 0 { 2 } else { 3 };
+                    if !(open_axis[beside_x] && open_axis[beside_y]) {
+                        continue;
+                    }
+                    diagonal
+                };
+                let c = self.clearance_of(field, next);
+                if c <= 0.0 {
+                    continue;
+                }
+                if k < 4 {
+                    open_axis[k] = true;
+                }
+                let node = self.nodes[next];
+                if node.stamp == expanded {
+                    continue;
+                }
+                let g = base + step_m * self.cost_factor(c);
+                if node.stamp != reached || g < node.cost {
+                    self.nodes[next] = Node {
+                        cost: g,
+                        parent: index as u32,
+                        stamp: reached,
+                    };
+                    let f = g + heuristic(next);
+                    self.open
+                        .push(Reverse((f.to_bits(), u64::MAX - g.to_bits(), next as u32)));
+                }
+            }
+        }
+        if !found {
+            return Err(NoPath::Unreachable);
+        }
+        Ok(self.trace_back(source, target, start, goal))
+    }
+
+    /// The cost of the last plan to `index` (valid for cells the last plan reached).
+    pub fn cost_to(&self, index: usize) -> Option<f64> {
+        let node = self.nodes.get(index)?;
+        (node.stamp >> 1 == self.generation && self.generation > 0).then_some(node.cost)
+    }
+
+    /// Walks the parents back from `target` and turns the chain into a polyline: the start
+    /// point, the centres of the cells where the chain turns, the target's centre and the
+    /// goal point.
+    fn trace_back(
+        &self,
+        source: usize,
+        target: usize,
+        start: [f64; 2],
+        goal: [f64; 2],
+    ) -> GuidePath {
+        let mut cells = vec![target as u32];
+        let mut at = target;
+        while at != source {
+            at = self.nodes[at].parent as usize;
+            cells.push(at as u32);
+        }
+        cells.reverse();
+        let w = self.width;
+        let centre = |index: u32| -> [f64; 2] {
+            let index = index as usize;
+            [
+                self.origin_m[0] + ((index % w) as f64 + 0.5) * self.resolution_m,
+                self.origin_m[1] + ((index / w) as f64 + 0.5) * self.resolution_m,
+            ]
+        };
+        let step = |a: u32, b: u32| -> (i64, i64) {
+            let (a, b) = (a as i64, b as i64);
+            let w = w as i64;
+            (b % w - a % w, b / w - a / w)
+        };
+        let mut points = vec![start];
+        let mut cell_arc = Vec::with_capacity(cells.len());
+        let mut s = 0.0;
+        for j in 0..cells.len() {
+            if j > 0 {
+                let (dx, dy) = step(cells[j - 1], cells[j]);
+                s += if dx != 0 && dy != 0 {
+                    std::f64::consts::SQRT_2 * self.resolution_m
+                } else {
+                    self.resolution_m
+                };
+            }
+            cell_arc.push(s);
+            // A corner: the chain turns here (the start cell is replaced by the start point).
+            if j > 0
+                && j + 1 < cells.len()
+                && step(cells[j - 1], cells[j]) != step(cells[j], cells[j + 1])
+            {
+                points.push(centre(cells[j]));
+            }
+        }
+        if cells.len() > 1 {
+            points.push(centre(target as u32));
+        }
+        if points.last() != Some(&goal) {
+            points.push(goal);
+        }
+        GuidePath::new(points, cells, cell_arc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid_from(rows: &[&str], res: f64) -> Grid {
+        let rows: Vec<Vec<bool>> = rows
+            .iter()
+            .map(|r| r.chars().map(|c| c == '#').collect())
+            .collect();
+        Grid::from_rows_top_first(&rows, res, [0.0, 0.0]).expect("grid")
+    }
+
+    #[test]
+    fn goes_around_a_wall() {
+        let grid = grid_from(
+            &[
+                "..........",
+                "..........",
+                "....#.....",
+                "....#.....",
+                "....#.....",
+                "....#.....",
+                "....#.....",
+                "..........",
+            ],
+            1.0,
+        );
+        let field = DistanceField::new(&grid);
+        let mut planner = GlobalPlanner::new(&grid, 0.2, 0.6);
+        let path = planner
+            .plan(&field, [1.5, 3.5], [8.5, 3.5], 0.25)
+            .expect("path");
+        assert!(path.length_m() > 7.0, "{}", path.length_m());
+        for p in path.points() {
+            assert!(field.distance_m(p[0], p[1]) > 0.2 || *p == [1.5, 3.5]);
+        }
+    }
+
+    #[test]
+    fn walled_in_goal_has_no_path() {
+        let grid = grid_from(
+            &[
+                "..........",
+                "......###.",
+                "......#.#.",
+                "......###.",
+                "..........",
+            ],
+            1.0,
+        );
+        let field = DistanceField::new(&grid);
+        let mut planner = GlobalPlanner::new(&grid, 0.2, 0.6);
+        assert_eq!(
+            planner.plan(&field, [0.5, 0.5], [7.5, 2.5], 0.25),
+            Err(NoPath::Unreachable)
+        );
+    }
+
+    #[test]
+    fn cost_factor_never_rises_with_clearance() {
+        let grid = Grid::new(4, 4, 0.1, [0.0, 0.0]);
+        let planner = GlobalPlanner::new(&grid, 0.2, 0.6);
+        let mut last = f64::INFINITY;
+        for i in 0..=100 {
+            let f = planner.cost_factor(i as f32 * 0.01);
+            assert!(f <= last && f >= 1.0);
+            last = f;
+        }
+        assert_eq!(planner.cost_factor(0.6), 1.0);
+        assert!(planner.cost_factor(0.0) > planner.cost_factor(0.3));
+    }
+}
