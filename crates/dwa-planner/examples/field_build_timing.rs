@@ -1,31 +1,8 @@
 //! Build-only timing of the distance structure: builds the 2000² 10 % grid (field_timing's seed) `N` times
 //! and prints on-CPU time per build (thread CPU clock), for `perf stat` / comparisons.
-use dwa_planner::{DistanceField, Grid};
+use dwa_planner::random::random_grid;
+use dwa_planner::DistanceField;
 use std::hint::black_box;
-
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn random_grid(side: usize, resolution_m: f64, density: f64, seed: u64) -> Grid {
-    let mut rng = Rng(seed);
-    let mut grid = Grid::new(side, side, resolution_m, [0.0, 0.0]);
-    for iy in 0..side {
-        for ix in 0..side {
-            if rng.unit() < density {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
-    grid
-}
 
 fn cpu_s() -> f64 {
     let mut ts = libc_timespec {

@@ -7,33 +7,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use dwa_planner::random::{random_grid, SplitMix64 as Rng};
 use dwa_planner::{CellRect, DistanceField, Grid};
-
-/// SplitMix64, so that every run times the same grids.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn random_grid(side: usize, resolution_m: f64, density: f64, seed: u64) -> Grid {
-    let mut rng = Rng(seed);
-    let mut grid = Grid::new(side, side, resolution_m, [0.0, 0.0]);
-    for iy in 0..side {
-        for ix in 0..side {
-            if rng.unit() < density {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
-    grid
-}
 
 /// Random rectangular blocks of 1–20 cells covering about `coverage` of the map.
 fn block_grid(side: usize, resolution_m: f64, blocks: usize, seed: u64) -> Grid {

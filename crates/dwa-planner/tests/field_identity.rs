@@ -1,30 +1,12 @@
 //! The distance field's answers, bit for bit, over many grids, radii and points: a digest of
 //! every `distance_m` / `distance_capped_m` result (and of the answers after brush updates).
 //!
-//! The reference digests were recorded from the field as it was before its storage and build
-//! were rewritten for speed (issue 5); the README's tables and the planner's digest tests
-//! depend on the exact bits, so any change here is a change of behaviour, not of speed.
+//! The reference digests pin the exact bits of every answer: the README's tables and the
+//! planner's digest tests depend on them, so a change here is a change of behaviour, not of
+//! speed.
 
+use dwa_planner::random::{fill_random, SplitMix64 as Rng};
 use dwa_planner::{CellRect, DistanceField, Grid};
-
-/// SplitMix64, so that every run draws the same grids and points.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-}
 
 /// FNV-1a over the bits of the answers.
 struct Digest(u64);
@@ -41,13 +23,7 @@ impl Digest {
 fn random_grid(rng: &mut Rng, w: usize, h: usize, density: f64, res: f64) -> Grid {
     let origin = [rng.unit() * 10.0 - 5.0, rng.unit() * 10.0 - 5.0];
     let mut grid = Grid::new(w, h, res, origin);
-    for iy in 0..h {
-        for ix in 0..w {
-            if rng.unit() < density {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
+    fill_random(&mut grid, rng, density);
     grid
 }
 

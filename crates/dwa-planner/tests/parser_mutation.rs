@@ -1,4 +1,4 @@
-//! Mutation test of the map parsers, without nightly (issue 6): every map in `maps/`, and the
+//! Mutation test of the map parsers, without nightly: every map in `maps/`, and the
 //! same maps as MovingAI text, ROS map_server YAML + PGM and PNG, mutated thousands of times
 //! with seeded random byte edits (bit flips, inserted and deleted bytes, tokens from the
 //! formats' alphabets, duplicated and deleted lines, truncation). Each input must give `Ok` or
@@ -17,25 +17,8 @@ use dwa_planner::formats::movingai::parse_movingai;
 use dwa_planner::formats::png::parse_png_map;
 use dwa_planner::formats::ros::{parse_ros_yaml, ros_pgm_bytes, ros_yaml_string};
 use dwa_planner::formats::{imported_into_map, ImportedMap};
+use dwa_planner::random::SplitMix64 as Rng;
 use dwa_planner::{load_map, map_to_ron_string, parse_map_ron, validate_map, Map, MapError};
-
-/// SplitMix64: a tiny seeded generator, so the mutations are the same on every machine.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (`n > 0`).
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 /// Tokens that the parsers treat specially, inserted whole so that mutations reach past the
 /// first syntax error: RON punctuation and number forms, MovingAI cells and header words,
