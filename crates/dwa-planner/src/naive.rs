@@ -1,31 +1,23 @@
 //! Deliberately naive references: the definitions that the fast paths are tested against.
 //!
-//! Distances here scan every obstacle cell. They define what "exact" means for the whole crate.
+//! Distances here scan every obstacle cell, with the exact distance functions of
+//! [`crate::geometry`]: they define what "exact" means for the whole crate.
 //! [`naive_plan`] is one planning cycle written the plain way (per-pose trigonometry, a full
 //! scan of the grid for every distance, fresh allocations); the fast [`crate::Planner`] must
 //! pick the same command.
+//!
+//! Architecture invariant: no production module uses this one; only the tests, the examples
+//! and the timing module ([`crate::bench`]) do (a test checks it).
 
 use crate::cost::{self, Scale, Weights};
-use crate::footprint::naive_footprint_clearance_m;
 use crate::fuzzy::FuzzyController;
+use crate::geometry::{border_distance, packed_square_distance};
 use crate::grid::Grid;
 use crate::params::Params;
-use crate::robot::{rollout, Pose, Twist};
+use crate::robot::{rollout, FootprintShape, Pose, Twist};
 use crate::window::Window;
 
-/// Distance from (x, y) to the axis-aligned square `[x0, x0+s] × [y0, y0+s]` (0 inside it).
-pub fn distance_point_square(x: f64, y: f64, x0: f64, y0: f64, side: f64) -> f64 {
-    let dx = (x0 - x).max(0.0).max(x - (x0 + side));
-    let dy = (y0 - y).max(0.0).max(y - (y0 + side));
-    (dx * dx + dy * dy).sqrt()
-}
-
-/// Distance from (x, y) to the outside of the map rectangle: 0 outside the map.
-pub fn distance_to_border(grid: &Grid, x: f64, y: f64) -> f64 {
-    let [x0, y0] = grid.origin_m();
-    let [x1, y1] = grid.max_corner_m();
-    (x - x0).min(x1 - x).min(y - y0).min(y1 - y).max(0.0)
-}
+pub use crate::geometry::{distance_point_square, distance_to_border};
 
 /// Distance from (x, y) to the nearest obstacle square or the map border, by scanning every
 /// obstacle cell. 0 inside an obstacle or outside the map. NaN input gives 0 (treated as
@@ -47,6 +39,28 @@ pub fn naive_obstacle_distance_m(grid: &Grid, x: f64, y: f64) -> f64 {
     best
 }
 
+/// The brute-force clearance: the placed polygon against every obstacle square of `grid`
+/// and its border, exactly; 0 when touching or overlapping, and for a non-finite pose.
+pub fn naive_footprint_clearance_m(grid: &Grid, shape: &FootprintShape, pose: Pose) -> f64 {
+    if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_rad.is_finite()) {
+        return 0.0;
+    }
+    let (s, c) = pose.heading_rad.sin_cos();
+    let mut buf = Vec::new();
+    let polygon = shape.place_packed([pose.x, pose.y], [s, c], grid.resolution_m(), &mut buf);
+    let res = grid.resolution_m();
+    let mut best = border_distance(grid, polygon.vertices);
+    for iy in 0..grid.height() {
+        for ix in 0..grid.width() {
+            if grid.is_obstacle(ix, iy) {
+                let [sx, sy] = grid.cell_min_corner_m(ix, iy);
+                best = best.min(packed_square_distance(&polygon, sx, sy, res));
+            }
+        }
+    }
+    best
+}
+
 /// The result of [`naive_plan`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct NaiveDecision {
@@ -54,7 +68,9 @@ pub struct NaiveDecision {
     pub twist: Twist,
     /// Index of the chosen candidate in lattice order, `None` when braking.
     pub chosen_index: Option<usize>,
+    /// No candidate was admissible: the command brakes.
     pub braked: bool,
+    /// The weights used.
     pub weights: Weights,
     /// Per candidate, lattice order: the exact minimum clearance along the whole rollout.
     pub clearances_m: Vec<f64>,
@@ -175,13 +191,6 @@ pub fn naive_plan(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn square_distance_is_zero_inside_and_euclidean_at_corners() {
-        assert_eq!(distance_point_square(0.5, 0.5, 0.0, 0.0, 1.0), 0.0);
-        assert!((distance_point_square(2.0, 2.0, 0.0, 0.0, 1.0) - 2f64.sqrt()).abs() < 1e-12);
-        assert!((distance_point_square(0.5, -3.0, 0.0, 0.0, 1.0) - 3.0).abs() < 1e-12);
-    }
 
     #[test]
     fn border_counts_as_obstacle() {

@@ -1,15 +1,16 @@
-//! Every parameter of the planner and of a run, in SI units (SPEC sections 2–6).
+//! Every parameter of the planner and of a run, in SI units.
 //!
 //! Paper defaults come from Tables 2–4; what the paper leaves open (footprint, l, k, θ when
-//! the fuzzy controller is off, normalisation, tolerances) follows the SPEC.
+//! the fuzzy controller is off, normalisation, tolerances) has the defaults documented on
+//! each field.
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::footprint::Footprint;
+use crate::robot::{Footprint, Horizon};
 
-/// How the cost terms are scaled before weighting (SPEC section 4).
+/// How the cost terms are scaled before weighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Normalization {
@@ -76,14 +77,14 @@ pub struct Params {
     pub dt_s: f64,
     /// Prediction horizon of a candidate (Table 3: 3.0 s, 30 poses).
     pub predict_time_s: f64,
-    /// Disc footprint radius (SPEC: 0.2 m; the paper gives none).
+    /// Disc footprint radius (default: 0.2 m; the paper gives none).
     pub robot_radius_m: f64,
-    /// The robot's shape (default: the disc of `robot_radius_m`, SPEC section 2). Older
+    /// The robot's shape (default: the disc of `robot_radius_m`). Older
     /// files without it load as the disc.
     pub footprint: Footprint,
-    /// A run has reached the goal within this distance (SPEC: 0.25 m).
+    /// A run has reached the goal within this distance (default: 0.25 m).
     pub goal_tolerance_m: f64,
-    /// A run times out after this many cycles (SPEC: 3000).
+    /// A run times out after this many cycles (default: 3000).
     pub max_steps: usize,
     /// Sensor range: the planner knows only obstacle cells seen within it. `None`: all known.
     pub sensor_range_m: Option<f64>,
@@ -95,15 +96,15 @@ pub struct Params {
     pub gamma: f64,
     /// Goal-term weight when fixed (used when the goal term is on and fuzzy weights are off).
     pub theta: f64,
-    /// Velocity-change penalty l of Eq. (7), must be below 1 (SPEC: 0.5).
+    /// Velocity-change penalty l of Eq. (7), must be below 1 (default: 0.5).
     pub l_penalty: f64,
-    /// Goal-term coefficient k of Eq. (8) (SPEC: 1).
+    /// Goal-term coefficient k of Eq. (8) (default: 1).
     pub k_goal: f64,
-    /// The dist term saturates here (SPEC: 2.0 m, the fuzzy d_o range).
+    /// The dist term saturates here (default: 2.0 m, the fuzzy d_o range).
     pub dist_cap_m: f64,
-    /// Cost normalisation (SPEC: sum).
+    /// Cost normalisation (default: sum).
     pub normalization: Normalization,
-    /// Also require |ω| ≤ sqrt(2 c a_ω) (the paper's angular Va part; SPEC: off).
+    /// Also require |ω| ≤ sqrt(2 c a_ω) (the paper's angular Va part; default: off).
     pub angular_admissibility: bool,
     /// The paper's improvements.
     pub improvements: Improvements,
@@ -400,6 +401,16 @@ impl Params {
             );
         }
         Ok(())
+    }
+}
+
+impl From<&Params> for Horizon {
+    /// The planner's prediction: `dt_s` and [`Params::predict_steps`].
+    fn from(params: &Params) -> Self {
+        Horizon {
+            dt_s: params.dt_s,
+            steps: params.predict_steps(),
+        }
     }
 }
 

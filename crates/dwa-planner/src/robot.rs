@@ -1,17 +1,24 @@
-//! The robot model: a unicycle (Eq. 1 of the paper) with a disc footprint.
+//! The robot model: a unicycle (Eq. 1 of the paper) and its footprint.
 //!
-//! Integration is forward Euler with the *old* heading for the position update, exactly as
-//! SPEC section 2 fixes it: `x += v cosθ dt; y += v sinθ dt; θ += ω dt`.
+//! Integration is forward Euler with the *old* heading for the position update:
+//! `x += v cosθ dt; y += v sinθ dt; θ += ω dt`. Every rollout of the crate (the planner's
+//! fast recurrence included) sums poses in this order, so they agree to the bit where they
+//! are meant to.
+
+mod footprint;
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::Params;
+pub use footprint::{Footprint, FootprintShape};
 
 /// Position (metres, world frame) and heading (radians, counter-clockwise from +x).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
+    /// Position along the world x axis (metres).
     pub x: f64,
+    /// Position along the world y axis (metres).
     pub y: f64,
+    /// Heading, counter-clockwise from +x (radians).
     pub heading_rad: f64,
 }
 
@@ -35,7 +42,9 @@ impl Pose {
 /// A velocity command: linear (m/s) and angular (rad/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Twist {
+    /// Linear velocity along the heading (m/s).
     pub v_mps: f64,
+    /// Angular velocity, counter-clockwise (rad/s).
     pub omega_radps: f64,
 }
 
@@ -55,17 +64,29 @@ pub fn step_pose(pose: Pose, twist: Twist, dt_s: f64) -> Pose {
     }
 }
 
-/// The predicted poses of a constant command over the prediction time, not including the
-/// current pose (`params.predict_steps()` of them: 30 with the paper's defaults).
+/// How far a rollout predicts: the time step and the number of steps.
+///
+/// [`crate::Params`] converts into it (`&params` gives its `dt_s` and `predict_steps()`), so
+/// `rollout(pose, twist, &params)` predicts what the planner predicts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Horizon {
+    /// The time step (seconds).
+    pub dt_s: f64,
+    /// The number of steps.
+    pub steps: usize,
+}
+
+/// The predicted poses of a constant command over `horizon`, not including the current pose
+/// (`horizon.steps` of them: 30 with the paper's defaults).
 ///
 /// This is the reference rollout (per-pose trigonometry); the planner's fast path uses a
 /// rotation recurrence that is checked against it.
-pub fn rollout(pose: Pose, twist: Twist, params: &Params) -> Vec<Pose> {
-    let steps = params.predict_steps();
+pub fn rollout(pose: Pose, twist: Twist, horizon: impl Into<Horizon>) -> Vec<Pose> {
+    let Horizon { dt_s, steps } = horizon.into();
     let mut poses = Vec::with_capacity(steps);
     let mut current = pose;
     for _ in 0..steps {
-        current = step_pose(current, twist, params.dt_s);
+        current = step_pose(current, twist, dt_s);
         poses.push(current);
     }
     poses

@@ -1,34 +1,17 @@
-//! Footprints beyond the disc (issue 9): exact polygon clearance against brute force, a
+//! Footprints beyond the disc: exact polygon clearance against brute force, a
 //! rectangle through a gap that only fits lengthwise, planner against the naive reference
 //! with a rectangle, and the disc unchanged.
 
-use dwa_planner::footprint::{naive_footprint_clearance_m, FootprintShape};
-use dwa_planner::naive::naive_plan;
+use dwa_planner::naive::{naive_footprint_clearance_m, naive_plan};
+use dwa_planner::random::{fill_random, SplitMix64 as Rng};
 use dwa_planner::{
-    builtin_map1, DistanceField, Footprint, FuzzyController, FuzzySystem, Grid, Map, Outcome,
-    Params, PlanRequest, Planner, Pose, Run, Twist,
+    builtin_map1, DistanceField, Footprint, FootprintShape, FuzzyController, FuzzySystem, Grid,
+    Map, Outcome, Params, PlanRequest, Planner, Pose, Run, Twist, World,
 };
 
 mod counting_alloc;
 
 use counting_alloc::allocations;
-
-/// SplitMix64, so the test needs no external state.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn rect(length_m: f64, width_m: f64, center_offset_m: f64) -> Footprint {
     Footprint::Rectangle {
@@ -44,13 +27,7 @@ fn shape_of(fp: &Footprint) -> FootprintShape {
 
 fn random_grid(rng: &mut Rng, n: usize, resolution_m: f64, fill: f64) -> Grid {
     let mut grid = Grid::new(n, n, resolution_m, [0.5, -1.0]);
-    for iy in 0..n {
-        for ix in 0..n {
-            if rng.uniform(0.0, 1.0) < fill {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
+    fill_random(&mut grid, rng, fill);
     grid
 }
 
@@ -259,10 +236,10 @@ fn planner_with_a_rectangle_agrees_with_the_naive_reference() {
                 twist,
                 goal,
                 start_goal_m: 13.45,
-                field: &field,
+                world: World::new(&map.grid, &field),
             };
-            let fast = planner.plan_with_grid(&req, Some(&map.grid));
-            let full = exact.plan_with_grid(&req, Some(&map.grid));
+            let fast = planner.plan(&req);
+            let full = exact.plan(&req);
             let naive = naive_plan(&map.grid, pose, twist, goal, 13.45, &params, &fuzzy);
             assert_eq!(fast.twist, naive.twist, "pose {pose:?}");
             assert_eq!(full.twist, naive.twist);
@@ -587,9 +564,9 @@ fn planner_on_a_fine_random_grid_agrees_with_the_naive_reference() {
                 twist,
                 goal,
                 start_goal_m: 7.0,
-                field: &field,
+                world: World::new(&grid, &field),
             };
-            let fast = planner.plan_with_grid(&req, Some(&grid));
+            let fast = planner.plan(&req);
             let naive = naive_plan(&grid, pose, twist, goal, 7.0, &params, &fuzzy);
             assert_eq!(fast.twist, naive.twist, "pose {pose:?} twist {twist:?}");
             for (c, &ok) in planner.candidates().iter().zip(&naive.admissible) {
@@ -623,15 +600,15 @@ fn footprint_planning_cycles_do_not_allocate_once_grown() {
         twist: twists[i],
         goal: map.goal,
         start_goal_m: map.start.distance_to_point(map.goal),
-        field: &field,
+        world: World::new(&grid, &field),
     };
     // Warm-up: the first cycles grow the buffers to the largest window.
     for i in 0..poses.len() {
-        planner.plan_with_grid(&request(i), Some(&grid));
+        planner.plan(&request(i));
     }
     let before = allocations();
     for i in 0..poses.len() {
-        std::hint::black_box(planner.plan_with_grid(&request(i), Some(&grid)));
+        std::hint::black_box(planner.plan(&request(i)));
     }
     let allocations = allocations() - before;
     assert!(poses.len() > 100, "{} cycles", poses.len());
