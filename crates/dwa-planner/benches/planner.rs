@@ -1,4 +1,4 @@
-//! Criterion benches of the SPEC section 9 figures, one bench per timed figure, named by its
+//! Criterion benches of the benchmark figures, one bench per timed figure, named by its
 //! JSON key, on exactly the inputs of `dwa_planner::bench` (the ratios `speedup_vs_naive`
 //! and `cycle_many_obstacles_ratio` follow from the cycle benches).
 //!
@@ -32,7 +32,7 @@ fn bench_cycle(c: &mut Criterion, name: &str, state: &CycleState) {
     // As `dwa-studio bench` times it: the grid gives a non-disc footprint its exact
     // clearance (without it the planner would plan for the circumscribed disc).
     c.bench_function(name, |b| {
-        b.iter(|| black_box(planner.plan_with_grid(black_box(&request), Some(&state.grid))))
+        b.iter(|| black_box(planner.plan(black_box(&request))))
     });
 }
 

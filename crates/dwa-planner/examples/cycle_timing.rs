@@ -19,12 +19,12 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use dwa_planner::bench::{random_grid, rect_params, SplitMix64};
-use dwa_planner::map::{builtin_map1, load_map};
+use dwa_planner::bench::rect_params;
 use dwa_planner::naive::naive_plan;
+use dwa_planner::random::{random_grid, SplitMix64};
 use dwa_planner::{
-    Decision, DistanceField, FuzzyController, FuzzySystem, Grid, Normalization, Params,
-    PlanRequest, Planner, Pose, Run, Twist,
+    builtin_map1, load_map, Decision, DistanceField, FuzzyController, FuzzySystem, Normalization,
+    Params, PlanRequest, Planner, Pose, Run, Twist, World,
 };
 
 /// Timings of `f` in microseconds: `samples` batches, each the mean of `inner` calls.
@@ -117,14 +117,9 @@ impl Digest {
 }
 
 /// Plans one state with capture off and on and folds everything into `digest`.
-fn digest_state(
-    digest: &mut Digest,
-    planners: &mut [Planner; 2],
-    request: &PlanRequest<'_>,
-    grid: &Grid,
-) {
+fn digest_state(digest: &mut Digest, planners: &mut [Planner; 2], request: &PlanRequest<'_>) {
     for (capture, planner) in planners.iter_mut().enumerate() {
-        let d = planner.plan_with_grid(request, Some(grid));
+        let d = planner.plan(request);
         digest.decision(&d);
         digest.candidates(planner, capture == 1);
     }
@@ -205,9 +200,9 @@ fn digests() {
                     twist: run.twist(),
                     goal: run.goal(),
                     start_goal_m,
-                    field: run.field(),
+                    world: run.known_world(),
                 };
-                digest_state(&mut digest, &mut planners, &request, run.known_grid());
+                digest_state(&mut digest, &mut planners, &request);
                 run.step();
                 cycles += 1;
             }
@@ -243,9 +238,9 @@ fn digests() {
                     twist,
                     goal,
                     start_goal_m: 1.0 + rng.unit() * 8.0,
-                    field: &field,
+                    world: World::new(&grid, &field),
                 };
-                digest_state(&mut digest, &mut planners, &request, &grid);
+                digest_state(&mut digest, &mut planners, &request);
                 states += 1;
             }
         }
@@ -269,7 +264,7 @@ fn plan_loop(seconds: f64) {
         twist: run.twist(),
         goal: map.goal,
         start_goal_m: map.start.distance_to_point(map.goal),
-        field: run.field(),
+        world: run.known_world(),
     };
     let mut planner = Planner::new(params, &fuzzy).expect("valid");
     let t = Instant::now();
@@ -307,7 +302,7 @@ fn replay() {
                 twist: run.twist(),
                 goal: run.goal(),
                 start_goal_m,
-                field: run.field(),
+                world: run.known_world(),
             };
             let mut best = f64::INFINITY;
             for _ in 0..15 {
@@ -375,12 +370,13 @@ fn main() {
         twist.omega_radps.to_degrees()
     );
     let field = run.field().clone();
+    let grid = run.known_grid().clone();
     let request = PlanRequest {
         pose,
         twist,
         goal: map.goal,
         start_goal_m,
-        field: &field,
+        world: World::new(&grid, &field),
     };
 
     let dense = Params {

@@ -24,7 +24,7 @@ fn main() -> Result<(), String> {
     let mut planner = state.planner()?;
     let request = state.request();
     let mut plan = || {
-        black_box(planner.plan_with_grid(black_box(&request), Some(&state.grid)));
+        black_box(planner.plan(black_box(&request)));
     };
     if let Some(i) = args.iter().position(|a| a == "--loop") {
         let seconds: f64 = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(5.0);

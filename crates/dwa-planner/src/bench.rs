@@ -1,4 +1,4 @@
-//! The planner timings of SPEC section 9, shared by `dwa-studio bench` and the criterion
+//! The planner timings of the benchmark report, shared by `dwa-studio bench` and the criterion
 //! benches in `benches/planner.rs`.
 //!
 //! Everything here is single-threaded and uses only `std`: [`std::time::Instant`] around short
@@ -16,18 +16,20 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::experiment::try_experiment_on;
 use crate::field::DistanceField;
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::{CellRect, Grid};
-use crate::map::{builtin_map1, Map};
+use crate::io::builtin_map1;
+use crate::map::Map;
 use crate::naive::naive_plan;
 use crate::params::Params;
-use crate::planner::{Decision, PlanRequest, Planner};
+use crate::planner::{Decision, PlanRequest, Planner, World};
+pub use crate::random::{random_grid, SplitMix64};
 use crate::robot::{Pose, Twist};
+use crate::run::experiment::try_experiment_on;
 use crate::run::Run;
 
-/// The figures of SPEC section 9 (JSON keys as named there), plus the absolute cycle time on
+/// The figures of the benchmark report (JSON keys as named there), plus the absolute cycle time on
 /// the many-obstacles map behind its ratio.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BenchReport {
@@ -71,11 +73,13 @@ pub struct BenchReport {
 /// Whether a figure must stay at most or at least its goal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GoalKind {
+    /// The figure must be at most the limit.
     AtMost,
+    /// The figure must be at least the limit.
     AtLeast,
 }
 
-/// The goals of issue 5, by JSON key (figures without a goal are not listed).
+/// The goals of the figures, by JSON key (figures without a goal are not listed).
 pub const GOALS: [(&str, GoalKind, f64); 10] = [
     ("cycle_paper_us", GoalKind::AtMost, 10.0),
     ("cycle_paper_rect_us", GoalKind::AtMost, 40.0),
@@ -90,7 +94,7 @@ pub const GOALS: [(&str, GoalKind, f64); 10] = [
 ];
 
 impl BenchReport {
-    /// Every figure as (JSON key, value), in the order of SPEC section 9.
+    /// Every figure as (JSON key, value), in the order of the benchmark report.
     pub fn figures(&self) -> [(&'static str, f64); 13] {
         [
             ("cycle_paper_us", self.cycle_paper_us),
@@ -226,8 +230,7 @@ impl Timer {
             }
         } else {
             // 401 batches: 0.2 s a figure, so that a slow spell of the machine shorter than
-            // 0.1 s (seen here: 50–200 ms, a whole figure at 101 batches) cannot move the
-            // median.
+            // 0.1 s cannot move the median.
             Self {
                 batches: 401,
                 slow_batches: 51,
@@ -353,41 +356,6 @@ fn median(values: &mut [f64]) -> f64 {
     values[values.len() / 2]
 }
 
-/// SplitMix64: a tiny seeded generator, so that every run times the same random maps.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(pub u64);
-
-impl SplitMix64 {
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A `side × side` grid at `resolution_m` (origin 0, 0) with each cell an obstacle with
-/// probability `density`, from `seed`.
-pub fn random_grid(side: usize, resolution_m: f64, density: f64, seed: u64) -> Grid {
-    let mut rng = SplitMix64(seed);
-    let mut grid = Grid::new(side, side, resolution_m, [0.0, 0.0]);
-    for iy in 0..side {
-        for ix in 0..side {
-            if rng.unit() < density {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
-    grid
-}
-
 /// Frees every cell that comes within `radius_m` of `(x, y)`.
 pub fn clear_disc(grid: &mut Grid, x: f64, y: f64, radius_m: f64) {
     let res = grid.resolution_m();
@@ -401,7 +369,7 @@ pub fn clear_disc(grid: &mut Grid, x: f64, y: f64, radius_m: f64) {
     }
 }
 
-/// Map 1 of the paper, the built-in one ([`crate::map::builtin_map1`]).
+/// Map 1 of the paper, the built-in one ([`crate::io::builtin_map1`]).
 pub fn map1() -> Map {
     builtin_map1()
 }
@@ -412,15 +380,21 @@ pub fn map1() -> Map {
 pub struct CycleState {
     /// What the state stands for (for the table).
     pub label: String,
+    /// The grid the planner knows.
     pub grid: Grid,
+    /// The distance field of `grid`.
     pub field: DistanceField,
+    /// The robot's pose now.
     pub pose: Pose,
     /// The robot's velocity now (the last command).
     pub twist: Twist,
+    /// The goal position (metres).
     pub goal: [f64; 2],
     /// d of Eq. (8): from the run's start to the goal.
     pub start_goal_m: f64,
+    /// The planner's parameters.
     pub params: Params,
+    /// The fuzzy system of the weights.
     pub fuzzy: FuzzySystem,
 }
 
@@ -432,7 +406,7 @@ impl CycleState {
             twist: self.twist,
             goal: self.goal,
             start_goal_m: self.start_goal_m,
-            field: &self.field,
+            world: World::new(&self.grid, &self.field),
         }
     }
 
@@ -443,10 +417,7 @@ impl CycleState {
 
     /// One cycle of the fast planner (allocates the planner; for checks, not for timing).
     pub fn plan_once(&self) -> Result<Decision, String> {
-        // The grid gives a non-disc footprint its exact clearance; the disc ignores it.
-        Ok(self
-            .planner()?
-            .plan_with_grid(&self.request(), Some(&self.grid)))
+        Ok(self.planner()?.plan(&self.request()))
     }
 }
 
@@ -595,7 +566,7 @@ fn time_cycle_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> R
     let mut planner = state.planner()?;
     let request = state.request();
     Ok(rec.figure(key, 1e6, || {
-        black_box(planner.plan_with_grid(black_box(&request), Some(&state.grid)));
+        black_box(planner.plan(black_box(&request)));
     }))
 }
 
@@ -659,7 +630,7 @@ pub fn fuzzy_inputs(count: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Every figure of SPEC section 9. Fails if a set-up fails or the naive check does.
+/// Every figure of the benchmark report. Fails if a set-up fails or the naive check does.
 pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let mut rec = Recorder {
         timer: Timer::new(options),
@@ -744,9 +715,9 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         map.name
     ));
 
-    // Every figure in rounds, each keeping its lowest median: this machine has slow spells
-    // of up to a second or two (every figure in them 25–60 % slower, the naive reference
-    // too), and rounds seconds apart leave each figure at least one undisturbed median.
+    // Every figure in rounds, each keeping its lowest median: a shared machine has slow
+    // spells of a second or two that slow every figure in them, and rounds seconds apart
+    // leave each figure at least one undisturbed median.
     let rounds = if options.quick { 1 } else { ROUNDS };
     for _ in 0..rounds {
         time_cycle_us(&mut rec, "cycle_paper_us", &paper)?;

@@ -18,36 +18,46 @@
 //!   the most promising one first. The minimum below that clearance is therefore exact, the
 //!   same as querying every pose; typically two or three of the 30 poses are queried.
 //! - Queries use [`DistanceField::distance_capped_m`], which stops early far from obstacles.
+//! - A polygon footprint takes the same lattice and brackets with exact footprint queries
+//!   ([`crate::footprint`]) instead of distance-field lookups.
 //!
-//! The naive reference ([`crate::naive::naive_plan`]) computes every pose with trigonometry
-//! and every distance by scanning the grid; tests check that both pick the same command and
-//! that every candidate's clearance agrees.
+//! The tests hold the cycle to a naive reference that computes every pose with
+//! trigonometry and every distance by scanning the grid: both pick the same command, and
+//! every candidate's clearance agrees.
 //!
 //! # Determinism
 //! No clocks, no hashing, no threads, a fixed evaluation order: the same inputs give the same
 //! bits.
 
+mod bracket;
+mod disc;
+mod polygon;
+mod shapes;
+
 use serde::{Deserialize, Serialize};
 
 use crate::cost::{self, Scale, Weights};
 use crate::field::DistanceField;
-use crate::footprint::{self, FootprintShape};
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::Grid;
 use crate::params::{ParamError, Params};
-use crate::robot::{Pose, Twist};
+use crate::robot::{FootprintShape, Pose, Twist};
 use crate::window::{push_samples, Window};
+use disc::{DiscRollouts, CAP_HEADROOM_M};
+use polygon::{RolloutOut, Rollouts, Scratch};
+use shapes::{path_shapes, ShapeEnds};
 
-/// The fixed SPEC range of the fuzzy input d_o (used when no fuzzy system says otherwise).
+/// The fixed range of the fuzzy input d_o (used when no fuzzy system says otherwise).
 pub const D_O_RANGE_M: (f64, f64) = (0.0, 2.0);
-/// The fixed SPEC range of the fuzzy input d_g.
+/// The fixed range of the fuzzy input d_g.
 pub const D_G_RANGE_M: (f64, f64) = (0.0, 15.0);
 
 /// One evaluated candidate command, for drawing and teaching (captured on request).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Candidate {
+    /// The candidate's constant command.
     pub twist: Twist,
-    /// Raw heading term (SPEC section 4).
+    /// Raw heading term.
     pub head: f64,
     /// Raw dist term: min(clearance, dist_cap).
     pub dist: f64,
@@ -81,8 +91,11 @@ pub struct Decision {
     pub d_g_m: f64,
     /// The weights used.
     pub weights: Weights,
+    /// The dynamic window of the cycle.
     pub window: Window,
+    /// Number of candidates (the window's lattice).
     pub candidate_count: usize,
+    /// Number of admissible candidates.
     pub admissible_count: usize,
     /// No candidate was admissible: the command is the hardest brake Vd allows.
     pub braked: bool,
@@ -90,7 +103,7 @@ pub struct Decision {
     pub chosen_index: Option<usize>,
 }
 
-/// The per-cycle trace of a run (SPEC section 6).
+/// The per-cycle trace of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CycleRecord {
     /// Time at the start of the cycle.
@@ -99,19 +112,60 @@ pub struct CycleRecord {
     pub pose: Pose,
     /// The chosen command.
     pub twist: Twist,
+    /// The robot's clearance at the start of the cycle (metres).
     pub clearance_m: f64,
+    /// The fuzzy input d_o (the clearance clamped to its range).
     pub d_o_m: f64,
+    /// The fuzzy input d_g (the goal distance clamped to its range).
     pub d_g_m: f64,
+    /// The weights used.
     pub weights: Weights,
     /// Firing strength of each fuzzy rule (empty when the fuzzy weights are off).
     pub rule_strengths: Vec<f64>,
+    /// The dynamic window of the cycle.
     pub window: Window,
+    /// Number of candidates.
     pub candidate_count: usize,
+    /// Number of admissible candidates.
     pub admissible_count: usize,
+    /// No candidate was admissible: the command brakes.
     pub braked: bool,
+    /// Index of the chosen candidate in lattice order, `None` when braking.
     pub chosen_index: Option<usize>,
     /// Every candidate, when capture is on.
     pub candidates: Option<Vec<Candidate>>,
+}
+
+/// The world a cycle plans in: the grid and its distance field, borrowed together so that
+/// every cycle has both (a polygon footprint's clearance needs the grid's squares, every
+/// footprint the field).
+#[derive(Clone, Copy, Debug)]
+pub struct World<'a> {
+    grid: &'a Grid,
+    field: &'a DistanceField,
+}
+
+impl<'a> World<'a> {
+    /// The world of `grid`; `field` must be its distance field (same size; checked in debug
+    /// builds).
+    pub fn new(grid: &'a Grid, field: &'a DistanceField) -> Self {
+        debug_assert_eq!(
+            (grid.width(), grid.height()),
+            (field.width(), field.height()),
+            "the distance field is not the grid's"
+        );
+        Self { grid, field }
+    }
+
+    /// The occupancy grid.
+    pub fn grid(&self) -> &'a Grid {
+        self.grid
+    }
+
+    /// The grid's distance field.
+    pub fn field(&self) -> &'a DistanceField {
+        self.field
+    }
 }
 
 /// What one cycle needs to know about the world.
@@ -121,11 +175,12 @@ pub struct PlanRequest<'a> {
     pub pose: Pose,
     /// The robot's velocity now (the last command).
     pub twist: Twist,
+    /// The goal position (metres).
     pub goal: [f64; 2],
     /// Distance from the run's start to the goal (d of Eq. 8).
     pub start_goal_m: f64,
-    /// Distances of what the planner knows.
-    pub field: &'a DistanceField,
+    /// What the planner knows of the world: the grid and its distance field.
+    pub world: World<'a>,
 }
 
 /// Reused per-cycle buffers, structure-of-arrays.
@@ -172,10 +227,10 @@ pub struct Planner {
     fuzzy: FuzzyController,
     exact_clearance: bool,
     ws: Workspace,
-    /// The polygon of a non-disc footprint (`None`: the disc, which never uses it).
+    /// The validated polygon of a non-disc footprint (`None`: the disc), made once here.
     footprint: Option<FootprintShape>,
-    /// Placed footprint vertices, reused.
-    footprint_scratch: footprint::Scratch,
+    /// The polygon rollouts' reused buffers.
+    footprint_scratch: Scratch,
 }
 
 impl Planner {
@@ -187,8 +242,10 @@ impl Planner {
             message: e.to_string(),
         })?;
         let steps = params.predict_steps();
-        // Valid: `validate` checked it.
-        let footprint = params.footprint.shape().ok().flatten();
+        let footprint = params.footprint.shape().map_err(|message| ParamError {
+            parameter: "footprint",
+            message,
+        })?;
         let ws = Workspace {
             rule_strengths: vec![0.0; fuzzy.rule_count()],
             ..Workspace::default()
@@ -200,12 +257,18 @@ impl Planner {
             exact_clearance: false,
             ws,
             footprint,
-            footprint_scratch: footprint::Scratch::default(),
+            footprint_scratch: Scratch::default(),
         })
     }
 
+    /// The parameters the planner was made with.
     pub fn params(&self) -> &Params {
         &self.params
+    }
+
+    /// The validated polygon of a non-disc footprint (`None` for the disc).
+    pub fn footprint_shape(&self) -> Option<&FootprintShape> {
+        self.footprint.as_ref()
     }
 
     /// The compiled fuzzy controller.
@@ -300,38 +363,28 @@ impl Planner {
         (d_o_m, d_g_m, weights)
     }
 
-    /// One planning cycle. A non-disc footprint needs the grid for its exact clearance
-    /// ([`plan_with_grid`](Self::plan_with_grid)); without it, this plans for the disc that
-    /// circumscribes the footprint (safe, more cautious).
-    #[inline]
+    /// One planning cycle: the dynamic window, every candidate's rollout and terms, and the
+    /// best command (or braking when none is admissible). A non-disc footprint's clearance is
+    /// exact against the world's grid (see [`crate::footprint`]).
     pub fn plan(&mut self, req: &PlanRequest<'_>) -> Decision {
-        self.plan_with_grid(req, None)
-    }
-
-    /// One planning cycle; `grid` (the grid of `req.field`) gives a non-disc footprint its
-    /// exact polygon clearance (see [`crate::footprint`]). The disc ignores it.
-    pub fn plan_with_grid(&mut self, req: &PlanRequest<'_>, grid: Option<&Grid>) -> Decision {
         let pose = req.pose;
+        let (grid, field) = (req.world.grid(), req.world.field());
         let radius = match &self.footprint {
             None => self.params.robot_radius_m,
             Some(shape) => shape.circumradius_m(),
         };
-        let clearance_m = match (&self.footprint, grid) {
-            (Some(shape), Some(grid)) => shape.clearance_capped_m(
+        let clearance_m = match &self.footprint {
+            Some(shape) => shape.clearance_capped_m(
                 grid,
-                req.field,
+                field,
                 pose,
                 f64::INFINITY,
                 &mut self.footprint_scratch.vertices,
             ),
-            _ => req.field.distance_m(pose.x, pose.y) - radius,
+            None => field.distance_m(pose.x, pose.y) - radius,
         };
         let goal_distance_m = pose.distance_to_point(req.goal);
         let (d_o_m, d_g_m, weights) = self.weights(clearance_m, goal_distance_m);
-        let polygon = match (&self.footprint, grid) {
-            (Some(shape), Some(grid)) => Some((shape, grid)),
-            _ => None,
-        };
 
         let p = &self.params;
         let ws = &mut self.ws;
@@ -402,14 +455,6 @@ impl Planner {
         resize(&mut ws.prev_lo, m);
         resize(&mut ws.prev_hi, m);
 
-        // Rollouts. Each pose's clearance is bracketed [lo, hi] before it is queried, from the
-        // same pose of the lattice neighbours (previous v, previous ω; the seed candidate has
-        // none and uses its own last query), widened by how far apart the poses can be (the
-        // distance is 1-Lipschitz). The pose with the lowest upper bracket is queried first,
-        // then every pose whose lower bracket still reaches below the bound (the smallest
-        // clearance found, or the clearance beyond which nothing changes). So the minimum
-        // below that clearance is exact, the same as querying every pose. A candidate whose
-        // clearance is certainly too small for Va stops early: it is inadmissible either way.
         let capture = self.exact_clearance;
         let mut clearance_cap = f64::INFINITY;
         if !capture {
@@ -424,217 +469,46 @@ impl Planner {
             clearance_cap += CAP_HEADROOM_M;
         }
         let distance_cap = clearance_cap + radius;
-        let mut admissible_count = 0usize;
-        let mut queries = 0usize;
-        let mut vdt_prev = 0.0f64;
-        let query = |x: f64, y: f64| {
-            if capture {
-                req.field.distance_m(x, y)
-            } else {
-                req.field.distance_capped_m(x, y, distance_cap)
-            }
-        };
-        // Per candidate: the clearance beyond which nothing changes, and the clearance below
-        // which it is certainly inadmissible (Va), so that its exact value no longer matters
-        // (except when captured).
-        let row_limits = |v: f64, omega: f64| {
-            if capture {
-                (f64::INFINITY, f64::NEG_INFINITY)
-            } else {
-                (
-                    cost::clearance_that_matters_m(v, omega, p),
-                    cost::admissible_clearance_m(v, omega, p) * (1.0 - 1e-9) - 1e-9,
-                )
-            }
-        };
-        let per_omega = p.angular_admissibility;
-        // A polygon footprint takes its own (slower) rollouts below; the disc runs these.
-        let disc_rows = if polygon.is_some() { 0 } else { nv };
-        for iv in 0..disc_rows {
-            let v = ws.v[iv];
-            let vdt = v * dt;
-            let own_step = vdt.abs() * WIDEN;
-            let dv_scale = (vdt - vdt_prev).abs() * WIDEN;
-            // Without the angular part of Va, neither limit depends on ω: once per row.
-            let row = row_limits(v, 0.0);
-            for iw in 0..nw {
-                let i = iv * nw + iw;
-                let omega = ws.omega[iw];
-                let base = iw * steps;
-                let (need, too_fast_below) = if per_omega { row_limits(v, omega) } else { row };
-                let mut known_inadmissible = false;
-                let shape_x = &ws.shape_x[iw..];
-                let shape_y = &ws.shape_y[iw..];
-                let (row_before, row_rest) = ws.row_lo.split_at_mut(base);
-                let (hi_before, hi_rest) = ws.row_hi.split_at_mut(base);
-                let lo = &mut row_rest[..steps];
-                let hi = &mut hi_rest[..steps];
-                let mut min_c = f64::INFINITY;
-                let mut collided = false;
-                let mut bound = need;
-                if iv == 0 && iw == 0 {
-                    // The seed: no neighbour yet, only its own queries bound the poses
-                    // that follow them (each step moves at most `own_step`).
-                    let mut own_lo = f64::NEG_INFINITY;
-                    for k in 0..steps {
-                        if own_lo - BRACKET_MARGIN_M > bound {
-                            lo[k] = own_lo;
-                            hi[k] = f64::INFINITY;
-                        } else {
-                            queries += 1;
-                            let d = query(
-                                pose.x + vdt * shape_x[k * nw],
-                                pose.y + vdt * shape_y[k * nw],
-                            );
-                            if d >= distance_cap {
-                                own_lo = clearance_cap;
-                                lo[k] = clearance_cap;
-                                hi[k] = f64::INFINITY;
-                            } else {
-                                let c = d - radius;
-                                own_lo = c;
-                                lo[k] = c;
-                                hi[k] = c;
-                                min_c = min_c.min(c);
-                                bound = bound.min(c);
-                                collided |= c <= 0.0;
-                            }
-                        }
-                        own_lo -= own_step;
-                    }
-                } else {
-                    let omega_scale = if iw > 0 {
-                        own_step * (omega - ws.omega[iw - 1]).abs() * dt * WIDEN
-                    } else {
-                        0.0
-                    };
-                    let best_hi = if iv == 0 {
-                        widen_brackets(
-                            lo,
-                            hi,
-                            &row_before[base - steps..],
-                            &hi_before[base - steps..],
-                            &ws.spread_omega[..],
-                            omega_scale,
-                        )
-                    } else if iw == 0 {
-                        widen_brackets(
-                            lo,
-                            hi,
-                            &ws.prev_lo[base..base + steps],
-                            &ws.prev_hi[base..base + steps],
-                            &ws.spread_v[..],
-                            dv_scale,
-                        )
-                    } else {
-                        // Both neighbours, previous v and previous ω: the intersection of
-                        // their brackets is tighter than either.
-                        widen_two(
-                            lo,
-                            hi,
-                            [&ws.prev_lo[base..base + steps], &row_before[base - steps..]],
-                            [&ws.prev_hi[base..base + steps], &hi_before[base - steps..]],
-                            [&ws.spread_v[..], &ws.spread_omega[..]],
-                            [dv_scale, omega_scale],
-                        )
-                    };
-                    bound = select_min(bound, best_hi);
-                    let probe = Probe {
-                        field: req.field,
-                        capture,
-                        x0: pose.x,
-                        y0: pose.y,
-                        vdt,
-                        shape_x,
-                        shape_y,
-                        nw,
-                        radius,
-                        distance_cap,
-                        clearance_cap,
-                    };
-                    // The pose with the lowest upper bracket first: it is most likely the
-                    // minimum, and its value lets most others be skipped.
-                    let mut first = None;
-                    known_inadmissible = best_hi < too_fast_below;
-                    if !known_inadmissible && best_hi < bound + BRACKET_MARGIN_M {
-                        if let Some(k) = hi.iter().position(|&h| h == best_hi) {
-                            if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
-                                min_c = c;
-                                bound = select_min(bound, c);
-                                known_inadmissible = c < too_fast_below;
-                            }
-                            first = Some(k);
-                        }
-                    }
-                    // Then every other pose that can still reach below the bound (a rarely
-                    // taken, well predicted branch per pose).
-                    let threshold = bound + BRACKET_MARGIN_M;
-                    // Most often none is left: one vectorised minimum says so (not needed
-                    // once the candidate is known to be inadmissible).
-                    let lowest_other = match first {
-                        _ if known_inadmissible => f64::INFINITY,
-                        Some(k) => {
-                            let kept = lo[k];
-                            lo[k] = f64::INFINITY;
-                            let lowest = min_of(lo);
-                            lo[k] = kept;
-                            lowest
-                        }
-                        None => min_of(lo),
-                    };
-                    let first = first.unwrap_or(usize::MAX);
-                    let rest = if lowest_other <= threshold { steps } else { 0 };
-                    // A pose found lower lowers the bar for the poses after it.
-                    let mut threshold = threshold;
-                    for k in 0..rest {
-                        if lo[k] <= threshold && k != first {
-                            if let Some(c) = probe.resolve(k, lo, hi, &mut queries) {
-                                min_c = min_c.min(c);
-                                threshold = select_min(threshold, c + BRACKET_MARGIN_M);
-                            }
-                        }
-                    }
-                    // An upper bracket at or below 0 is a certain collision.
-                    collided = min_c <= 0.0 || best_hi <= 0.0;
-                    min_c = min_c.min(best_hi);
-                }
-                let clearance = min_c.min(need);
-                ws.clearance[i] = clearance;
-                ws.end_x[i] = pose.x + vdt * shape_x[(steps - 1) * nw];
-                ws.end_y[i] = pose.y + vdt * shape_y[(steps - 1) * nw];
-                ws.colliding[i] = collided;
-                let ok =
-                    !known_inadmissible && !collided && cost::admissible(clearance, v, omega, p);
-                ws.admissible[i] = ok;
-                admissible_count += ok as usize;
-            }
-            std::mem::swap(&mut ws.prev_lo, &mut ws.row_lo);
-            std::mem::swap(&mut ws.prev_hi, &mut ws.row_hi);
-            vdt_prev = vdt;
-        }
-        if let Some((shape, grid)) = polygon {
-            let rollouts = footprint::Rollouts {
-                shape,
-                grid,
-                field: req.field,
-                pose,
-                v: &ws.v,
-                omega: &ws.omega,
-                shape_x: &ws.shape_x,
-                shape_y: &ws.shape_y,
-                steps,
+
+        // Rollouts: the disc's from the distance field, a polygon's from exact footprint
+        // queries; both bracket each pose from its lattice neighbours (see the modules).
+        let (admissible_count, queries) = match &self.footprint {
+            None => DiscRollouts {
+                field,
                 params: p,
+                pose,
+                steps,
                 capture,
-            };
-            let out = footprint::RolloutOut {
-                clearance: &mut ws.clearance,
-                end_x: &mut ws.end_x,
-                end_y: &mut ws.end_y,
-                colliding: &mut ws.colliding,
-                admissible: &mut ws.admissible,
-            };
-            (admissible_count, queries) = rollouts.evaluate(out, &mut self.footprint_scratch);
-        }
+                radius,
+                clearance_cap,
+                distance_cap,
+            }
+            .evaluate(ws),
+            Some(shape) => {
+                let rollouts = Rollouts {
+                    shape,
+                    grid,
+                    field,
+                    pose,
+                    v: &ws.v,
+                    omega: &ws.omega,
+                    shape_x: &ws.shape_x,
+                    shape_y: &ws.shape_y,
+                    steps,
+                    params: p,
+                    capture,
+                };
+                let out = RolloutOut {
+                    clearance: &mut ws.clearance,
+                    end_x: &mut ws.end_x,
+                    end_y: &mut ws.end_y,
+                    colliding: &mut ws.colliding,
+                    admissible: &mut ws.admissible,
+                };
+                rollouts.evaluate(out, &mut self.footprint_scratch)
+            }
+        };
+
         ws.queries = queries;
 
         // Raw terms and their sums over the admissible candidates.
@@ -700,236 +574,6 @@ impl Planner {
             admissible_count,
             braked,
             chosen_index,
-        }
-    }
-}
-
-/// ω samples whose path shapes are computed together, in registers.
-const SHAPE_LANES: usize = 8;
-
-/// Where [`path_shapes`] leaves the endpoint heading of each ω and its heading vector.
-struct ShapeEnds<'a> {
-    heading: &'a mut [f64],
-    cos: &'a mut [f64],
-    sin: &'a mut [f64],
-}
-
-/// The path shapes `S_k = Σ_{j<k} (cos θ_j, sin θ_j)` of every ω sample (k-major: `S_k` of
-/// sample `iw` at `k * nw + iw`) by a rotation recurrence: the heading vector, starting at
-/// `heading_rad`, is turned by `cos/sin(ω·dt)` each step. The endpoint heading is summed
-/// exactly as [`crate::robot::step_pose`] does. The samples go in blocks of
-/// [`SHAPE_LANES`] independent lanes kept in registers (then 4, 2, 1 for the rest), so
-/// that every store is a whole block of constant size.
-fn path_shapes(
-    shape_x: &mut [f64],
-    shape_y: &mut [f64],
-    omega: &[f64],
-    heading_rad: f64,
-    dt: f64,
-    mut ends: ShapeEnds<'_>,
-) {
-    let mut b = 0;
-    let nw = omega.len();
-    while b < nw {
-        // Whole blocks of 8, then 4, 2, 1 for the rest: no lane computed twice.
-        let lanes = match nw - b {
-            r if r >= SHAPE_LANES => SHAPE_LANES,
-            r if r >= 4 => 4,
-            r if r >= 2 => 2,
-            _ => 1,
-        };
-        match lanes {
-            SHAPE_LANES => {
-                shape_block::<SHAPE_LANES>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends)
-            }
-            4 => shape_block::<4>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
-            2 => shape_block::<2>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
-            _ => shape_block::<1>(shape_x, shape_y, omega, b, heading_rad, dt, &mut ends),
-        }
-        b += lanes;
-    }
-}
-
-/// [`path_shapes`] for the `L` samples from `b`.
-#[inline(always)]
-fn shape_block<const L: usize>(
-    shape_x: &mut [f64],
-    shape_y: &mut [f64],
-    omega: &[f64],
-    b: usize,
-    heading_rad: f64,
-    dt: f64,
-    ends: &mut ShapeEnds<'_>,
-) {
-    let nw = omega.len();
-    let steps = shape_x.len() / nw;
-    let om: [f64; L] = std::array::from_fn(|l| omega[b + l]);
-    let mut rc = [0.0f64; L];
-    let mut rs = [0.0f64; L];
-    for l in 0..L {
-        let (sw, cw) = (om[l] * dt).sin_cos();
-        rc[l] = cw;
-        rs[l] = sw;
-    }
-    let mut c = [heading_rad.cos(); L];
-    let mut s = [heading_rad.sin(); L];
-    let mut heading = [heading_rad; L];
-    let mut ax = [0.0f64; L];
-    let mut ay = [0.0f64; L];
-    for k in 0..steps {
-        for l in 0..L {
-            let (cl, sl) = (c[l], s[l]);
-            ax[l] += cl;
-            ay[l] += sl;
-            c[l] = cl * rc[l] - sl * rs[l];
-            s[l] = sl * rc[l] + cl * rs[l];
-            heading[l] += om[l] * dt;
-        }
-        let row = k * nw + b;
-        shape_x[row..row + L].copy_from_slice(&ax);
-        shape_y[row..row + L].copy_from_slice(&ay);
-    }
-    ends.heading[b..b + L].copy_from_slice(&heading);
-    ends.cos[b..b + L].copy_from_slice(&c);
-    ends.sin[b..b + L].copy_from_slice(&s);
-}
-
-/// Relative widening of step lengths and pose distances, so that rounding can only make the
-/// brackets looser.
-const WIDEN: f64 = 1.0 + 1e-12;
-/// A pose is skipped only if its lower bracket is above the bound by this much (metres), far
-/// more than the rounding of any bracket.
-const BRACKET_MARGIN_M: f64 = 1e-9;
-/// How far above the largest clearance that matters the capped distance queries reach.
-const CAP_HEADROOM_M: f64 = 0.25;
-
-/// Writes the brackets `[src_lo − scale·spread, src_hi + scale·spread]` into `lo`, `hi`
-/// (all of one length) and returns the smallest upper bracket.
-#[inline]
-fn widen_brackets(
-    lo: &mut [f64],
-    hi: &mut [f64],
-    src_lo: &[f64],
-    src_hi: &[f64],
-    spread: &[f64],
-    scale: f64,
-) -> f64 {
-    let n = lo.len();
-    let (hi, src_lo, src_hi, spread) = (&mut hi[..n], &src_lo[..n], &src_hi[..n], &spread[..n]);
-    for k in 0..n {
-        let widen = scale * spread[k];
-        lo[k] = src_lo[k] - widen;
-        hi[k] = src_hi[k] + widen;
-    }
-    min_of(hi)
-}
-
-/// Like [`widen_brackets`] for two neighbours at once: the intersection of both widened
-/// brackets.
-#[inline]
-fn widen_two(
-    lo: &mut [f64],
-    hi: &mut [f64],
-    src_lo: [&[f64]; 2],
-    src_hi: [&[f64]; 2],
-    spread: [&[f64]; 2],
-    scale: [f64; 2],
-) -> f64 {
-    let n = lo.len();
-    let hi = &mut hi[..n];
-    let (a_lo, a_hi, a_spread) = (&src_lo[0][..n], &src_hi[0][..n], &spread[0][..n]);
-    let (b_lo, b_hi, b_spread) = (&src_lo[1][..n], &src_hi[1][..n], &spread[1][..n]);
-    for k in 0..n {
-        let wa = scale[0] * a_spread[k];
-        let wb = scale[1] * b_spread[k];
-        let (la, lb) = (a_lo[k] - wa, b_lo[k] - wb);
-        let (ha, hb) = (a_hi[k] + wa, b_hi[k] + wb);
-        lo[k] = if la > lb { la } else { lb };
-        hi[k] = if ha < hb { ha } else { hb };
-    }
-    min_of(hi)
-}
-
-/// The minimum of a slice (infinity when empty), as four independent running minima so that
-/// the reduction is not one long dependency chain.
-#[inline]
-fn min_of(values: &[f64]) -> f64 {
-    let mut best = [f64::INFINITY; 4];
-    let mut chunks = values.chunks_exact(4);
-    for c in &mut chunks {
-        for lane in 0..4 {
-            best[lane] = if c[lane] < best[lane] {
-                c[lane]
-            } else {
-                best[lane]
-            };
-        }
-    }
-    for &h in chunks.remainder() {
-        best[0] = if h < best[0] { h } else { best[0] };
-    }
-    select_min(select_min(best[0], best[1]), select_min(best[2], best[3]))
-}
-
-/// The smaller of two numbers that are not NaN: one `minsd`, a shorter dependency than
-/// [`f64::min`] (which also handles NaN) on the path from one candidate to the next.
-#[inline(always)]
-fn select_min(a: f64, b: f64) -> f64 {
-    if b < a {
-        b
-    } else {
-        a
-    }
-}
-
-/// What a candidate needs to resolve the clearance of one of its poses.
-struct Probe<'a> {
-    field: &'a DistanceField,
-    capture: bool,
-    x0: f64,
-    y0: f64,
-    vdt: f64,
-    /// The path shape of the candidate's ω: `shape_x[k * nw]` is S_k.
-    shape_x: &'a [f64],
-    shape_y: &'a [f64],
-    nw: usize,
-    radius: f64,
-    distance_cap: f64,
-    clearance_cap: f64,
-}
-
-impl Probe<'_> {
-    /// Makes the bracket of pose `k` exact and returns the clearance, or records the cap as
-    /// its lower bracket and returns `None` when the distance is beyond the cap.
-    #[inline(always)]
-    fn resolve(
-        &self,
-        k: usize,
-        lo: &mut [f64],
-        hi: &mut [f64],
-        queries: &mut usize,
-    ) -> Option<f64> {
-        if lo[k] == hi[k] {
-            // Already exact (a neighbour at the same position).
-            return Some(lo[k]);
-        }
-        *queries += 1;
-        let x = self.x0 + self.vdt * self.shape_x[k * self.nw];
-        let y = self.y0 + self.vdt * self.shape_y[k * self.nw];
-        let d = if self.capture {
-            self.field.distance_m(x, y)
-        } else {
-            self.field.distance_capped_m(x, y, self.distance_cap)
-        };
-        if d >= self.distance_cap {
-            // Capped: only a lower bound, and one that no longer matters.
-            lo[k] = self.clearance_cap;
-            None
-        } else {
-            let c = d - self.radius;
-            lo[k] = c;
-            hi[k] = c;
-            Some(c)
         }
     }
 }

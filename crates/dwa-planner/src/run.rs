@@ -1,23 +1,25 @@
 //! A run: the robot driven by the planner on a map until it reaches the goal, collides, gets
-//! stuck or times out (SPEC section 6), with its metrics and per-cycle trace.
+//! stuck or times out, with its metrics and per-cycle trace.
 //!
 //! The world grid is the truth; the planner sees the known grid. Without a sensor range the
 //! two are the same; with one, the known grid starts empty and obstacle cells are copied in
 //! from the world as they come within range, and the planner's distance field is updated
 //! incrementally over the changed cells only.
 
+pub mod experiment;
+pub mod trace_csv;
+
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
 use crate::field::DistanceField;
-use crate::footprint::FootprintShape;
 use crate::fuzzy::FuzzySystem;
+use crate::geometry::distance_point_square;
 use crate::grid::{CellRect, Grid};
 use crate::map::Map;
-use crate::naive::distance_point_square;
 use crate::params::{ParamError, Params};
-use crate::planner::{CycleRecord, PlanRequest, Planner};
+use crate::planner::{CycleRecord, PlanRequest, Planner, World};
 use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
 
 /// How a run ended.
@@ -53,7 +55,7 @@ impl fmt::Display for Outcome {
     }
 }
 
-/// The metrics of SPEC section 6, so far or final. Keys serialise in snake_case as named.
+/// The metrics of a run, so far or final. Keys serialise in snake_case as named.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// `None` while the run goes on.
@@ -97,8 +99,6 @@ struct Known {
 #[derive(Clone, Debug)]
 pub struct Run {
     params: Params,
-    /// The polygon of a non-disc footprint (`None`: the disc of `robot_radius_m`).
-    footprint: Option<FootprintShape>,
     fuzzy: FuzzySystem,
     planner: Planner,
     start: Pose,
@@ -158,9 +158,7 @@ impl Run {
             }
         }
         let world_field = DistanceField::new(&grid);
-        // Valid: the planner has checked the parameters.
-        let footprint = params.footprint.shape().ok().flatten();
-        let min_clearance_m = match &footprint {
+        let min_clearance_m = match planner.footprint_shape() {
             None => world_field.distance_m(start.x, start.y) - params.robot_radius_m,
             Some(shape) => shape.clearance_m(&grid, &world_field, start),
         };
@@ -170,7 +168,6 @@ impl Run {
             world: grid,
             world_field,
             planner,
-            footprint,
             fuzzy,
             start,
             goal,
@@ -303,22 +300,18 @@ impl Run {
             }
         }
         self.sense(None);
-        let field = match &self.known {
-            Some(known) => &known.field,
-            None => &self.world_field,
+        let world = match &self.known {
+            Some(known) => World::new(&known.grid, &known.field),
+            None => World::new(&self.world, &self.world_field),
         };
         let request = PlanRequest {
             pose: self.pose,
             twist: self.twist,
             goal: self.goal,
             start_goal_m: self.start_goal_m,
-            field,
+            world,
         };
-        let grid = match &self.known {
-            Some(known) => &known.grid,
-            None => &self.world,
-        };
-        let decision = self.planner.plan_with_grid(&request, Some(grid));
+        let decision = self.planner.plan(&request);
         let candidates = self.capture.then(|| self.planner.candidates());
         self.trace.push(CycleRecord {
             time_s: self.steps as f64 * self.params.dt_s,
@@ -377,7 +370,7 @@ impl Run {
     /// The clearance of the robot at `pose` in the world (collisions and metrics): the disc's
     /// distance less its radius, or the exact polygon clearance of another footprint.
     pub fn clearance_at(&self, pose: Pose) -> f64 {
-        match &self.footprint {
+        match self.planner.footprint_shape() {
             None => self.world_field.distance_m(pose.x, pose.y) - self.params.robot_radius_m,
             Some(shape) => shape.clearance_m(&self.world, &self.world_field, pose),
         }
@@ -462,23 +455,32 @@ impl Run {
         }
     }
 
+    /// What the planner plans in: the known grid and its distance field.
+    pub fn known_world(&self) -> World<'_> {
+        World::new(self.known_grid(), self.field())
+    }
+
     /// The distance field of the world grid (used for collisions and the metrics).
     pub fn world_field(&self) -> &DistanceField {
         &self.world_field
     }
 
+    /// The goal position.
     pub fn goal(&self) -> [f64; 2] {
         self.goal
     }
 
+    /// The start pose.
     pub fn start(&self) -> Pose {
         self.start
     }
 
+    /// The run's parameters.
     pub fn params(&self) -> &Params {
         &self.params
     }
 
+    /// The fuzzy system of the weights.
     pub fn fuzzy(&self) -> &FuzzySystem {
         &self.fuzzy
     }

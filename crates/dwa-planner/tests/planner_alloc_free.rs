@@ -1,8 +1,9 @@
-//! The planning cycle must not allocate once its buffers have grown (issue 5): it runs every
+//! The planning cycle must not allocate once its buffers have grown: it runs every
 //! control cycle, and thousands of times per experiment.
 //!
 //! Its own test binary, because it installs a counting global allocator.
 
+use dwa_planner::World;
 use dwa_planner::{builtin_map1, FuzzySystem, Params, PlanRequest, Planner, Run};
 
 mod counting_alloc;
@@ -22,6 +23,7 @@ fn planning_cycles_along_a_run_do_not_allocate() {
             .chain(run.trace().iter().map(|r| r.twist))
             .collect();
         let field = run.field().clone();
+        let grid = run.known_grid().clone();
         let mut planner = Planner::new(params, &fuzzy).expect("valid");
         // Warm-up: the first cycles grow the buffers to the largest window.
         let request = |i: usize| PlanRequest {
@@ -29,7 +31,7 @@ fn planning_cycles_along_a_run_do_not_allocate() {
             twist: twists[i],
             goal: map.goal,
             start_goal_m: map.start.distance_to_point(map.goal),
-            field: &field,
+            world: World::new(&grid, &field),
         };
         for i in 0..states.len() {
             planner.plan(&request(i));

@@ -1,39 +1,13 @@
 //! Shared helpers: small deterministic random maps and states.
 
-use dwa_planner::{DistanceField, FuzzySystem, Grid, PlanRequest, Planner, Pose, Twist};
-
-/// A tiny deterministic generator (SplitMix64), so tests need no external state.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use dwa_planner::random::fill_random;
+pub use dwa_planner::random::SplitMix64 as Rng;
+use dwa_planner::{DistanceField, FuzzySystem, Grid, PlanRequest, Planner, Pose, Twist, World};
 
 /// A random grid of `n × n` cells with about `fill` of them occupied.
 pub fn random_grid(rng: &mut Rng, n: usize, resolution_m: f64, fill: f64) -> Grid {
     let mut grid = Grid::new(n, n, resolution_m, [0.0, 0.0]);
-    for iy in 0..n {
-        for ix in 0..n {
-            if rng.uniform(0.0, 1.0) < fill {
-                grid.set(ix, iy, true);
-            }
-        }
-    }
+    fill_random(&mut grid, rng, fill);
     grid
 }
 
@@ -74,13 +48,13 @@ pub fn request<'a>(
     twist: Twist,
     goal: [f64; 2],
     start_goal_m: f64,
-    field: &'a DistanceField,
+    world: World<'a>,
 ) -> PlanRequest<'a> {
     PlanRequest {
         pose,
         twist,
         goal,
         start_goal_m,
-        field,
+        world,
     }
 }

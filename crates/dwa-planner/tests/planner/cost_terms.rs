@@ -1,7 +1,8 @@
-//! Cost terms, normalisation, ties and braking through the planner (SPEC sections 3–4).
+//! Cost terms, normalisation, ties and braking through the planner.
 
 use dwa_planner::cost::{head_term, Weights};
 use dwa_planner::robot::rollout;
+use dwa_planner::World;
 use dwa_planner::{Candidate, DistanceField, Grid, Normalization, Params, Pose, Twist};
 
 use crate::common::{planner, request};
@@ -17,7 +18,13 @@ fn capture(
     let mut p = planner(params.clone());
     p.set_exact_clearance(true);
     let start_goal = 10.0;
-    let d = p.plan(&request(pose, now, goal, start_goal, &field));
+    let d = p.plan(&request(
+        pose,
+        now,
+        goal,
+        start_goal,
+        World::new(grid, &field),
+    ));
     (d, p.candidates())
 }
 

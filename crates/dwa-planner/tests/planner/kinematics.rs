@@ -1,6 +1,7 @@
 //! Kinematics (Eq. 1) against closed forms.
 
 use dwa_planner::robot::{rollout, step_pose};
+use dwa_planner::World;
 use dwa_planner::{DistanceField, Grid, Params, Pose, Twist};
 
 use crate::common::{planner, request};
@@ -103,7 +104,13 @@ fn fast_planner_endpoints_match_the_reference_rollout() {
     planner.set_exact_clearance(true);
     let pose = Pose::new(20.0, 20.0, 1.0);
     let now = Twist::new(0.6, -0.2);
-    planner.plan(&request(pose, now, [30.0, 30.0], 14.0, &field));
+    planner.plan(&request(
+        pose,
+        now,
+        [30.0, 30.0],
+        14.0,
+        World::new(&grid, &field),
+    ));
     let candidates = planner.candidates();
     assert_eq!(candidates.len(), 95);
     for c in &candidates {

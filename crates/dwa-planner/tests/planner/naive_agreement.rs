@@ -1,6 +1,7 @@
-//! The fast planner picks the same command as the naive reference (SPEC section 9).
+//! The fast planner picks the same command as the naive reference.
 
 use dwa_planner::naive::naive_plan;
+use dwa_planner::World;
 use dwa_planner::{
     DistanceField, FuzzyController, FuzzySystem, Grid, Normalization, Params, Pose, Twist,
 };
@@ -18,7 +19,13 @@ fn check_state(
 ) {
     let fuzzy = FuzzyController::new(&FuzzySystem::paper()).expect("paper system");
     let mut fast = planner(params.clone());
-    let d = fast.plan(&request(pose, now, goal, start_goal, field));
+    let d = fast.plan(&request(
+        pose,
+        now,
+        goal,
+        start_goal,
+        World::new(grid, field),
+    ));
     let n = naive_plan(grid, pose, now, goal, start_goal, params, &fuzzy);
     assert_eq!(d.twist, n.twist, "pose {pose:?} now {now:?} goal {goal:?}");
     assert_eq!(d.chosen_index, n.chosen_index);
@@ -77,7 +84,13 @@ fn check_state(
     }
     // With capture on (exact clearances) the decision is the same.
     fast.set_exact_clearance(true);
-    let e = fast.plan(&request(pose, now, goal, start_goal, field));
+    let e = fast.plan(&request(
+        pose,
+        now,
+        goal,
+        start_goal,
+        World::new(grid, field),
+    ));
     assert_eq!(e.twist, d.twist);
     for (c, &naive_c) in fast.candidates().iter().zip(&n.clearances_m) {
         if !c.colliding {

@@ -1,5 +1,6 @@
 //! Properties over random inputs (proptest): window membership, safety, determinism, no NaN.
 
+use dwa_planner::World;
 use dwa_planner::{DistanceField, FuzzySystem, Normalization, Params, Pose, Run, Twist, Window};
 use proptest::prelude::*;
 
@@ -77,7 +78,7 @@ proptest! {
         let mut p = planner(params.clone());
         p.set_exact_clearance(true);
         let now = Twist::new(v, w);
-        let d = p.plan(&request(Pose::new(x, y, heading), now, [gx, gy], start_goal, &field));
+        let d = p.plan(&request(Pose::new(x, y, heading), now, [gx, gy], start_goal, World::new(&grid, &field)));
         let window = Window::new(now, &params);
         prop_assert!(window.contains(d.twist), "{:?} not in {:?}", d.twist, window);
         prop_assert!(d.twist.v_mps.is_finite() && d.twist.omega_radps.is_finite());
