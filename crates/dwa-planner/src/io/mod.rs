@@ -1,18 +1,20 @@
-//! Map formats that users already have (SPEC section 7): ROS map_server YAML with its PGM or
-//! PNG image (read and written), MovingAI `.map` (read) and plain PNG images (read).
+//! Map files: the native RON format ([`load_map`], [`save_map`]) and the formats that users
+//! already have: ROS map_server YAML with its PGM or PNG image (read and written), MovingAI
+//! `.map` (read) and plain PNG images (read).
 //!
 //! Each reader gives an [`ImportedMap`]: the grid, and a start and goal where the format has
 //! them (only the YAML files this crate writes carry them, as extra keys map_server ignores).
 //! [`endpoints_or_defaults`] fills in what is missing, so that a file without a start and goal
 //! still opens; the command line's `--start` / `--goal` then override those.
 //!
-//! Architecture invariant: this module reads and writes bytes and knows nothing of the RON map
-//! format; `map.rs` dispatches to it by file extension.
+//! Architecture invariant: every map file goes through this module, and [`crate::map`] knows
+//! no file format; [`load_map`] and [`save_map`] pick the format by the file's extension.
 
 pub mod movingai;
 pub mod pgm;
 pub mod png;
 mod raster;
+mod ron_map;
 pub mod ros;
 mod yaml;
 
@@ -24,8 +26,9 @@ use crate::map::{validate_map, Map, MapError};
 use crate::robot::Pose;
 
 pub use crate::map::MAX_MAP_SIDE_CELLS;
+pub use ron_map::{builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map, MapFormat};
 
-/// Metres per cell of a PNG map when the caller names none (SPEC section 7).
+/// Metres per cell of a PNG map when the caller names none.
 pub const DEFAULT_PNG_RESOLUTION_M: f64 = 0.05;
 
 /// Metres per cell of a MovingAI map when the caller names none.
@@ -143,13 +146,13 @@ fn import_format(
     }
 }
 
-/// Loads a map in any format by its extension: RON through [`crate::map::load_map`], the
+/// Loads a map in any format by its extension: RON through [`load_map`], the
 /// others through this module with `options`, start and goal defaulted where the file has
 /// none (see [`endpoints_or_defaults`]), and validated as RON maps are.
 pub fn load_map_with(path: &Path, options: &ImportOptions) -> Result<Map, MapError> {
     match Format::from_path(path) {
         Some(format) => load_format_as_map(path, format, options),
-        None => crate::map::load_map(path),
+        None => load_map(path),
     }
 }
 

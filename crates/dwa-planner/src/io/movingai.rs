@@ -182,7 +182,7 @@ pub fn parse_movingai(text: &str, file: &str, resolution_m: f64) -> Result<Grid,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formats::test_dir::TempDir;
+    use crate::io::test_dir::TempDir;
 
     const MAP: &str = "type octile\nheight 3\nwidth 4\nmap\n.G@.\nS..T\nOW..\n";
 

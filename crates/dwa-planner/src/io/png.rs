@@ -1,4 +1,4 @@
-//! Plain PNG maps (SPEC section 7): one cell per pixel, image row 0 on top, a pixel whose
+//! Plain PNG maps: one cell per pixel, image row 0 on top, a pixel whose
 //! colour samples average below 128 (on 0–255) is an obstacle. Alpha is ignored: what is
 //! drawn dark is a wall whatever its opacity. The resolution comes from the caller
 //! ([`DEFAULT_PNG_RESOLUTION_M`] unless named), the origin is (0, 0), and there is no start
@@ -54,7 +54,7 @@ fn grid_from_dark_pixels(raster: &Raster, resolution_m: f64) -> Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formats::test_dir::TempDir;
+    use crate::io::test_dir::TempDir;
 
     #[test]
     fn png_map_loads_dark_pixels_as_obstacles_with_y_flip() {

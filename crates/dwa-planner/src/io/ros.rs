@@ -1,4 +1,4 @@
-//! ROS map_server maps: a YAML file and the PGM or PNG image it names (SPEC section 7).
+//! ROS map_server maps: a YAML file and the PGM or PNG image it names.
 //!
 //! Reading follows map_server (ROS 1 `image_loader.cpp`, ROS 2 `nav2_map_server` `map_io`):
 //!
@@ -463,7 +463,7 @@ pub fn save_ros_map(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formats::test_dir::TempDir;
+    use crate::io::test_dir::TempDir;
 
     const YAML: &str = "image: room.pgm\nresolution: 0.25\norigin: [-1.0, 2.0, 0.0]\n\
                         negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
