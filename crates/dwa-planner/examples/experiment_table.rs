@@ -10,7 +10,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use dwa_planner::{experiment, load_map, FuzzySystem, Outcome, Params};
+use dwa_planner::{load_map, try_experiment, FuzzySystem, Outcome, Params};
 
 fn main() -> ExitCode {
     let path = std::env::args_os()
@@ -37,7 +37,14 @@ fn main() -> ExitCode {
         "dv flips/100",
         "turn (rad)"
     );
-    for row in experiment(&map, &Params::paper_improved(), &FuzzySystem::paper()) {
+    let rows = match try_experiment(&map, &Params::paper_improved(), &FuzzySystem::paper()) {
+        Ok(rows) => rows,
+        Err(error) => {
+            eprintln!("experiment_table: invalid {error}");
+            std::process::exit(1);
+        }
+    };
+    for row in rows {
         let m = row.metrics;
         let outcome = m.outcome.map_or("-".to_string(), |o| o.to_string());
         let label = match (row.beta, row.gamma) {

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use dwa_planner::{experiment, load_map, ExperimentRow, FuzzySystem, Outcome, Params};
+use dwa_planner::{load_map, try_experiment, ExperimentRow, FuzzySystem, Outcome, Params};
 
 const MAPS: [(&str, &str); 3] = [
     ("map1-dense.ron", "### Map 1"),
@@ -64,7 +64,8 @@ fn experiment_tables_on_maps_1_to_3_are_complete_and_match_the_readme() {
     let readme = std::fs::read_to_string(workspace_file("README.md")).expect("README.md");
     for (file, heading) in MAPS {
         let map = load_map(&workspace_file(&format!("maps/{file}"))).expect("shipped map");
-        let rows = experiment(&map, &Params::paper_improved(), &FuzzySystem::paper());
+        let rows = try_experiment(&map, &Params::paper_improved(), &FuzzySystem::paper())
+            .expect("paper parameters");
         assert_eq!(rows.len(), 6, "{file}");
         for row in &rows {
             let m = row.metrics;

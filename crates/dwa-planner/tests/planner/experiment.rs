@@ -44,7 +44,8 @@ fn experiment_has_five_original_rows_and_the_improved_one() {
 #[test]
 fn experiment_on_map1_gives_six_rows_with_finite_metrics() {
     let map = dwa_planner::builtin_map1();
-    let rows = dwa_planner::experiment(&map, &Params::paper_improved(), &FuzzySystem::paper());
+    let rows = dwa_planner::try_experiment(&map, &Params::paper_improved(), &FuzzySystem::paper())
+        .expect("paper parameters");
     assert_eq!(rows.len(), 6);
     assert_eq!(rows.iter().filter(|r| r.planner == "original").count(), 5);
     for row in &rows {
@@ -68,15 +69,12 @@ fn experiment_on_map1_gives_six_rows_with_finite_metrics() {
 }
 
 #[test]
-fn invalid_base_parameters_give_rows_without_outcome() {
+fn invalid_base_parameters_give_the_first_rows_error() {
     let map = dwa_planner::builtin_map1();
     let base = Params {
         dt_s: 0.0,
         ..Params::paper_improved()
     };
-    let rows = dwa_planner::experiment(&map, &base, &FuzzySystem::paper());
-    assert_eq!(rows.len(), 6);
-    assert!(rows.iter().all(|r| r.metrics.outcome.is_none()));
     let err = dwa_planner::try_experiment(&map, &base, &FuzzySystem::paper()).expect_err("dt = 0");
     assert_eq!(err.parameter, "dt_s");
 }
