@@ -1,4 +1,4 @@
-//! The SPEC section 9 figures without the app: `cargo run --release -p dwa-planner --example
+//! The benchmark figures without the app: `cargo run --release -p dwa-planner --example
 //! bench_report [-- --quick]` (the app's `dwa-studio bench [--json]` prints the same report).
 
 use dwa_planner::bench::{run_benchmarks, BenchOptions};

@@ -2,10 +2,9 @@
 //! operating system offers them (Linux transparent huge pages).
 //!
 //! Why: a 2000² field holds about 52 MB of per-cell arrays. Fresh memory reaches a process one
-//! page at a time through page faults, about 13 000 of them with 4 KB pages; measured, a
-//! whole 2000² build now takes about 500 faults, and the advice saves about 10 ms of it
-//! (106 → 96 ms when it was switched off and on; what is left is mostly the kernel zeroing
-//! the pages). So buffers of at least one huge page are aligned to 2 MB and advised as huge
+//! page at a time through page faults, about 13 000 of them with 4 KB pages and a few dozen
+//! with 2 MB pages, so on a large grid the faults are a noticeable part of a build. Buffers
+//! of at least one huge page are therefore aligned to 2 MB and advised as huge
 //! (`madvise(MADV_HUGEPAGE)`); where that advice is not available the buffer works the same
 //! with ordinary pages.
 //!

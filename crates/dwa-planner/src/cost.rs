@@ -1,4 +1,4 @@
-//! The cost terms of SPEC section 4 (maximised) and the weighted scores of Eqs. (6) and (9).
+//! The cost terms (maximised) and the weighted scores of Eqs. (6) and (9).
 //!
 //! These functions are shared by the fast planner and the naive reference, so that both
 //! score a candidate with the same arithmetic; they differ only in how the rollout and the
@@ -11,9 +11,13 @@ use crate::params::{Normalization, Params};
 /// The weights of one cycle, as used (θ is 0 when the goal term is off).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Weights {
+    /// α: the weight of the heading term.
     pub alpha: f64,
+    /// β: the weight of the dist (clearance) term.
     pub beta: f64,
+    /// γ: the weight of the velocity term.
     pub gamma: f64,
+    /// θ: the weight of the goal term of Eq. (9).
     pub theta: f64,
 }
 
@@ -40,7 +44,7 @@ pub fn vel_term(v_mps: f64, v_max_mps: f64) -> f64 {
     v_mps / v_max_mps
 }
 
-/// `vel'` (Eq. 7, SPEC form) = (v − l·|v − v_prev|) / v_max.
+/// `vel'` (Eq. 7, in the form used here) = (v − l·|v − v_prev|) / v_max.
 #[inline]
 pub fn smooth_vel_term(v_mps: f64, v_prev_mps: f64, l_penalty: f64, v_max_mps: f64) -> f64 {
     (v_mps - l_penalty * (v_mps - v_prev_mps).abs()) / v_max_mps
@@ -136,9 +140,13 @@ pub fn clearance_that_matters_m(v_mps: f64, omega_radps: f64, params: &Params) -
 /// (0 means the term is 0 for every candidate).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scale {
+    /// Divisor of the heading term.
     pub head: f64,
+    /// Divisor of the dist term.
     pub dist: f64,
+    /// Divisor of the velocity term.
     pub vel: f64,
+    /// Divisor of the goal term.
     pub goal: f64,
 }
 

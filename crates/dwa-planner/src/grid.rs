@@ -9,9 +9,13 @@ use serde::{Deserialize, Serialize};
 /// A rectangle of cells, inclusive of `min`, exclusive of `max`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CellRect {
+    /// First column.
     pub min_ix: usize,
+    /// First row.
     pub min_iy: usize,
+    /// One past the last column.
     pub max_ix: usize,
+    /// One past the last row.
     pub max_iy: usize,
 }
 
@@ -102,14 +106,17 @@ impl Grid {
             .collect()
     }
 
+    /// Number of columns.
     pub fn width(&self) -> usize {
         self.width
     }
 
+    /// Number of rows.
     pub fn height(&self) -> usize {
         self.height
     }
 
+    /// Side of a cell (metres).
     pub fn resolution_m(&self) -> f64 {
         self.resolution_m
     }

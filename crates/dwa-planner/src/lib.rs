@@ -2,41 +2,67 @@
 //!
 //! The Dynamic Window Approach of Fox et al. and the improved, fuzzy-weighted DWA of
 //! "A Local Path Planning Algorithm for Robots Based on Improved DWA", as pure data in, data
-//! out. Units and every choice the paper leaves open follow the project's SPEC.
+//! out. The paper's figures and tables are reproduced by the tests; what the paper leaves
+//! open (units, the footprint, the normalisation) is fixed by [`Params`].
+//!
+//! # Code map
+//! From the bottom layer up; a module uses only modules above it in this list
+//! (`tests/architecture.rs` checks that no two top-level modules import each other):
+//!
+//! - [`grid`]: the occupancy grid. [`random`]: seeded numbers and random grids.
+//! - [`geometry`]: exact point–square, point–border and polygon–square distances.
+//! - [`robot`]: pose, twist, the unicycle rollout and the footprint shape.
+//! - [`params`], [`cost`], [`window`]: parameters, cost terms, the dynamic window.
+//! - [`fuzzy`]: the fuzzy weight controller.
+//! - [`field`]: the exact distance field. [`footprint`]: the exact clearance of a polygon.
+//! - [`map`]: a map and its validation. [`io`]: map files (RON, ROS, MovingAI, PNG).
+//! - [`naive`]: the slow reference the tests and benchmarks hold the fast paths to.
+//! - [`planner`]: one planning cycle. [`run`]: a simulated run, its metrics, the trace CSV and
+//!   the paper's experiment.
+//! - [`bench`]: the timing figures.
 //!
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
 
+#![warn(missing_docs)]
+#![deny(unsafe_code)]
+
 pub mod bench;
+#[allow(unsafe_code)]
 mod cell_buffer;
 pub mod cost;
-pub mod experiment;
 pub mod field;
 pub mod footprint;
-pub mod formats;
 pub mod fuzzy;
+pub mod geometry;
 pub mod grid;
+pub mod io;
 pub mod map;
 pub mod naive;
 pub mod params;
 pub mod planner;
+pub mod random;
 pub mod robot;
 pub mod run;
 pub mod window;
 
+/// The map file formats under their earlier name: [`io`].
+pub use io as formats;
+/// The paper's experiment, also at the crate root: [`run::experiment`].
+pub use run::experiment;
+
 pub use cost::Weights;
-pub use experiment::{experiment, try_experiment, ExperimentRow, PAPER_PAIRS};
+pub use experiment::{try_experiment, ExperimentRow, IMPROVED_LABEL, PAPER_PAIRS};
 pub use field::DistanceField;
-pub use footprint::{Footprint, FootprintShape};
 pub use fuzzy::{
     FuzzyController, FuzzyError, FuzzyOutput, FuzzyRule, FuzzySet, FuzzySystem, FuzzyVariable,
     OutputId, VarId,
 };
 pub use grid::{CellRect, Grid};
-pub use map::{
-    builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map, validate_map, Map, MapError,
-};
+pub use io::{builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map};
+pub use map::{validate_map, Map, MapError};
 pub use params::{Improvements, Normalization, ParamError, Params};
-pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner};
-pub use robot::{Pose, Twist};
+pub use planner::{Candidate, CycleRecord, Decision, PlanRequest, Planner, World};
+pub use robot::{Footprint, FootprintShape, Horizon, Pose, Twist};
+pub use run::trace_csv::write_trace_csv;
 pub use run::{Metrics, Outcome, Run};
 pub use window::Window;

@@ -1,4 +1,4 @@
-//! The dynamic window Vs ∩ Vd (Eqs. 2, 3, 5) and its sample lattice (SPEC section 3).
+//! The dynamic window Vs ∩ Vd (Eqs. 2, 3, 5) and its sample lattice.
 
 use serde::{Deserialize, Serialize};
 
@@ -8,9 +8,13 @@ use crate::robot::Twist;
 /// The velocity window of one cycle: `[v_lo, v_hi] × [omega_lo, omega_hi]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Window {
+    /// Lowest linear velocity (m/s).
     pub v_lo: f64,
+    /// Highest linear velocity (m/s).
     pub v_hi: f64,
+    /// Lowest angular velocity (rad/s).
     pub omega_lo: f64,
+    /// Highest angular velocity (rad/s).
     pub omega_hi: f64,
 }
 
@@ -94,7 +98,7 @@ impl Window {
 }
 
 /// Appends the lattice `lo + i·res` (i = 0, 1, …) while below `hi − 1e-9·res`, then `hi`
-/// itself (SPEC section 3). `lo ≤ hi` and `res > 0` are the caller's promise.
+/// itself. `lo ≤ hi` and `res > 0` are the caller's promise.
 pub fn push_samples(lo: f64, hi: f64, res: f64, out: &mut Vec<f64>) {
     let limit = hi - 1e-9 * res;
     let mut i = 0usize;

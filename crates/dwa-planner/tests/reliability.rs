@@ -1,4 +1,4 @@
-//! Reliability at the planner level (issue 6): every way a map file can be wrong gives one
+//! Reliability at the planner level: every way a map file can be wrong gives one
 //! error naming the file (and line and column where there is one); bad parameters are refused
 //! by name; saving is atomic under a read-only directory, a full disk and a crash; and the
 //! planner ends every run on odd maps and odd (valid) parameters with an outcome, never a
@@ -221,7 +221,7 @@ fn run_on(grid: Grid, start: Pose, goal: [f64; 2], params: Params) -> Run {
 // Every way a map file can be wrong
 // ---------------------------------------------------------------------------------------
 
-/// A valid map in the layout of SPEC section 7 (line numbers below refer to it).
+/// A valid map in the native RON layout (line numbers below refer to it).
 const SMALL: &str = r#"(
     name: "small",
     resolution: 0.5,

@@ -1,4 +1,4 @@
-//! The Mamdani fuzzy weight controller of the paper's Section 3.2 and Table 1 (SPEC section 5).
+//! The Mamdani fuzzy weight controller of the paper's Section 3.2 and Table 1.
 //!
 //! Two inputs, d_o (clearance to the nearest obstacle, m) and d_g (distance to the goal, m),
 //! give three cost weights, β (dist), γ (velocity) and θ (goal), once per control cycle.
@@ -37,7 +37,7 @@ use std::fmt;
 /// inference allocation-free; the paper needs 5.
 pub const MAX_SETS_PER_VARIABLE: usize = 9;
 
-/// The RON text of the paper's controller (SPEC section 5), compiled into the crate.
+/// The RON text of the paper's controller, compiled into the crate.
 pub const PAPER_RON: &str = include_str!("../../../../assets/fuzzy-paper.ron");
 
 /// One triangular fuzzy set of a variable: `label` and the triangle `(a, b, c)`.
@@ -326,7 +326,7 @@ pub struct FuzzySystem {
 }
 
 impl FuzzySystem {
-    /// The paper's controller: the parse of `assets/fuzzy-paper.ron` (SPEC section 5).
+    /// The paper's controller: the parse of `assets/fuzzy-paper.ron`.
     ///
     /// A unit test checks that the file parses, validates and equals a system built in code,
     /// so this cannot fail at run time.

@@ -1,9 +1,9 @@
-//! Tests of the fuzzy controller against SPEC section 5, Table 1 / Figure 4 and brute force.
+//! Tests of the fuzzy controller against the paper (Table 1, Figure 4) and brute force.
 
 use super::*;
 use proptest::prelude::*;
 
-/// The paper's system built in code from SPEC section 5, independently of the RON file.
+/// The paper's system built in code from the paper's Table 1, independently of the RON file.
 fn hand_built_paper() -> FuzzySystem {
     let cmf = |max: f64| {
         let mid = max / 2.0;

@@ -1,4 +1,4 @@
-//! Runs: outcomes, metrics, trace, sensor model and live editing (SPEC section 6).
+//! Runs: outcomes, metrics, trace, sensor model and live editing.
 
 use dwa_planner::{CellRect, FuzzySystem, Grid, Outcome, Params, Pose, Run};
 

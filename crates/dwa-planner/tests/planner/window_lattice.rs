@@ -1,4 +1,4 @@
-//! The dynamic window and its sample lattice (SPEC section 3).
+//! The dynamic window and its sample lattice.
 
 use dwa_planner::window::{push_samples, sample_count};
 use dwa_planner::{Params, Twist, Window};
