@@ -179,8 +179,6 @@ impl<'a> Packed<'a> {
     }
 }
 
-/// Distance from the convex polygon (world frame) to the outside of the map rectangle: the
-
 /// Exact distance between a convex counter-clockwise polygon and the axis-aligned square
 /// `[x0, x0+side] × [y0, y0+side]`; 0 when they touch or overlap.
 pub fn polygon_square_distance(polygon: &[[f64; 2]], x0: f64, y0: f64, side: f64) -> f64 {

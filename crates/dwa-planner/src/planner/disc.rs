@@ -167,7 +167,7 @@ impl DiscRollouts<'_> {
                     };
                     bound = select_min(bound, best_hi);
                     let probe = Probe {
-                        field: field,
+                        field,
                         capture,
                         x0: pose.x,
                         y0: pose.y,

@@ -275,8 +275,6 @@ fn rotate_vector([x, y]: [f64; 2], c: f64, s: f64) -> [f64; 2] {
     }
 }
 
-/// The occupancy of up to 64 grid columns from `first_col`, one word per row, each built on
-
 #[cfg(test)]
 mod tests {
     use super::*;
