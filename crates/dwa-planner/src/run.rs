@@ -7,11 +7,8 @@
 //! incrementally over the changed cells only.
 
 pub mod experiment;
+mod metrics;
 pub mod trace_csv;
-
-use std::fmt;
-
-use serde::{Deserialize, Serialize};
 
 use crate::field::DistanceField;
 use crate::fuzzy::FuzzySystem;
@@ -22,61 +19,7 @@ use crate::params::{ParamError, Params};
 use crate::planner::{CycleRecord, PlanRequest, Planner, World};
 use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Outcome {
-    /// Within the goal tolerance.
-    Reached,
-    /// An executed pose had clearance ≤ 0 (possible only with obstacles the planner had not
-    /// seen, or a start inside an obstacle).
-    Collided,
-    /// The pose is less than 0.1 m from the pose 100 cycles ago.
-    Stuck,
-    /// `max_steps` cycles without any of the above.
-    Timeout,
-}
-
-impl Outcome {
-    /// The lowercase name (`reached`, `collided`, `stuck`, `timeout`).
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Outcome::Reached => "reached",
-            Outcome::Collided => "collided",
-            Outcome::Stuck => "stuck",
-            Outcome::Timeout => "timeout",
-        }
-    }
-}
-
-impl fmt::Display for Outcome {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// The metrics of a run, so far or final. Keys serialise in snake_case as named.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Metrics {
-    /// `None` while the run goes on.
-    pub outcome: Option<Outcome>,
-    /// Control cycles executed.
-    pub steps: usize,
-    /// `steps · dt`.
-    pub time_s: f64,
-    /// Sum of the distances between consecutive executed poses.
-    pub path_length_m: f64,
-    /// Minimum over the executed poses (start included) of their clearance in the world.
-    pub min_clearance_m: f64,
-    /// `path_length / time` (0 before the first cycle).
-    pub mean_speed_mps: f64,
-    /// Mean |Δv| between consecutive commands, the first one against the start velocity 0.
-    pub mean_abs_dv: f64,
-    /// Flips of the sign of Δv (|Δv| ≤ 1e-9 counts as no change) per 100 cycles.
-    pub accel_sign_changes_per_100: f64,
-    /// Σ |Δθ| = Σ |ω| dt.
-    pub total_turn_rad: f64,
-}
+pub use metrics::{Metrics, Outcome};
 
 /// |Δv| at or below this is "no change" for counting acceleration sign flips (the lattice
 /// reproduces a speed only to rounding).
