@@ -1,91 +1,26 @@
 //! A run: the robot driven by the planner on a map until it reaches the goal, collides, gets
-//! stuck or times out (SPEC section 6), with its metrics and per-cycle trace.
+//! stuck or times out, with its metrics and per-cycle trace.
 //!
 //! The world grid is the truth; the planner sees the known grid. Without a sensor range the
 //! two are the same; with one, the known grid starts empty and obstacle cells are copied in
 //! from the world as they come within range, and the planner's distance field is updated
 //! incrementally over the changed cells only.
 
-use std::fmt;
-
-use serde::{Deserialize, Serialize};
+pub mod experiment;
+mod metrics;
+pub mod trace_csv;
 
 use crate::field::DistanceField;
-use crate::footprint::FootprintShape;
 use crate::fuzzy::FuzzySystem;
+use crate::geometry::distance_point_square;
 use crate::grid::{CellRect, Grid};
 use crate::guide::{inscribed_radius_m, Guide, Verdict};
 use crate::map::Map;
-use crate::naive::distance_point_square;
 use crate::params::{ParamError, Params};
-use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner};
+use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner, World};
 use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Outcome {
-    /// Within the goal tolerance.
-    Reached,
-    /// An executed pose had clearance ≤ 0 (possible only with obstacles the planner had not
-    /// seen, or a start inside an obstacle).
-    Collided,
-    /// The pose is less than 0.1 m from the pose 100 cycles ago.
-    Stuck,
-    /// `max_steps` cycles without any of the above.
-    Timeout,
-    /// Guided runs: no global path from the robot to the goal on the known grid.
-    #[serde(rename = "no_path")]
-    NoPath,
-}
-
-impl Outcome {
-    /// The lowercase name (`reached`, `collided`, `stuck`, `timeout`, `no_path`).
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Outcome::Reached => "reached",
-            Outcome::Collided => "collided",
-            Outcome::Stuck => "stuck",
-            Outcome::Timeout => "timeout",
-            Outcome::NoPath => "no_path",
-        }
-    }
-}
-
-impl fmt::Display for Outcome {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// The metrics of SPEC section 6, so far or final. Keys serialise in snake_case as named.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Metrics {
-    /// `None` while the run goes on.
-    pub outcome: Option<Outcome>,
-    /// Control cycles executed.
-    pub steps: usize,
-    /// `steps · dt`.
-    pub time_s: f64,
-    /// Sum of the distances between consecutive executed poses.
-    pub path_length_m: f64,
-    /// Minimum over the executed poses (start included) of their clearance in the world.
-    pub min_clearance_m: f64,
-    /// `path_length / time` (0 before the first cycle).
-    pub mean_speed_mps: f64,
-    /// Mean |Δv| between consecutive commands, the first one against the start velocity 0.
-    pub mean_abs_dv: f64,
-    /// Flips of the sign of Δv (|Δv| ≤ 1e-9 counts as no change) per 100 cycles.
-    pub accel_sign_changes_per_100: f64,
-    /// Σ |Δθ| = Σ |ω| dt.
-    pub total_turn_rad: f64,
-    /// Guided runs: recoveries started (0 otherwise).
-    #[serde(default)]
-    pub recoveries: usize,
-    /// Guided runs: global paths planned after the first (0 otherwise).
-    #[serde(default)]
-    pub replans: usize,
-}
+pub use metrics::{Metrics, Outcome};
 
 /// |Δv| at or below this is "no change" for counting acceleration sign flips (the lattice
 /// reproduces a speed only to rounding).
@@ -110,8 +45,6 @@ struct Known {
 #[derive(Clone, Debug)]
 pub struct Run {
     params: Params,
-    /// The polygon of a non-disc footprint (`None`: the disc of `robot_radius_m`).
-    footprint: Option<FootprintShape>,
     fuzzy: FuzzySystem,
     planner: Planner,
     start: Pose,
@@ -173,9 +106,7 @@ impl Run {
             }
         }
         let world_field = DistanceField::new(&grid);
-        // Valid: the planner has checked the parameters.
-        let footprint = params.footprint.shape().ok().flatten();
-        let min_clearance_m = match &footprint {
+        let min_clearance_m = match planner.footprint_shape() {
             None => world_field.distance_m(start.x, start.y) - params.robot_radius_m,
             Some(shape) => shape.clearance_m(&grid, &world_field, start),
         };
@@ -186,7 +117,6 @@ impl Run {
             world: grid,
             world_field,
             planner,
-            footprint,
             fuzzy,
             start,
             goal,
@@ -214,7 +144,7 @@ impl Run {
     /// guidance afresh.
     fn reset_knowledge(&mut self) {
         self.guide = self.params.guided.then(|| {
-            let inscribed_m = match &self.footprint {
+            let inscribed_m = match self.planner.footprint_shape() {
                 None => self.params.robot_radius_m,
                 Some(shape) => inscribed_radius_m(shape),
             };
@@ -337,23 +267,20 @@ impl Run {
             }
         }
         self.sense(None);
-        let field = match &self.known {
-            Some(known) => &known.field,
-            None => &self.world_field,
+        let world = match &self.known {
+            Some(known) => World::new(&known.grid, &known.field),
+            None => World::new(&self.world, &self.world_field),
         };
         let request = PlanRequest {
             pose: self.pose,
             twist: self.twist,
             goal: self.goal,
             start_goal_m: self.start_goal_m,
-            field,
+            world,
         };
-        let grid = match &self.known {
-            Some(known) => &known.grid,
-            None => &self.world,
-        };
+        let (grid, field) = (world.grid(), world.field());
         let (decision, guide_record) = match self.guide.as_mut() {
-            None => (self.planner.plan_with_grid(&request, Some(grid)), None),
+            None => (self.planner.plan(&request), None),
             Some(guide) => {
                 let aim = match guide.prepare(
                     self.steps,
@@ -380,8 +307,8 @@ impl Run {
                     path_weight: self.params.path_weight,
                     path_scale_m: self.params.lookahead_m,
                 };
-                let mut decision = self.planner.plan_guided(&request, Some(grid), &guidance);
-                let footprint = self.footprint.as_ref();
+                let mut decision = self.planner.plan_guided(&request, &guidance);
+                let footprint = self.planner.footprint_shape();
                 let radius = self.params.robot_radius_m;
                 let clearance = |pose: Pose| match footprint {
                     None => field.distance_m(pose.x, pose.y) - radius,
@@ -472,7 +399,7 @@ impl Run {
     /// The clearance of the robot at `pose` in the world (collisions and metrics): the disc's
     /// distance less its radius, or the exact polygon clearance of another footprint.
     pub fn clearance_at(&self, pose: Pose) -> f64 {
-        match &self.footprint {
+        match self.planner.footprint_shape() {
             None => self.world_field.distance_m(pose.x, pose.y) - self.params.robot_radius_m,
             Some(shape) => shape.clearance_m(&self.world, &self.world_field, pose),
         }
@@ -564,23 +491,32 @@ impl Run {
         }
     }
 
+    /// What the planner plans in: the known grid and its distance field.
+    pub fn known_world(&self) -> World<'_> {
+        World::new(self.known_grid(), self.field())
+    }
+
     /// The distance field of the world grid (used for collisions and the metrics).
     pub fn world_field(&self) -> &DistanceField {
         &self.world_field
     }
 
+    /// The goal position.
     pub fn goal(&self) -> [f64; 2] {
         self.goal
     }
 
+    /// The start pose.
     pub fn start(&self) -> Pose {
         self.start
     }
 
+    /// The run's parameters.
     pub fn params(&self) -> &Params {
         &self.params
     }
 
+    /// The fuzzy system of the weights.
     pub fn fuzzy(&self) -> &FuzzySystem {
         &self.fuzzy
     }

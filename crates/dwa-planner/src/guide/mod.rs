@@ -61,8 +61,9 @@ pub struct Aim {
     pub path_to_go_m: f64,
     /// Distance from the robot to the local goal (d of the goal term).
     pub local_goal_distance_m: f64,
-    /// Arc positions of the part of the path the path term measures against.
+    /// Arc position of the robot's projection on the path.
     pub path_from_m: f64,
+    /// Arc position of the local goal on the path.
     pub path_to_m: f64,
 }
 

@@ -1,14 +1,23 @@
 //! The paper's comparison (Tables 5–6): the original DWA with each fixed (β, γ) pair and the
-//! improved DWA, on one map.
+//! improved DWA, on one map, and the names the tables give their rows.
 
 use serde::{Deserialize, Serialize};
 
+use super::{Metrics, Run};
 use crate::fuzzy::FuzzySystem;
 use crate::grid::Grid;
 use crate::map::Map;
 use crate::params::{Improvements, Params};
 use crate::robot::Pose;
-use crate::run::{Metrics, Run};
+
+/// The paper's name for the improved planner's row in Tables 5–6.
+pub const IMPROVED_LABEL: &str = "dynamic weight";
+
+/// [`ExperimentRow::planner`] of the original planner's rows.
+pub const ORIGINAL_PLANNER: &str = "original";
+
+/// [`ExperimentRow::planner`] (and [`ExperimentRow::label`]) of the improved planner's row.
+pub const IMPROVED_PLANNER: &str = "improved";
 
 /// The fixed (β, γ) pairs of Tables 5–6.
 pub const PAPER_PAIRS: [(f64, f64); 5] =
@@ -25,7 +34,20 @@ pub struct ExperimentRow {
     pub beta: Option<f64>,
     /// The fixed γ (original rows only).
     pub gamma: Option<f64>,
+    /// The run's metrics (zeros and no outcome before it ran).
     pub metrics: Metrics,
+}
+
+impl ExperimentRow {
+    /// The row's name in the paper's tables: the fixed weights (`β = 0.8, γ = 0.3`), or
+    /// [`IMPROVED_LABEL`] for the improved planner.
+    pub fn table_label(&self) -> &str {
+        if self.planner == IMPROVED_PLANNER {
+            IMPROVED_LABEL
+        } else {
+            &self.label
+        }
+    }
 }
 
 /// The parameter sets of the table, with their rows' labels: every pair of [`PAPER_PAIRS`]
@@ -43,7 +65,7 @@ pub fn experiment_params(base: &Params) -> Vec<(ExperimentRow, Params)> {
         out.push((
             ExperimentRow {
                 label: format!("β = {beta}, γ = {gamma}"),
-                planner: "original".to_string(),
+                planner: ORIGINAL_PLANNER.to_string(),
                 beta: Some(beta),
                 gamma: Some(gamma),
                 metrics: empty_metrics(),
@@ -53,8 +75,8 @@ pub fn experiment_params(base: &Params) -> Vec<(ExperimentRow, Params)> {
     }
     out.push((
         ExperimentRow {
-            label: "improved".to_string(),
-            planner: "improved".to_string(),
+            label: IMPROVED_PLANNER.to_string(),
+            planner: IMPROVED_PLANNER.to_string(),
             beta: None,
             gamma: None,
             metrics: empty_metrics(),
@@ -104,25 +126,36 @@ pub fn try_experiment_on(
 
 /// The paper's table on `map`: [`PAPER_PAIRS`] with the original planner, then the improved
 /// planner, each run to its end from the map's start; everything but the planner choice
-/// from `base`.
-///
-/// When `base` or `fuzzy` is invalid no run can start: every row then has outcome `None`
-/// and zero metrics (use [`try_experiment`] to get the error).
-pub fn experiment(map: &Map, base: &Params, fuzzy: &FuzzySystem) -> Vec<ExperimentRow> {
-    match try_experiment(map, base, fuzzy) {
-        Ok(rows) => rows,
-        Err(_) => experiment_params(base)
-            .into_iter()
-            .map(|(row, _)| row)
-            .collect(),
-    }
-}
-
-/// [`experiment`], with the parameter error of the first row that cannot start.
+/// from `base`. Invalid parameters or fuzzy system: the error of the first row that cannot
+/// start.
 pub fn try_experiment(
     map: &Map,
     base: &Params,
     fuzzy: &FuzzySystem,
 ) -> Result<Vec<ExperimentRow>, crate::params::ParamError> {
     try_experiment_on(&map.grid, map.start, map.goal, base, fuzzy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_the_five_pairs_then_the_improved_planner_with_the_papers_labels() {
+        let rows = experiment_params(&Params::paper_improved());
+        let labels: Vec<&str> = rows.iter().map(|(row, _)| row.table_label()).collect();
+        assert_eq!(
+            labels,
+            [
+                "β = 0.8, γ = 0.3",
+                "β = 1.2, γ = 1.3",
+                "β = 1.7, γ = 0.4",
+                "β = 1.3, γ = 0.5",
+                "β = 0.5, γ = 0.3",
+                "dynamic weight",
+            ]
+        );
+        assert_eq!(rows[5].0.planner, "improved");
+        assert!(rows[..5].iter().all(|(row, _)| row.planner == "original"));
+    }
 }
