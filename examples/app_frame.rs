@@ -1,9 +1,9 @@
-//! The app's own work per frame with the dense window (issue 5, app side), headless.
+//! The app's own work per frame with the dense window, headless.
 //!
 //! `cargo run --release --example app_frame [-- FRAMES] [--views]`
 //!
 //! Builds the app on Map 1 with candidate capture on (the app always captures) and the dense
-//! window of SPEC §9 (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
+//! benchmark window (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
 //! each frame: one planner cycle, `App::ui` on a 1600 × 1000 headless egui context (this
 //! includes the canvas's scene building; velocity space is open under `--views`),
 //! tessellation, and the renderer's buffer preparation of that scene (`Renderer::prepare`
@@ -16,8 +16,8 @@
 
 use std::time::{Duration, Instant};
 
+use dwa_render::{headless_device, Renderer, Viewport};
 use dwa_studio::app::{build_app, AppOptions};
-use dwa_studio::render::{headless_device, Renderer, Viewport};
 
 const WIDTH_PT: f32 = 1600.0;
 const HEIGHT_PT: f32 = 1000.0;
@@ -130,9 +130,13 @@ fn main() {
             // The scene the canvas handed to the render bridge this frame.
             let scene = app.canvas.last_scene().cloned().unwrap_or_default();
             let viewport = Viewport {
-                size_pt: app.canvas.rect.map_or([WIDTH_PT, HEIGHT_PT], |r| {
-                    [r.width().max(1.0), r.height().max(1.0)]
-                }),
+                size_pt: app
+                    .canvas
+                    .rect
+                    .map_or([WIDTH_PT, HEIGHT_PT], |r| {
+                        [r.width().max(1.0), r.height().max(1.0)]
+                    })
+                    .into(),
                 pixels_per_point: 1.0,
             };
             renderer.prepare(

@@ -7,13 +7,15 @@ use std::sync::Arc;
 
 use egui::{PointerButton, Pos2, Rect, Sense, Stroke};
 
+use super::scene_from_run;
 use super::state::AppState;
 use crate::editor::{Preview, Tool};
-use crate::render::egui_bridge::PrepareReport;
-use crate::render::scene::{next_revision, robot_color};
-use crate::render::{
-    egui_bridge, scene_from_run, Camera, CandidatePath, DistanceImage, GoalMarker, GridImage,
-    PrepareStats, RobotMarker, Scene, StartMarker, Trail,
+use dwa_render::egui_bridge::PrepareReport;
+use dwa_render::glam::Vec2;
+use dwa_render::scene::{next_revision, robot_color};
+use dwa_render::{
+    egui_bridge, Camera, CandidatePath, DistanceImage, GoalMarker, GridImage, PrepareStats,
+    RobotMarker, Scene, StartMarker, Trail,
 };
 
 /// Free space around the map when it is fitted to the canvas, in points.
@@ -95,17 +97,22 @@ impl Canvas {
         let rect = self.rect?;
         let [x, y] = self
             .camera
-            .screen_from_world(world_m, [rect.width(), rect.height()]);
+            .screen_point(world_m, [rect.width(), rect.height()])
+            .to_array();
         Some(Pos2::new(rect.min.x + x, rect.min.y + y))
     }
 
     /// The world point under screen position `pos` (points).
     pub fn world_from_screen(&self, pos: Pos2) -> Option<[f64; 2]> {
         let rect = self.rect?;
-        Some(self.camera.world_from_screen(
-            [pos.x - rect.min.x, pos.y - rect.min.y],
-            [rect.width(), rect.height()],
-        ))
+        Some(
+            self.camera
+                .world_point(
+                    [pos.x - rect.min.x, pos.y - rect.min.y],
+                    [rect.width(), rect.height()],
+                )
+                .to_array(),
+        )
     }
 
     /// Shows the canvas in all of `ui`'s remaining space. `inspected` is the candidate shown
@@ -272,7 +279,7 @@ impl Canvas {
         // Hover: the cursor position for the status bar.
         state.cursor_world = response
             .hover_pos()
-            .map(|p| self.camera.world_from_screen(local(p), size));
+            .map(|p| self.camera.world_point(local(p), size).to_array());
 
         // Zoom at the cursor: the wheel, or a pinch / ctrl+wheel (egui's zoom delta).
         if let Some(p) = response.hover_pos() {
@@ -314,10 +321,9 @@ impl Canvas {
                 paths.get(index).map_or_else(Vec::new, |path| {
                     path.points_m
                         .iter()
-                        .map(|&[x, y]| {
-                            let [sx, sy] =
-                                camera.screen_from_world([f64::from(x), f64::from(y)], size);
-                            Pos2::new(rect.min.x + sx, rect.min.y + sy)
+                        .map(|&p| {
+                            let s = camera.screen_point(p.as_dvec2(), size);
+                            Pos2::new(rect.min.x + s.x, rect.min.y + s.y)
                         })
                         .collect()
                 })
@@ -359,7 +365,7 @@ impl Canvas {
         let local = |p: Pos2| [p.x - rect.min.x, p.y - rect.min.y];
 
         // Tools: the primary button.
-        let world_at = |p: Pos2| self.camera.world_from_screen(local(p), size);
+        let world_at = |p: Pos2| self.camera.world_point(local(p), size).to_array();
         if response.clicked_by(PointerButton::Primary) {
             if let Some(p) = response.interact_pointer_pos() {
                 let at = world_at(p);
@@ -443,7 +449,7 @@ impl Canvas {
         let painter = ui.painter_at(rect);
         let size = [rect.width(), rect.height()];
         let to_screen = |w: [f64; 2]| {
-            let [x, y] = self.camera.screen_from_world(w, size);
+            let [x, y] = self.camera.screen_point(w, size).to_array();
             Pos2::new(rect.min.x + x, rect.min.y + y)
         };
         let grid = &state.map.grid;
@@ -570,7 +576,7 @@ impl Canvas {
         scene.trails.push(Trail {
             points_m: run.trail()[..trail_end]
                 .iter()
-                .map(|p| [p.x as f32, p.y as f32])
+                .map(|p| Vec2::new(p.x as f32, p.y as f32))
                 .collect(),
             color: robot_color(0),
         });
@@ -579,7 +585,7 @@ impl Canvas {
             _ => run.pose(),
         };
         scene.robots.push(RobotMarker {
-            position_m: [pose.x as f32, pose.y as f32],
+            position_m: Vec2::new(pose.x as f32, pose.y as f32),
             heading_rad: pose.heading_rad as f32,
             radius_m: scene_from_run::marker_radius_m(run.params()),
             color: robot_color(0),
@@ -600,11 +606,11 @@ impl Canvas {
             add_compare_robot(&mut scene, other, state.selected_cycle);
         }
         scene.start = Some(StartMarker {
-            position_m: [state.map.start.x as f32, state.map.start.y as f32],
+            position_m: Vec2::new(state.map.start.x as f32, state.map.start.y as f32),
             heading_rad: state.map.start.heading_rad as f32,
         });
         scene.goal = Some(GoalMarker {
-            position_m: [state.map.goal[0] as f32, state.map.goal[1] as f32],
+            position_m: Vec2::new(state.map.goal[0] as f32, state.map.goal[1] as f32),
             tolerance_m: run.params().goal_tolerance_m as f32,
         });
         let scene = Arc::new(scene);
@@ -649,12 +655,12 @@ fn add_compare_robot(scene: &mut Scene, run: &dwa_planner::Run, shown: Option<us
     scene.trails.push(Trail {
         points_m: run.trail()[..trail_end]
             .iter()
-            .map(|p| [p.x as f32, p.y as f32])
+            .map(|p| Vec2::new(p.x as f32, p.y as f32))
             .collect(),
         color,
     });
     scene.robots.push(RobotMarker {
-        position_m: [pose.x as f32, pose.y as f32],
+        position_m: Vec2::new(pose.x as f32, pose.y as f32),
         heading_rad: pose.heading_rad as f32,
         radius_m: scene_from_run::marker_radius_m(run.params()),
         color,
@@ -683,8 +689,8 @@ pub fn pick_candidate(
         .collect();
     let nearest = distances.iter().flatten().copied().reduce(f64::min)?;
     let end_distance = |p: &CandidatePath| {
-        p.points_m.last().map_or(f64::INFINITY, |&[x, y]| {
-            (f64::from(x) - at_m[0]).hypot(f64::from(y) - at_m[1])
+        p.points_m.last().map_or(f64::INFINITY, |&end| {
+            (f64::from(end.x) - at_m[0]).hypot(f64::from(end.y) - at_m[1])
         })
     };
     let mut best: Option<(usize, f64)> = None;
@@ -702,9 +708,9 @@ pub fn pick_candidate(
 /// The distance from `at_m` to the polyline `points_m`, if it is at most `radius_m` (a
 /// bounding-box test skips paths that are far away, most of them). Squared distances inside,
 /// one square root at the end: hovering in the dense window tests 110 000 segments.
-fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Option<f64> {
+fn path_distance_m(points_m: &[Vec2], at_m: [f64; 2], radius_m: f64) -> Option<f64> {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for &[x, y] in points_m {
+    for &Vec2 { x, y } in points_m {
         lo = [lo[0].min(f64::from(x)), lo[1].min(f64::from(y))];
         hi = [hi[0].max(f64::from(x)), hi[1].max(f64::from(y))];
     }
@@ -716,7 +722,7 @@ fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Opti
         return None;
     }
     // Relative to `at_m`, so the cursor is the origin.
-    let local = |p: [f32; 2]| [f64::from(p[0]) - at_m[0], f64::from(p[1]) - at_m[1]];
+    let local = |p: Vec2| [f64::from(p.x) - at_m[0], f64::from(p.y) - at_m[1]];
     let mut best2 = match points_m.first() {
         Some(&p) => {
             let p = local(p);
@@ -743,11 +749,11 @@ fn path_distance_m(points_m: &[[f32; 2]], at_m: [f64; 2], radius_m: f64) -> Opti
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::CandidateKind;
+    use dwa_render::CandidateKind;
 
     fn path(points_m: Vec<[f32; 2]>) -> CandidatePath {
         CandidatePath {
-            points_m,
+            points_m: points_m.into_iter().map(Vec2::from).collect(),
             kind: CandidateKind::Admissible,
             score: 0.5,
         }

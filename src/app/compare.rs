@@ -1,4 +1,4 @@
-//! Compare mode (issue 7): the original DWA (Eq. 6, fixed β and γ) drives the same map
+//! Compare mode: the original DWA (Eq. 6, fixed β and γ) drives the same map
 //! beside the live run (by default the improved DWA of Eq. 9), stepped in lockstep, so a
 //! student sees the two robots, their trails, their plots and a Table-5-like metrics table
 //! side by side while they run.

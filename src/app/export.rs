@@ -1,4 +1,4 @@
-//! What the app exports, as plain functions the menus call (SPEC section 8, issue 8):
+//! What the app exports, as plain functions the menus call:
 //!
 //! - the per-cycle trace as CSV, the very format of `dwa-studio run --log` (the writer is the
 //!   command line's [`crate::cli::trace_csv`], not a copy);
@@ -16,8 +16,8 @@ use dwa_planner::{CycleRecord, ExperimentRow, FuzzySystem, Improvements, Metrics
 
 use crate::cli::experiment::IMPROVED_LABEL;
 use crate::cli::trace_csv::write_trace_csv;
-use crate::render::offscreen::{fit_camera, save_png, Offscreen};
-use crate::render::{Camera, Scene};
+use dwa_render::offscreen::{fit_camera, save_png, Offscreen};
+use dwa_render::{Camera, Scene};
 
 use super::App;
 
@@ -614,15 +614,12 @@ mod tests {
     #[test]
     fn canvas_pixels_scale_the_framing() {
         let frame = CanvasFrame {
-            camera: Camera {
-                center_m: [6.0, 6.0],
-                pixels_per_m: 40.0,
-            },
+            camera: Camera::new([6.0, 6.0], 40.0),
             size_pt: [300.0, 200.5],
         };
         let pixels = canvas_pixels(&frame, 2.0).expect("fits");
         assert_eq!((pixels.width_px, pixels.height_px), (600, 401));
-        assert_eq!(pixels.camera.center_m, [6.0, 6.0]);
+        assert_eq!(pixels.camera.center_m.to_array(), [6.0, 6.0]);
         assert_eq!(pixels.camera.pixels_per_m, 80.0);
         let empty = CanvasFrame {
             size_pt: [0.0, 10.0],
@@ -635,12 +632,12 @@ mod tests {
     fn canvas_and_window_png_exports_render_images() {
         let dir = temp_dir("png");
         let run = run_of(10);
-        let scene = crate::render::scene_from_run(&run, &crate::render::SceneOptions::default());
+        let scene = crate::app::scene_from_run::scene_from_run(
+            &run,
+            &crate::app::scene_from_run::SceneOptions::default(),
+        );
         let frame = CanvasFrame {
-            camera: Camera {
-                center_m: [6.0, 6.0],
-                pixels_per_m: 10.0,
-            },
+            camera: Camera::new([6.0, 6.0], 10.0),
             size_pt: [160.0, 90.0],
         };
         let canvas = dir.join("canvas.png");

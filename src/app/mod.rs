@@ -14,6 +14,7 @@ pub mod notices;
 pub mod offscreen_ui;
 pub mod playback;
 pub mod recovery;
+pub mod scene_from_run;
 pub mod settings;
 pub mod shell;
 pub mod state;
@@ -97,7 +98,7 @@ impl shell::ShellApp for App {
     }
 
     fn gpu_ready(&mut self, render_state: &egui_wgpu::RenderState) {
-        crate::render::egui_bridge::install(render_state);
+        dwa_render::egui_bridge::install(render_state);
     }
 
     fn frame_work(&mut self, work: Duration) {

@@ -2,8 +2,9 @@
 //! headless egui context for a few frames, is tessellated, and drawn by egui-wgpu (with the
 //! canvas through the render bridge) into a texture that is read back.
 
-use std::sync::{mpsc, Arc};
+use std::sync::Arc;
 
+use dwa_render::{draw_and_read_back, headless_device, OffscreenTarget};
 use image::RgbaImage;
 
 use super::App;
@@ -11,35 +12,19 @@ use super::App;
 /// The texture format of the offscreen window (read back as RGBA bytes).
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// A headless egui-wgpu render state (no window, no surface), configured from the
-/// environment like the rest of the app (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`).
+/// A headless egui-wgpu render state (no window, no surface) on the renderer's headless
+/// device, configured from the environment like the rest of the app (`WGPU_BACKEND`,
+/// `WGPU_ADAPTER_NAME`).
 pub fn headless_render_state() -> Result<egui_wgpu::RenderState, String> {
-    let instance =
-        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-        power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
-        ..wgpu::RequestAdapterOptions::default()
-    }))
-    .map_err(|e| {
-        crate::render::GpuError::NoAdapter {
-            detail: e.to_string(),
-        }
-        .to_string()
-    })?;
-    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-        label: Some("dwa-studio offscreen ui"),
-        required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
-        ..wgpu::DeviceDescriptor::default()
-    }))
-    .map_err(|e| format!("the graphics adapter refused a device: {e}"))?;
+    let gpu = headless_device().map_err(|e| e.to_string())?;
     let renderer =
-        egui_wgpu::Renderer::new(&device, FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
+        egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
     Ok(egui_wgpu::RenderState {
-        available_adapters: vec![adapter.clone()],
-        adapter,
-        instance,
-        device,
-        queue,
+        available_adapters: vec![gpu.adapter.clone()],
+        adapter: gpu.adapter,
+        instance: gpu.instance,
+        device: gpu.device,
+        queue: gpu.queue,
         target_format: FORMAT,
         renderer: Arc::new(egui::epaint::mutex::RwLock::new(renderer)),
     })
@@ -66,7 +51,7 @@ pub fn render_app_ui(
     } else {
         1.0
     };
-    crate::render::egui_bridge::install(&rs);
+    dwa_render::egui_bridge::install(&rs);
     let ctx = egui::Context::default();
     let size_pt = egui::vec2(width_px as f32 / ppp, height_px as f32 / ppp);
     let frame_dt_s = 1.0 / 60.0;
@@ -97,7 +82,7 @@ pub fn render_app_ui(
     let Some(output) = last else {
         return Err("no frame was drawn".to_string());
     };
-    let image = draw_and_read_back(&rs, &ctx, &output, width_px, height_px);
+    let image = draw_window(&rs, &ctx, &output, width_px, height_px);
     free_textures(&rs, output);
     image
 }
@@ -109,7 +94,7 @@ fn free_textures(rs: &egui_wgpu::RenderState, mut output: egui::FullOutput) {
     }
 }
 
-fn draw_and_read_back(
+fn draw_window(
     rs: &egui_wgpu::RenderState,
     ctx: &egui::Context,
     output: &egui::FullOutput,
@@ -121,108 +106,28 @@ fn draw_and_read_back(
         pixels_per_point: output.pixels_per_point,
     };
     let primitives = ctx.tessellate(output.shapes.clone(), output.pixels_per_point);
-    let size = wgpu::Extent3d {
+    let target = OffscreenTarget {
+        format: FORMAT,
         width: width_px,
         height: height_px,
-        depth_or_array_layers: 1,
+        clear: wgpu::Color::BLACK,
     };
-    let texture = rs.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("offscreen window"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    // Texture-to-buffer rows start at multiples of 256 bytes.
-    let row = width_px * 4;
-    let padded_row =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let readback = rs.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("offscreen window readback"),
-        size: u64::from(padded_row) * u64::from(height_px),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = rs
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("offscreen window"),
-        });
-    let user_buffers = {
-        let mut renderer = rs.renderer.write();
-        let buffers =
-            renderer.update_buffers(&rs.device, &rs.queue, &mut encoder, &primitives, &screen);
-        let mut pass = encoder
-            .begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("offscreen egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                    depth_slice: None,
-                })],
-                ..Default::default()
-            })
-            .forget_lifetime();
-        renderer.render(&mut pass, &primitives, &screen);
-        drop(pass);
-        buffers
-    };
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
+    let renderer = &rs.renderer;
+    let mut image = draw_and_read_back(
+        &rs.device,
+        &rs.queue,
+        target,
+        |encoder| {
+            renderer
+                .write()
+                .update_buffers(&rs.device, &rs.queue, encoder, &primitives, &screen)
         },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row),
-                rows_per_image: Some(height_px),
-            },
-        },
-        size,
-    );
-    rs.queue.submit(
-        user_buffers
-            .into_iter()
-            .chain(std::iter::once(encoder.finish())),
-    );
-    let (sender, receiver) = mpsc::channel();
-    readback.map_async(wgpu::MapMode::Read, .., move |result| {
-        // Nobody to tell if the receiver is gone.
-        let _ = sender.send(result);
-    });
-    rs.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| format!("reading the window back failed: {e}"))?;
-    receiver
-        .recv()
-        .map_err(|e| format!("reading the window back failed: {e}"))?
-        .map_err(|e| format!("reading the window back failed: {e}"))?;
-    let mut pixels = Vec::with_capacity(row as usize * height_px as usize);
-    {
-        let mapped = readback
-            .get_mapped_range(..)
-            .map_err(|e| format!("reading the window back failed: {e}"))?;
-        for line in mapped.chunks_exact(padded_row as usize) {
-            pixels.extend_from_slice(&line[..row as usize]);
-        }
-    }
-    readback.unmap();
+        |pass| renderer.read().render(pass, &primitives, &screen),
+    )
+    .map_err(|e| format!("reading the window back failed: {e}"))?;
     // egui draws with premultiplied alpha onto an opaque clear: the window is opaque.
-    for px in pixels.chunks_exact_mut(4) {
-        px[3] = 255;
+    for px in image.pixels_mut() {
+        px.0[3] = 255;
     }
-    RgbaImage::from_raw(width_px, height_px, pixels)
-        .ok_or_else(|| "the read-back image has the wrong size".to_string())
+    Ok(image)
 }

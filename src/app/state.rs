@@ -60,7 +60,7 @@ pub struct AppState {
     pub map_revision: u64,
     /// Where unsaved edits are autosaved (`None` in tests: no autosave).
     pub recovery: Option<Recovery>,
-    /// Compare mode: the original planner's run beside `run` (issue 7).
+    /// Compare mode: the original planner's run beside `run`.
     pub compare: Compare,
     /// Bumped whenever `run` is replaced (reset, new map), so caches of its cycles (the
     /// canvas's candidate paths) know that cycle `i` is another cycle now.

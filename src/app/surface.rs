@@ -4,7 +4,7 @@
 //! actions out; keeping the decisions here lets tests cover every case without a window or
 //! a GPU.
 //!
-//! The cases (issue 6, "the window survives what windows do"):
+//! The cases:
 //! - minimised (a zero-size window): no `configure` with 0 × 0 (wgpu refuses it), no draw;
 //! - resized: configure to the new size before the next frame;
 //! - `Outdated`: configure again and retry; `Lost`: recreate the surface and retry;

@@ -1,4 +1,4 @@
-//! `dwa-studio bench`: the planner timings of SPEC section 9 (measured by
+//! `dwa-studio bench`: the planner timings (measured by
 //! [`dwa_planner::bench`]), as a table or one JSON object.
 
 use clap::Args;
@@ -9,7 +9,7 @@ use super::{print_stdout, CliError};
 /// Flags of `dwa-studio bench`.
 #[derive(Clone, Debug, Args)]
 pub struct BenchArgs {
-    /// Print one JSON object (the figures of SPEC section 9) instead of the table.
+    /// Print one JSON object (every figure) instead of the table.
     #[arg(long)]
     pub json: bool,
 
@@ -19,8 +19,7 @@ pub struct BenchArgs {
     pub quick: bool,
 }
 
-/// The report as one JSON object: exactly the keys of SPEC section 9 (plus
-/// `cycle_many_obstacles_us`).
+/// The report as one JSON object: one key per figure.
 pub fn report_json(report: &BenchReport) -> Result<String, CliError> {
     serde_json::to_string_pretty(report)
         .map_err(|error| CliError::failure(format!("cannot encode JSON: {error}")))

@@ -1,4 +1,4 @@
-//! `dwa-studio convert IN OUT`: between the map formats, by file extension (SPEC section 8).
+//! `dwa-studio convert IN OUT`: between the map formats, by file extension.
 
 use std::path::PathBuf;
 

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::path::Path;
 
-/// Exit code for bad input: an unreadable or malformed file, a bad flag value (SPEC section 8).
+/// Exit code for bad input: an unreadable or malformed file, a bad flag value.
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit code for a failed check (a soak violation) or a missing capability (no GPU adapter).
 pub const EXIT_FAILURE: u8 = 1;
@@ -54,7 +54,7 @@ impl From<super::maps::MapError> for CliError {
     }
 }
 
-/// Errors must stay on one line (SPEC section 8): fold any line breaks a library put in.
+/// Errors must stay on one line: fold any line breaks a library put in.
 fn one_line(message: String) -> String {
     if !message.contains('\n') {
         return message;

@@ -1,4 +1,4 @@
-//! `dwa-studio experiment`: the paper's Tables 5–6 for one map (SPEC section 8).
+//! `dwa-studio experiment`: the paper's Tables 5–6 for one map.
 //!
 //! Six runs: the original planner with each fixed (β, γ) pair of the paper, and the improved
 //! planner ("dynamic weight"). They are independent, so they run in parallel; each run is

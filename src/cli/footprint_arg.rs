@@ -1,4 +1,4 @@
-//! `--footprint`: the robot's shape on the command line (issue 9).
+//! `--footprint`: the robot's shape on the command line.
 //!
 //! Short forms for typing, and the RON form of parameter and settings files for pasting:
 //!

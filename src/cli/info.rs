@@ -1,4 +1,4 @@
-//! `dwa-studio info`: what a map holds (SPEC section 8).
+//! `dwa-studio info`: what a map holds.
 
 use std::fmt::Write as _;
 
@@ -41,7 +41,7 @@ pub struct GoalInfo {
     pub y: f64,
 }
 
-/// The JSON object of `info --json`: exactly SPEC's keys.
+/// The JSON object of `info --json`, with fixed keys.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MapInfo {
     /// Cells along x.

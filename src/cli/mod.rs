@@ -1,4 +1,4 @@
-//! The `dwa-studio` command line (SPEC section 8): one file per command.
+//! The `dwa-studio` command line: one file per command.
 //!
 //! Every command returns `Result<(), CliError>`; [`main`] turns an error into one line on
 //! stderr and the exit code it carries (2 for bad input, 1 for a failed check or a missing
@@ -66,7 +66,7 @@ pub enum Command {
     Convert(convert::ConvertArgs),
     /// Headless GPU render of a run to a PNG: the map, the robot, its trail and the last cycle's candidates.
     Render(render::RenderArgs),
-    /// The planner timings of SPEC section 9.
+    /// Planner timings: planning cycles and distance-field builds.
     Bench(bench::BenchArgs),
     /// Soak test: N random maps, both planners; fails on any panic, NaN or broken invariant.
     Soak(soak::SoakArgs),
@@ -111,7 +111,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
 }
 
 /// `--help` and `--version` print as clap prints them (exit 0); every real parse error becomes
-/// the one-line error of SPEC section 8 with exit code 2.
+/// a one-line error with exit code 2.
 fn report_clap_error(error: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match error.kind() {

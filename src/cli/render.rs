@@ -1,4 +1,4 @@
-//! `dwa-studio render`: a headless GPU render of a run to a PNG (SPEC section 8).
+//! `dwa-studio render`: a headless GPU render of a run to a PNG.
 //!
 //! Loads the map, runs N cycles with candidate capture on, and draws the map, the robot, its
 //! trail and every candidate of the last cycle with the app's own renderer, offscreen.
@@ -11,8 +11,9 @@ use dwa_planner::{FuzzySystem, Params};
 use super::args::MapArgs;
 use super::run::{planner_setup, start_run, PlannerArgs};
 use super::{print_stdout, CliError};
+use crate::app::scene_from_run::{render_run_png, SceneOptions};
 use crate::app::{build_app, render_app_ui, AppOptions};
-use crate::render::{render_run_png, save_png, RenderError, SceneOptions};
+use dwa_render::{save_png, RenderError};
 
 /// Largest image side accepted on the command line; the GPU's own limit may be lower and is
 /// checked by the renderer.

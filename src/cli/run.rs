@@ -1,4 +1,4 @@
-//! `dwa-studio run`: one headless run; prints the metrics (SPEC section 8).
+//! `dwa-studio run`: one headless run; prints the metrics.
 
 use std::path::{Path, PathBuf};
 
@@ -153,9 +153,9 @@ pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> 
     })
 }
 
-/// The JSON object of one run: SPEC section 6's metric names, `planner`, and `beta`, `gamma`
-/// where they are fixed. Written out field by field so that the keys stay exactly SPEC's even
-/// if `Metrics` grows.
+/// The JSON object of one run: the metric names, `planner`, and `beta`, `gamma` where they
+/// are fixed. Written out field by field so that the keys stay exactly these even if
+/// `Metrics` grows.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
     /// `reached`, `collided`, `stuck` or `timeout`.

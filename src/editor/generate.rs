@@ -5,7 +5,7 @@ use dwa_planner::{Grid, Pose};
 
 use super::Map;
 
-/// The largest grid side the app accepts (SPEC: maps above 4096 × 4096 cells are refused).
+/// The largest grid side the app accepts (maps above 4096 × 4096 cells are refused).
 pub const MAX_CELLS_PER_SIDE: usize = 4096;
 
 /// Cells around the start and goal that random obstacles leave free, in metres.

@@ -1,4 +1,5 @@
-//! The map editor: one file per tool and an undo history. Tools turn pointer gestures (in
+//! The map editor: one file per tool (erasing is the paint stroke with free cells, in
+//! [`paint`]) and an undo history. Tools turn pointer gestures (in
 //! world coordinates: the canvas converts with the camera first) into map changes; every
 //! finished gesture becomes one [`history::Edit`].
 //!
@@ -6,7 +7,6 @@
 //! run. It changes a [`Map`] and reports what changed ([`history::EditEffect`]); the app
 //! forwards that to the live run and records the edit.
 
-pub mod erase;
 pub mod generate;
 pub mod goal;
 pub mod history;

@@ -1,11 +1,11 @@
 //! The colours every panel shares, so that β, γ, θ (and α) read as the same thing everywhere:
 //! in the gauges, the rule table, the plots, the fuzzy views and the candidate inspector.
 //! Candidate colours (score, colliding, refused, chosen) are the canvas's
-//! (`crate::render::palette`), so the velocity space and the canvas agree.
+//! (`dwa_render::palette`), so the velocity space and the canvas agree.
 
 use egui::Color32;
 
-use crate::render::palette as canvas;
+use dwa_render::palette as canvas;
 
 /// An opaque egui colour from the canvas's sRGB bytes (alpha dropped).
 const fn rgb(c: canvas::Rgba8) -> Color32 {
@@ -58,7 +58,7 @@ pub fn output_color(index: usize) -> Color32 {
 }
 
 /// The colour of a candidate with normalised score `t` (0 worst, 1 best of its cycle): the
-/// canvas's own scale ([`crate::render::palette::score_color`]), so a sample in the velocity
+/// canvas's own scale ([`dwa_render::palette::score_color`]), so a sample in the velocity
 /// space has the colour of its trajectory on the canvas.
 pub fn candidate_color(t: f64) -> Color32 {
     let [r, g, b, _] = canvas::score_color(t as f32);

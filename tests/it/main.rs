@@ -1,0 +1,17 @@
+//! The integration tests of the `dwa-studio` package, in one test binary (one link of the GPU
+//! and UI stack instead of one per file). One module per area; `common` holds the shared
+//! helpers. Run one area with `cargo test --test it render::`.
+//!
+//! `tests/window.rs` (the real window under Xvfb) stays a binary of its own.
+
+mod cli;
+mod common;
+mod compare;
+mod dependencies;
+mod export;
+mod inspect;
+mod panels;
+mod reliability_cli;
+mod render;
+mod shaders;
+mod ui;
