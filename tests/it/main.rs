@@ -15,3 +15,4 @@ mod reliability_cli;
 mod render;
 mod shaders;
 mod ui;
+mod unused_dependencies;
