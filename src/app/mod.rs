@@ -9,7 +9,7 @@ pub mod canvas;
 pub mod compare;
 pub mod export;
 pub mod file_dialog;
-pub mod layout;
+pub mod frame;
 pub mod notices;
 pub mod offscreen_ui;
 pub mod playback;
@@ -25,7 +25,7 @@ use std::time::Duration;
 
 use dwa_planner::Pose;
 
-pub use layout::App;
+pub use frame::App;
 pub use offscreen_ui::render_app_ui;
 pub use state::AppState;
 
