@@ -1,5 +1,5 @@
 //! The planner panel: preset (original / improved), the three improvements as switches, and
-//! every parameter of the paper's Tables 2–4 plus what the SPEC adds (l, k, fixed weights,
+//! every parameter of the paper's Tables 2–4 plus what the app adds (l, k, fixed weights,
 //! footprint, tolerances, sensor range, normalisation, angular admissibility).
 //!
 //! Every control has a range chosen so that no combination it allows fails
@@ -115,100 +115,354 @@ fn preset_ui(ui: &mut Ui, params: &mut Params) {
         .on_hover_text(help::SWITCH_FUZZY);
 }
 
-/// One labelled row of a parameter grid: the label (with its help text) and a drag value
-/// named by the label, clamped to `range`.
-fn number_row(
+/// One number of a parameter grid: a label (with its help text) and a drag value named by
+/// the label. The rows of each grid are a table ([`WEIGHT_ROWS`], [`ROBOT_ROWS`], …) over
+/// the value they edit (`T`: the [`Params`], or the sides of a rectangle footprint).
+struct NumberRow<T> {
+    label: &'static str,
+    hint: &'static str,
+    /// The suffix shown after the value (`""`: none).
+    unit: &'static str,
+    /// The value is stored in radians and shown in degrees (`range` and `speed` in degrees).
+    degrees: bool,
+    /// Where the value lives.
+    value: fn(&mut T) -> &mut f64,
+    /// The values allowed, in the shown unit, from the target as it is when the row is shown
+    /// and as it was when the grid began (earlier rows of the grid may have changed it).
+    range: fn(&T, &T) -> RangeInclusive<f64>,
+    /// Drag speed, in the shown unit per point.
+    speed: f64,
+    /// Whether the value can be edited (it is shown greyed out otherwise).
+    enabled: fn(&T) -> bool,
+}
+
+fn always<T>(_: &T) -> bool {
+    true
+}
+
+/// Shows `rows` of a grid over `target`, one grid row each.
+fn number_rows<T: Clone>(ui: &mut Ui, rows: &[NumberRow<T>], target: &mut T) {
+    let at_start = target.clone();
+    for row in rows {
+        let range = (row.range)(target, &at_start);
+        let enabled = (row.enabled)(target);
+        let value = (row.value)(target);
+        if row.degrees {
+            degrees_row(ui, row, value, range);
+        } else {
+            number_row(ui, row, value, range, enabled);
+        }
+    }
+}
+
+/// A row whose value is shown as it is stored, clamped to `range`.
+fn number_row<T>(
     ui: &mut Ui,
-    (label, hint): (&str, &str),
+    row: &NumberRow<T>,
     value: &mut f64,
     range: RangeInclusive<f64>,
-    speed: f64,
-    unit: &str,
     enabled: bool,
 ) {
-    let label_response = ui.label(label).on_hover_text(hint);
-    let drag = DragValue::new(value).range(range).speed(speed).suffix(unit);
+    let label_response = ui.label(row.label).on_hover_text(row.hint);
+    let drag = DragValue::new(value)
+        .range(range)
+        .speed(row.speed)
+        .suffix(row.unit);
     ui.add_enabled(enabled, drag)
         .labelled_by(label_response.id)
-        .on_hover_text(hint);
+        .on_hover_text(row.hint);
     ui.end_row();
 }
 
-/// Like [`number_row`] for an angle or angular rate stored in radians and shown in degrees.
+/// A row for an angle or angular rate stored in radians and shown in degrees.
 ///
 /// The value is written back only when it changed by more than rounding, so converting
 /// back and forth can never report a change the user did not make.
-fn degrees_row(
+fn degrees_row<T>(
     ui: &mut Ui,
-    label: &str,
-    hint: &str,
+    row: &NumberRow<T>,
     radians: &mut f64,
     range_deg: RangeInclusive<f64>,
-    speed_deg: f64,
-    unit: &str,
 ) {
-    let label_response = ui.label(label).on_hover_text(hint);
+    let label_response = ui.label(row.label).on_hover_text(row.hint);
     let old_deg = radians.to_degrees();
     let mut deg = old_deg;
     ui.add(
         DragValue::new(&mut deg)
             .range(range_deg)
-            .speed(speed_deg)
-            .suffix(unit),
+            .speed(row.speed)
+            .suffix(row.unit),
     )
     .labelled_by(label_response.id)
-    .on_hover_text(hint);
+    .on_hover_text(row.hint);
     if (deg - old_deg).abs() > 1e-9 * old_deg.abs().max(1.0) {
         *radians = deg.to_radians();
     }
     ui.end_row();
 }
 
+/// The range of every weight.
+fn weight_range(_: &Params, _: &Params) -> RangeInclusive<f64> {
+    0.0..=5.0
+}
+
+/// A weight in the usual range of the paper's weights.
+const fn weight_row(
+    label: &'static str,
+    hint: &'static str,
+    value: fn(&mut Params) -> &mut f64,
+    enabled: fn(&Params) -> bool,
+) -> NumberRow<Params> {
+    NumberRow {
+        label,
+        hint,
+        unit: "",
+        degrees: false,
+        value,
+        range: weight_range,
+        speed: 0.01,
+        enabled,
+    }
+}
+
+/// The weights of Eqs. (6) and (9); the fixed ones are greyed out while the fuzzy
+/// controller sets them.
+const WEIGHT_ROWS: [NumberRow<Params>; 4] = [
+    weight_row("α heading", help::ALPHA, |p| &mut p.alpha, always),
+    weight_row(
+        "β clearance (fixed)",
+        help::BETA_FIXED,
+        |p| &mut p.beta,
+        |p| !p.improvements.fuzzy_weights,
+    ),
+    weight_row(
+        "γ velocity (fixed)",
+        help::GAMMA_FIXED,
+        |p| &mut p.gamma,
+        |p| !p.improvements.fuzzy_weights,
+    ),
+    weight_row(
+        "θ goal (fixed)",
+        help::THETA_FIXED,
+        |p| &mut p.theta,
+        |p| p.improvements.goal_term && !p.improvements.fuzzy_weights,
+    ),
+];
+
+/// The robot of Table 2. Each limit's range keeps it on the right side of its partner, so
+/// v min ≤ v max and ω min ≤ ω max whatever is dragged.
+const ROBOT_ROWS: [NumberRow<Params>; 7] = [
+    NumberRow {
+        label: "v max",
+        hint: help::V_MAX,
+        unit: " m/s",
+        degrees: false,
+        value: |p| &mut p.v_max_mps,
+        range: |p, _| p.v_min_mps.max(0.05)..=5.0,
+        speed: 0.01,
+        enabled: always,
+    },
+    NumberRow {
+        label: "v min",
+        hint: help::V_MIN,
+        unit: " m/s",
+        degrees: false,
+        value: |p| &mut p.v_min_mps,
+        range: |p, at_start| -2.0..=at_start.v_max_mps.min(p.v_max_mps),
+        speed: 0.01,
+        enabled: always,
+    },
+    NumberRow {
+        label: "ω max",
+        hint: help::OMEGA_MAX,
+        unit: " °/s",
+        degrees: true,
+        value: |p| &mut p.omega_max_radps,
+        range: |p, _| p.omega_min_radps.to_degrees().max(1.0)..=360.0,
+        speed: 0.5,
+        enabled: always,
+    },
+    NumberRow {
+        label: "ω min",
+        hint: help::OMEGA_MIN,
+        unit: " °/s",
+        degrees: true,
+        value: |p| &mut p.omega_min_radps,
+        range: |p, _| -360.0..=p.omega_max_radps.to_degrees(),
+        speed: 0.5,
+        enabled: always,
+    },
+    NumberRow {
+        label: "a_v linear accel.",
+        hint: help::ACCEL_V,
+        unit: " m/s²",
+        degrees: false,
+        value: |p| &mut p.accel_v_mps2,
+        range: |_, _| 0.01..=2.0,
+        speed: 0.01,
+        enabled: always,
+    },
+    NumberRow {
+        label: "a_ω angular accel.",
+        hint: help::ACCEL_OMEGA,
+        unit: " °/s²",
+        degrees: true,
+        value: |p| &mut p.accel_omega_radps2,
+        range: |_, _| 1.0..=360.0,
+        speed: 0.5,
+        enabled: always,
+    },
+    NumberRow {
+        label: "robot radius",
+        hint: help::ROBOT_RADIUS,
+        unit: " m",
+        degrees: false,
+        value: |p| &mut p.robot_radius_m,
+        range: |_, _| 0.05..=1.0,
+        speed: 0.005,
+        enabled: always,
+    },
+];
+
+/// The sides of a rectangle footprint, as `[length, width, centre offset]` in metres.
+const RECTANGLE_ROWS: [NumberRow<[f64; 3]>; 3] = [
+    NumberRow {
+        label: "footprint length",
+        hint: FOOTPRINT_HINT,
+        unit: " m",
+        degrees: false,
+        value: |r| &mut r[0],
+        range: |_, _| 0.05..=2.0,
+        speed: 0.005,
+        enabled: always,
+    },
+    NumberRow {
+        label: "footprint width",
+        hint: FOOTPRINT_HINT,
+        unit: " m",
+        degrees: false,
+        value: |r| &mut r[1],
+        range: |_, _| 0.05..=2.0,
+        speed: 0.005,
+        enabled: always,
+    },
+    NumberRow {
+        label: "centre offset",
+        hint: OFFSET_HINT,
+        unit: " m",
+        degrees: false,
+        value: |r| &mut r[2],
+        // A shorter length clamps the offset into the new range.
+        range: |r, _| -0.5 * r[0]..=0.5 * r[0],
+        speed: 0.005,
+        enabled: always,
+    },
+];
+
+/// Sampling of Table 3. The window spans 2·a·dt on each axis; the resolutions keep the
+/// samples per axis bounded, so the candidate count stays below the planner's limit
+/// whatever else is set.
+const SAMPLING_ROWS: [NumberRow<Params>; 4] = [
+    NumberRow {
+        label: "dt control cycle",
+        hint: help::DT,
+        unit: " s",
+        degrees: false,
+        value: |p| &mut p.dt_s,
+        range: |_, _| 0.01..=0.5,
+        speed: 0.005,
+        enabled: always,
+    },
+    NumberRow {
+        label: "prediction time",
+        hint: help::PREDICT_TIME,
+        unit: " s",
+        degrees: false,
+        value: |p| &mut p.predict_time_s,
+        range: |p, _| p.dt_s..=10.0,
+        speed: 0.05,
+        enabled: always,
+    },
+    NumberRow {
+        label: "v resolution",
+        hint: help::V_RESOLUTION,
+        unit: " m/s",
+        degrees: false,
+        value: |p| &mut p.v_resolution_mps,
+        range: |p, _| {
+            let v_span = 2.0 * p.accel_v_mps2 * p.dt_s;
+            (v_span / MAX_AXIS_SAMPLES).max(0.001)..=0.5
+        },
+        speed: 0.001,
+        enabled: always,
+    },
+    NumberRow {
+        label: "ω resolution",
+        hint: help::OMEGA_RESOLUTION,
+        unit: " °/s",
+        degrees: true,
+        value: |p| &mut p.omega_resolution_radps,
+        range: |p, _| {
+            let w_span_deg = (2.0 * p.accel_omega_radps2 * p.dt_s).to_degrees();
+            (w_span_deg / MAX_AXIS_SAMPLES).max(0.05)..=30.0
+        },
+        speed: 0.05,
+        enabled: always,
+    },
+];
+
+/// The cost terms' coefficients; each is greyed out while its improvement is off.
+const COST_ROWS: [NumberRow<Params>; 3] = [
+    NumberRow {
+        label: "l velocity-change penalty",
+        hint: help::L_PENALTY,
+        unit: "",
+        degrees: false,
+        value: |p| &mut p.l_penalty,
+        range: |_, _| 0.0..=0.99,
+        speed: 0.01,
+        enabled: |p| p.improvements.smooth_velocity,
+    },
+    NumberRow {
+        label: "k goal coefficient",
+        hint: help::K_GOAL,
+        unit: "",
+        degrees: false,
+        value: |p| &mut p.k_goal,
+        range: |_, _| 0.0..=10.0,
+        speed: 0.01,
+        enabled: |p| p.improvements.goal_term,
+    },
+    NumberRow {
+        label: "dist cap",
+        hint: help::DIST_CAP,
+        unit: " m",
+        degrees: false,
+        value: |p| &mut p.dist_cap_m,
+        range: |_, _| 0.1..=10.0,
+        speed: 0.05,
+        enabled: always,
+    },
+];
+
+/// The run's own numbers (the rest of its grid is not a plain number).
+const RUN_ROWS: [NumberRow<Params>; 1] = [NumberRow {
+    label: "goal tolerance",
+    hint: help::GOAL_TOLERANCE,
+    unit: " m",
+    degrees: false,
+    value: |p| &mut p.goal_tolerance_m,
+    range: |_, _| 0.05..=2.0,
+    speed: 0.01,
+    enabled: always,
+}];
+
 fn weights_ui(ui: &mut Ui, params: &mut Params) {
-    let fuzzy = params.improvements.fuzzy_weights;
-    let goal = params.improvements.goal_term;
     Grid::new("params_weights")
         .num_columns(2)
         .striped(true)
-        .show(ui, |ui| {
-            number_row(
-                ui,
-                ("α heading", help::ALPHA),
-                &mut params.alpha,
-                0.0..=5.0,
-                0.01,
-                "",
-                true,
-            );
-            number_row(
-                ui,
-                ("β clearance (fixed)", help::BETA_FIXED),
-                &mut params.beta,
-                0.0..=5.0,
-                0.01,
-                "",
-                !fuzzy,
-            );
-            number_row(
-                ui,
-                ("γ velocity (fixed)", help::GAMMA_FIXED),
-                &mut params.gamma,
-                0.0..=5.0,
-                0.01,
-                "",
-                !fuzzy,
-            );
-            number_row(
-                ui,
-                ("θ goal (fixed)", help::THETA_FIXED),
-                &mut params.theta,
-                0.0..=5.0,
-                0.01,
-                "",
-                goal && !fuzzy,
-            );
-        });
-    if fuzzy {
+        .show(ui, |ui| number_rows(ui, &WEIGHT_ROWS, params));
+    if params.improvements.fuzzy_weights {
         ui.weak("β, γ, θ come from the fuzzy controller each cycle.");
     }
 }
@@ -217,74 +471,7 @@ fn robot_ui(ui: &mut Ui, params: &mut Params) {
     Grid::new("params_robot")
         .num_columns(2)
         .striped(true)
-        .show(ui, |ui| {
-            let v_max = params.v_max_mps;
-            number_row(
-                ui,
-                ("v max", help::V_MAX),
-                &mut params.v_max_mps,
-                params.v_min_mps.max(0.05)..=5.0,
-                0.01,
-                " m/s",
-                true,
-            );
-            number_row(
-                ui,
-                ("v min", help::V_MIN),
-                &mut params.v_min_mps,
-                -2.0..=v_max.min(params.v_max_mps),
-                0.01,
-                " m/s",
-                true,
-            );
-            let omega_min_deg = params.omega_min_radps.to_degrees();
-            degrees_row(
-                ui,
-                "ω max",
-                help::OMEGA_MAX,
-                &mut params.omega_max_radps,
-                omega_min_deg.max(1.0)..=360.0,
-                0.5,
-                " °/s",
-            );
-            let omega_max_deg = params.omega_max_radps.to_degrees();
-            degrees_row(
-                ui,
-                "ω min",
-                help::OMEGA_MIN,
-                &mut params.omega_min_radps,
-                -360.0..=omega_max_deg,
-                0.5,
-                " °/s",
-            );
-            number_row(
-                ui,
-                ("a_v linear accel.", help::ACCEL_V),
-                &mut params.accel_v_mps2,
-                0.01..=2.0,
-                0.01,
-                " m/s²",
-                true,
-            );
-            degrees_row(
-                ui,
-                "a_ω angular accel.",
-                help::ACCEL_OMEGA,
-                &mut params.accel_omega_radps2,
-                1.0..=360.0,
-                0.5,
-                " °/s²",
-            );
-            number_row(
-                ui,
-                ("robot radius", help::ROBOT_RADIUS),
-                &mut params.robot_radius_m,
-                0.05..=1.0,
-                0.005,
-                " m",
-                true,
-            );
-        });
+        .show(ui, |ui| number_rows(ui, &ROBOT_ROWS, params));
 }
 
 /// Hover text of the footprint choice.
@@ -359,41 +546,12 @@ fn footprint_ui(ui: &mut Ui, params: &mut Params) {
             width_m,
             center_offset_m,
         } => {
+            let mut sides = [*length_m, *width_m, *center_offset_m];
             Grid::new("params_footprint")
                 .num_columns(2)
                 .striped(true)
-                .show(ui, |ui| {
-                    number_row(
-                        ui,
-                        ("footprint length", FOOTPRINT_HINT),
-                        length_m,
-                        0.05..=2.0,
-                        0.005,
-                        " m",
-                        true,
-                    );
-                    number_row(
-                        ui,
-                        ("footprint width", FOOTPRINT_HINT),
-                        width_m,
-                        0.05..=2.0,
-                        0.005,
-                        " m",
-                        true,
-                    );
-                    let half = 0.5 * *length_m;
-                    // A shorter length may leave the old offset outside the new range.
-                    *center_offset_m = center_offset_m.clamp(-half, half);
-                    number_row(
-                        ui,
-                        ("centre offset", OFFSET_HINT),
-                        center_offset_m,
-                        -half..=half,
-                        0.005,
-                        " m",
-                        true,
-                    );
-                });
+                .show(ui, |ui| number_rows(ui, &RECTANGLE_ROWS, &mut sides));
+            [*length_m, *width_m, *center_offset_m] = sides;
         }
         Footprint::Polygon { vertices_m } => polygon_ui(ui, vertices_m),
     }
@@ -548,51 +706,7 @@ fn sampling_ui(ui: &mut Ui, params: &mut Params) {
     Grid::new("params_sampling")
         .num_columns(2)
         .striped(true)
-        .show(ui, |ui| {
-            number_row(
-                ui,
-                ("dt control cycle", help::DT),
-                &mut params.dt_s,
-                0.01..=0.5,
-                0.005,
-                " s",
-                true,
-            );
-            let dt = params.dt_s;
-            number_row(
-                ui,
-                ("prediction time", help::PREDICT_TIME),
-                &mut params.predict_time_s,
-                dt..=10.0,
-                0.05,
-                " s",
-                true,
-            );
-            // The window spans 2·a·dt on each axis; keep the samples per axis bounded so that the
-            // candidate count stays below the planner's limit whatever else is set.
-            let v_span = 2.0 * params.accel_v_mps2 * params.dt_s;
-            let v_res_min = (v_span / MAX_AXIS_SAMPLES).max(0.001);
-            number_row(
-                ui,
-                ("v resolution", help::V_RESOLUTION),
-                &mut params.v_resolution_mps,
-                v_res_min..=0.5,
-                0.001,
-                " m/s",
-                true,
-            );
-            let w_span_deg = (2.0 * params.accel_omega_radps2 * params.dt_s).to_degrees();
-            let w_res_min_deg = (w_span_deg / MAX_AXIS_SAMPLES).max(0.05);
-            degrees_row(
-                ui,
-                "ω resolution",
-                help::OMEGA_RESOLUTION,
-                &mut params.omega_resolution_radps,
-                w_res_min_deg..=30.0,
-                0.05,
-                " °/s",
-            );
-        });
+        .show(ui, |ui| number_rows(ui, &SAMPLING_ROWS, params));
     // The planner's own lattice count, for a window not clipped by the limits.
     let window_v = sample_count(
         0.0,
@@ -616,34 +730,7 @@ fn cost_ui(ui: &mut Ui, params: &mut Params) {
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
-            let smooth = params.improvements.smooth_velocity;
-            number_row(
-                ui,
-                ("l velocity-change penalty", help::L_PENALTY),
-                &mut params.l_penalty,
-                0.0..=0.99,
-                0.01,
-                "",
-                smooth,
-            );
-            number_row(
-                ui,
-                ("k goal coefficient", help::K_GOAL),
-                &mut params.k_goal,
-                0.0..=10.0,
-                0.01,
-                "",
-                params.improvements.goal_term,
-            );
-            number_row(
-                ui,
-                ("dist cap", help::DIST_CAP),
-                &mut params.dist_cap_m,
-                0.1..=10.0,
-                0.05,
-                " m",
-                true,
-            );
+            number_rows(ui, &COST_ROWS, params);
             ui.label("normalisation").on_hover_text(help::NORMALIZATION);
             ui.horizontal(|ui| {
                 ui.radio_value(&mut params.normalization, Normalization::Sum, "sum")
@@ -668,15 +755,7 @@ fn run_ui(ui: &mut Ui, params: &mut Params) {
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
-            number_row(
-                ui,
-                ("goal tolerance", help::GOAL_TOLERANCE),
-                &mut params.goal_tolerance_m,
-                0.05..=2.0,
-                0.01,
-                " m",
-                true,
-            );
+            number_rows(ui, &RUN_ROWS, params);
             let label_response = ui.label("max steps").on_hover_text(help::MAX_STEPS);
             ui.add(
                 DragValue::new(&mut params.max_steps)
