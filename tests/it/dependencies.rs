@@ -23,8 +23,9 @@ const FORBIDDEN_IN_PLANNER: [&str; 6] = [
 ];
 
 /// Crate names (or prefixes) the renderer must not reach outside its `egui` feature (`egui*`
-/// covers `egui_plot` and `egui-winit`).
-const FORBIDDEN_IN_RENDERER: [&str; 4] = ["dwa-planner", "egui*", "winit*", "raw-window-handle"];
+/// covers `egui_plot` and `egui-winit`). wgpu itself brings raw-window-handle (for surfaces),
+/// so that one is allowed here.
+const FORBIDDEN_IN_RENDERER: [&str; 3] = ["dwa-planner", "egui*", "winit*"];
 
 /// Features of the renderer through which it may reach egui (and nothing else forbidden).
 const RENDERER_BRIDGE_DEPS: [&str; 2] = ["egui", "egui-wgpu"];
