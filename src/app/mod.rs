@@ -9,11 +9,12 @@ pub mod canvas;
 pub mod compare;
 pub mod export;
 pub mod file_dialog;
-pub mod layout;
+pub mod frame;
 pub mod notices;
 pub mod offscreen_ui;
 pub mod playback;
 pub mod recovery;
+pub mod scene_from_run;
 pub mod settings;
 pub mod shell;
 pub mod state;
@@ -24,7 +25,7 @@ use std::time::Duration;
 
 use dwa_planner::Pose;
 
-pub use layout::App;
+pub use frame::App;
 pub use offscreen_ui::render_app_ui;
 pub use state::AppState;
 
@@ -102,7 +103,7 @@ impl shell::ShellApp for App {
     }
 
     fn gpu_ready(&mut self, render_state: &egui_wgpu::RenderState) {
-        crate::render::egui_bridge::install(render_state);
+        dwa_render::egui_bridge::install(render_state);
     }
 
     fn frame_work(&mut self, work: Duration) {

@@ -1,4 +1,4 @@
-//! `dwa-studio experiment`: the paper's Tables 5–6 for one map (SPEC section 8).
+//! `dwa-studio experiment`: the paper's Tables 5–6 for one map.
 //!
 //! Six runs: the original planner with each fixed (β, γ) pair of the paper, and the improved
 //! planner ("dynamic weight"). They are independent, so they run in parallel; each run is
@@ -47,8 +47,7 @@ pub struct TableRow {
     pub report: RunReport,
 }
 
-/// The paper's name for the improved planner's row.
-pub const IMPROVED_LABEL: &str = "dynamic weight";
+pub use dwa_planner::IMPROVED_LABEL;
 
 /// Runs the table on `map` with `base` parameters (the planner's
 /// `experiment::experiment_params` decides the rows), in parallel; rows in the table's order.
