@@ -422,6 +422,8 @@ mod tests {
             mean_abs_dv: 0.01,
             accel_sign_changes_per_100: 3.25,
             total_turn_rad: 2.5,
+            recoveries: 0,
+            replans: 0,
         }
     }
 

@@ -506,7 +506,9 @@ impl<A: ShellApp> ApplicationHandler<ShellEvent> for Shell<A> {
         }
         if let Some(state) = self.egui_state.as_mut() {
             let response = state.on_window_event(&window, &event);
-            if response.repaint {
+            // egui-winit asks for a repaint on `RedrawRequested` itself; answering it with
+            // another request would redraw for ever. The frame it asks for is this one.
+            if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
                 window.request_redraw();
             }
         }

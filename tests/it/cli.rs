@@ -209,7 +209,9 @@ fn run_json_has_exactly_the_spec_keys() {
     let path = open_map(&dir);
     let improved = json(&dwa(&["run", "--map", &path, "--json"]));
     let mut expected: BTreeSet<String> = METRIC_KEYS.iter().map(|key| key.to_string()).collect();
-    expected.insert("planner".to_string());
+    for key in ["planner", "guided", "recoveries", "replans"] {
+        expected.insert(key.to_string());
+    }
     assert_eq!(
         keys(&improved),
         expected,

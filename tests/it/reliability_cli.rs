@@ -552,10 +552,13 @@ fn a_short_soak_runs_clean_and_counts_outcomes() {
     let output = dwa(&["soak", "--maps", "4", "--seed", "11", "--max-steps", "300"]);
     let out = stdout(&output);
     assert!(output.status.success(), "{out}\n{}", stderr(&output));
-    assert!(out.contains("4 maps from seed 11, 8 runs"), "{out}");
+    assert!(
+        out.contains("4 maps from seed 11 and 0 named, 16 runs"),
+        "{out}"
+    );
     assert!(out.contains("violations: 0"), "{out}");
-    // Each planner's counts add up to its four runs.
-    for planner in ["improved", "original"] {
+    // Each planner's counts add up to its four runs, local and guided.
+    for planner in ["improved", "original", "guided improved", "guided original"] {
         let line = out
             .lines()
             .find(|l| l.starts_with(planner))
@@ -615,7 +618,7 @@ fn a_soak_violation_exits_1_with_the_report_lines() {
             "{fault}: {out}"
         );
         assert!(
-            err.contains(&format!("soak failed: {count} violations in 1 of 4 runs")),
+            err.contains(&format!("soak failed: {count} violations in 1 of 8 runs")),
             "{fault}: {err}"
         );
     }
