@@ -1,6 +1,10 @@
 //! The global path: the cheapest 8-connected chain of cells from the robot's cell to the
 //! goal's on the known grid, A* with an octile heuristic.
 //!
+//! - The search runs on a lattice of the grid's cells split `k × k`, so that its spacing is
+//!   at most half the robot's inscribed radius: on a coarse grid a gap a little wider than
+//!   the robot still has lattice points it can pass through (on building maps at 0.05 m,
+//!   `k` is 1 and the lattice is the grid).
 //! - A cell can be entered when the robot's inscribed disc at its centre has positive exact
 //!   clearance (the distance structure's distance less the inscribed radius).
 //! - A diagonal step needs both cells it passes beside to be enterable: no corner cutting.
@@ -24,6 +28,9 @@ use crate::grid::{CellRect, Grid};
 
 /// How much a step next to an obstacle costs beyond its length, at zero clearance.
 pub const INFLATION_WEIGHT: f64 = 4.0;
+
+/// The lattice never holds more cells than this (a coarse grid is split less).
+pub const MAX_LATTICE_CELLS: usize = 16_000_000;
 
 /// Not yet computed (a clearance is never NaN once computed).
 const UNKNOWN: f32 = f32::NAN;
@@ -64,6 +71,11 @@ pub enum NoPath {
 /// The planner's reusable state for one grid size.
 #[derive(Clone, Debug)]
 pub struct GlobalPlanner {
+    /// The grid this planner was made for: size, resolution, origin.
+    grid_size: (usize, usize, f64),
+    /// Lattice cells per grid cell along each axis.
+    split: usize,
+    /// The lattice.
     width: usize,
     height: usize,
     resolution_m: f64,
@@ -87,11 +99,29 @@ impl GlobalPlanner {
     /// A planner for grids like `grid`, for a robot whose inscribed radius is `inscribed_m`,
     /// with inflation up to `inflation_m` (positive).
     pub fn new(grid: &Grid, inscribed_m: f64, inflation_m: f64) -> Self {
-        let cells = grid.width() * grid.height();
+        let grid_cells = (grid.width() * grid.height()).max(1);
+        let wanted = if inscribed_m > 0.0 {
+            (grid.resolution_m() / (0.5 * inscribed_m)).ceil()
+        } else {
+            1.0
+        };
+        let room = ((MAX_LATTICE_CELLS / grid_cells) as f64)
+            .sqrt()
+            .floor()
+            .max(1.0);
+        let split = if wanted.is_finite() {
+            wanted.clamp(1.0, room) as usize
+        } else {
+            1
+        };
+        let (width, height) = (grid.width() * split, grid.height() * split);
+        let cells = width * height;
         Self {
-            width: grid.width(),
-            height: grid.height(),
-            resolution_m: grid.resolution_m(),
+            grid_size: (grid.width(), grid.height(), grid.resolution_m()),
+            split,
+            width,
+            height,
+            resolution_m: grid.resolution_m() / split as f64,
             origin_m: grid.origin_m(),
             inscribed_m,
             inflation_m,
@@ -105,10 +135,23 @@ impl GlobalPlanner {
 
     /// Whether this planner was made for grids of `grid`'s size, resolution and origin.
     pub fn fits(&self, grid: &Grid) -> bool {
-        self.width == grid.width()
-            && self.height == grid.height()
-            && self.resolution_m == grid.resolution_m()
+        self.grid_size == (grid.width(), grid.height(), grid.resolution_m())
             && self.origin_m == grid.origin_m()
+    }
+
+    /// The lattice: width, height (cells) and spacing (metres).
+    pub fn lattice(&self) -> (usize, usize, f64) {
+        (self.width, self.height, self.resolution_m)
+    }
+
+    /// The lattice cells of the grid cells in `rect`.
+    pub fn lattice_rect(&self, rect: CellRect) -> CellRect {
+        CellRect {
+            min_ix: rect.min_ix * self.split,
+            min_iy: rect.min_iy * self.split,
+            max_ix: (rect.max_ix * self.split).min(self.width),
+            max_iy: (rect.max_iy * self.split).min(self.height),
+        }
     }
 
     /// Cells expanded by the last plan (a diagnostic).
@@ -116,8 +159,9 @@ impl GlobalPlanner {
         self.expanded
     }
 
-    /// Forgets the clearances that a change of the cells in `changed` can affect.
+    /// Forgets the clearances that a change of the grid cells in `changed` can affect.
     pub fn invalidate(&mut self, changed: CellRect) {
+        let changed = self.lattice_rect(changed);
         let margin =
             ((self.inscribed_m + self.inflation_m) / self.resolution_m).ceil() as usize + 2;
         let rect = CellRect {

@@ -206,16 +206,16 @@ impl Guide {
         let Some(path) = &self.path else {
             return;
         };
-        let margin =
-            ((self.inscribed_m + self.inflation_m) / grid.resolution_m()).ceil() as usize + 1;
+        let (width, _, spacing_m) = self.planner.lattice();
+        let changed = self.planner.lattice_rect(changed);
+        let margin = ((self.inscribed_m + self.inflation_m) / spacing_m).ceil() as usize + 1;
         let near = CellRect {
             min_ix: changed.min_ix.saturating_sub(margin),
             min_iy: changed.min_iy.saturating_sub(margin),
             max_ix: changed.max_ix + margin,
             max_iy: changed.max_iy + margin,
         };
-        let width = grid.width();
-        let behind_m = self.robot_arc_m - 2.0 * grid.resolution_m();
+        let behind_m = self.robot_arc_m - 2.0 * spacing_m;
         let (cells, cell_arc) = path.cells();
         let first = cell_arc.partition_point(|&s| s < behind_m);
         // The robot's own cell may be one it could not enter; only the cells after it count.
@@ -250,7 +250,7 @@ impl Guide {
         if !self.replan_pending {
             if let Some(path) = &self.path {
                 let window = self.lookahead_m + 2.0 * STRAY_M;
-                let projection = path.project(robot, self.segment, window);
+                let projection = path.project(robot, self.segment, self.robot_arc_m + window);
                 if projection.distance_m > STRAY_M {
                     self.replan_pending = true;
                 }
@@ -276,7 +276,7 @@ impl Guide {
             return Err(NoPath::Unreachable);
         };
         let window = self.lookahead_m + 2.0 * STRAY_M;
-        let projection = path.project(robot, self.segment, window);
+        let projection = path.project(robot, self.segment, self.robot_arc_m + window);
         if projection.arc_m >= self.robot_arc_m {
             self.segment = projection.segment;
             self.robot_arc_m = projection.arc_m;

@@ -90,10 +90,10 @@ impl GuidePath {
         [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
     }
 
-    /// The nearest point to `p` on the segments from `from_segment` whose start lies at most
-    /// `window_m` beyond the arc position of `from_segment`'s start (the robot never looks
-    /// back along the path, and not arbitrarily far ahead). The first nearest wins.
-    pub fn project(&self, p: [f64; 2], from_segment: usize, window_m: f64) -> Projection {
+    /// The nearest point to `p` on the segments from `from_segment` that start at or before
+    /// the arc position `until_m` (the robot never looks back along the path, and not
+    /// arbitrarily far ahead). The first nearest wins.
+    pub fn project(&self, p: [f64; 2], from_segment: usize, until_m: f64) -> Projection {
         let n = self.points.len();
         if n < 2 {
             let q = self.points.first().copied().unwrap_or(p);
@@ -104,7 +104,7 @@ impl GuidePath {
             };
         }
         let first = from_segment.min(n - 2);
-        let limit = self.arc[first] + window_m;
+        let limit = until_m;
         let mut best = Projection {
             segment: first,
             arc_m: self.arc[first],

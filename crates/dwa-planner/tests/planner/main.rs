@@ -4,6 +4,7 @@
 mod common;
 mod cost_terms;
 mod experiment;
+mod guided;
 mod kinematics;
 mod naive_agreement;
 mod properties;
