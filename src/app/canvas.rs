@@ -591,6 +591,7 @@ impl Canvas {
             color: robot_color(0),
             sensor_range_m: run.params().sensor_range_m.map(|r| r as f32),
         });
+        scene_from_run::add_guidance(&mut scene, run, record, pose);
         // Non-disc footprints: outlines at the robot, along the chosen path and at the start.
         scene_from_run::add_footprints(
             &mut scene,

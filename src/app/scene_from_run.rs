@@ -301,6 +301,7 @@ pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
         tolerance_m: run.params().goal_tolerance_m as f32,
     });
     add_robot(&mut scene, run, robot_color(0), options.sensor_circle);
+    add_guidance(&mut scene, run, run.trace().last(), run.pose());
     add_footprints(
         &mut scene,
         run.params(),
@@ -310,6 +311,67 @@ pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
         Some(start),
     );
     scene
+}
+
+/// The colour of the global path of a guided run.
+pub const PATH_COLOR: Rgba8 = [40, 170, 230, 170];
+/// The colour of the local goal's marker (and of a recovery's ring around the robot).
+pub const LOCAL_GOAL_COLOR: Rgba8 = [230, 120, 20, 255];
+/// Half the diagonal of the local goal's diamond, metres.
+const LOCAL_GOAL_SIZE_M: f32 = 0.2;
+
+/// Adds a guided run's global path, and the local goal of `record` (a cycle of the run), to
+/// `scene`: the path as a line under the trails, the local goal as a diamond, and a ring
+/// round the robot at `pose` while it recovers. Nothing for a run without guidance.
+pub fn add_guidance(
+    scene: &mut Scene,
+    run: &Run,
+    record: Option<&dwa_planner::CycleRecord>,
+    pose: dwa_planner::Pose,
+) {
+    let Some(path) = run.guide().and_then(|guide| guide.path()) else {
+        return;
+    };
+    scene.trails.insert(
+        0,
+        Trail {
+            points_m: path
+                .points()
+                .iter()
+                .map(|p| DVec2::from(*p).as_vec2())
+                .collect(),
+            color: PATH_COLOR,
+        },
+    );
+    let Some(guide) = record.and_then(|r| r.guide) else {
+        return;
+    };
+    let c = DVec2::from(guide.local_goal).as_vec2();
+    let s = LOCAL_GOAL_SIZE_M;
+    scene.outlines.push(Outline {
+        points_m: vec![
+            c + Vec2::new(s, 0.0),
+            c + Vec2::new(0.0, s),
+            c + Vec2::new(-s, 0.0),
+            c + Vec2::new(0.0, -s),
+        ],
+        color: LOCAL_GOAL_COLOR,
+        width_pt: FOOTPRINT_WIDTH_PT,
+    });
+    if guide.recovery != dwa_planner::guide::RecoveryPhase::None {
+        let r = marker_radius_m(run.params()).max(0.2) + 0.15;
+        let centre = Vec2::new(pose.x as f32, pose.y as f32);
+        scene.outlines.push(Outline {
+            points_m: (0..24)
+                .map(|i| {
+                    let a = i as f32 / 24.0 * std::f32::consts::TAU;
+                    centre + r * Vec2::new(a.cos(), a.sin())
+                })
+                .collect(),
+            color: LOCAL_GOAL_COLOR,
+            width_pt: FOOTPRINT_WIDTH_PT,
+        });
+    }
 }
 
 /// Adds a run's trail and robot to `scene` (the second robot of compare mode).

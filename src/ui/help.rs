@@ -137,3 +137,24 @@ pub const TIMELINE: &str =
 pub const FUZZY_EDITOR: &str =
     "Edit the triangles (a, b, c) of every set and the output labels of the 9 rules of Table 1. \
      Changes apply when valid; Restore paper brings back Section 3.2 as printed.";
+
+/// The "Global path" switch.
+pub const GUIDED: &str = "Guided navigation (beyond the paper): plan a global path on the \
+known map (A*, 8-connected, kept away from walls by the inflation cost) and let the DWA aim at \
+a local goal on it, the look-ahead distance ahead of the robot. The path is replanned when a \
+newly seen or painted obstacle blocks it, when the robot strays more than 1 m from it, and \
+after a recovery. Off: the paper's purely local planner, which heads straight for the goal.";
+/// The recovery switch.
+pub const RECOVERY: &str = "Under guidance: when the robot makes less than 0.1 m of progress \
+along the path in 3 s, it turns in place toward the local goal, backs up 0.3 m where that is \
+clear, and replans. After 3 recoveries without progress the run ends stuck.";
+/// Look-ahead of the local goal.
+pub const LOOKAHEAD: &str = "How far along the global path, ahead of the robot, the local \
+goal lies. The heading and goal terms aim at it; d_g becomes the path length still to go.";
+/// Inflation distance.
+pub const INFLATION: &str = "Path steps cost more where the robot's clearance is below this \
+distance (like a costmap's inflation), so the path keeps to the middle of corridors and still \
+passes narrow doors.";
+/// Path-term weight.
+pub const PATH_WEIGHT: &str = "Weight of the path term: how close a candidate's endpoint ends \
+to the global path ahead (normalised like the other terms). 0: no path term.";

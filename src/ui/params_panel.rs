@@ -67,6 +67,9 @@ pub fn params_ui(ui: &mut Ui, params: &mut Params) -> bool {
     CollapsingHeader::new("Run and sensor")
         .default_open(true)
         .show(ui, |ui| run_ui(ui, params));
+    CollapsingHeader::new("Guided navigation")
+        .default_open(params.guided)
+        .show(ui, |ui| guide_ui(ui, params));
     ui.add_space(4.0);
     ui.horizontal(|ui| {
         if ui
@@ -113,6 +116,54 @@ fn preset_ui(ui: &mut Ui, params: &mut Params) {
         .on_hover_text(help::SWITCH_GOAL_TERM);
     ui.checkbox(&mut imp.fuzzy_weights, "fuzzy weights β, γ, θ (Table 1)")
         .on_hover_text(help::SWITCH_FUZZY);
+    ui.checkbox(&mut params.guided, "Global path (guided navigation)")
+        .on_hover_text(help::GUIDED);
+}
+
+/// The guidance parameters (editable while guidance is on).
+const GUIDE_ROWS: [NumberRow<Params>; 3] = [
+    NumberRow {
+        label: "look-ahead",
+        hint: help::LOOKAHEAD,
+        unit: " m",
+        degrees: false,
+        value: |p| &mut p.lookahead_m,
+        range: |_, _| 0.2..=10.0,
+        speed: 0.05,
+        enabled: |p| p.guided,
+    },
+    NumberRow {
+        label: "inflation",
+        hint: help::INFLATION,
+        unit: " m",
+        degrees: false,
+        value: |p| &mut p.inflation_m,
+        range: |_, _| 0.05..=3.0,
+        speed: 0.01,
+        enabled: |p| p.guided,
+    },
+    NumberRow {
+        label: "path weight",
+        hint: help::PATH_WEIGHT,
+        unit: "",
+        degrees: false,
+        value: |p| &mut p.path_weight,
+        range: |_, _| 0.0..=5.0,
+        speed: 0.01,
+        enabled: |p| p.guided,
+    },
+];
+
+fn guide_ui(ui: &mut Ui, params: &mut Params) {
+    Grid::new("params_guide")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| number_rows(ui, &GUIDE_ROWS, params));
+    ui.add_enabled(
+        params.guided,
+        egui::Checkbox::new(&mut params.recovery, "recovery (turn, back up, replan)"),
+    )
+    .on_hover_text(help::RECOVERY);
 }
 
 /// One number of a parameter grid: a label (with its help text) and a drag value named by

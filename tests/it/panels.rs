@@ -934,3 +934,25 @@ fn polygon_vertices_are_edited_one_by_one_and_stay_convex() {
     assert_eq!(vertices(&harness).len(), 3);
     assert_eq!(harness.state().params.validate(), Ok(()));
 }
+
+#[test]
+fn the_global_path_switch_turns_guidance_on_and_its_rows_follow_it() {
+    let mut harness = params_harness(Params::paper_improved());
+    harness.run();
+    assert!(!harness.state().params.guided);
+    harness
+        .get_by_label("Global path (guided navigation)")
+        .click();
+    harness.run();
+    assert!(harness.state().params.guided);
+    assert_eq!(harness.state().changes, 1);
+    // The guidance rows are there and edit the guidance parameters.
+    harness.get_by_label("Guided navigation").click();
+    harness.run();
+    let lookahead = harness.get_by_label("look-ahead");
+    assert!(
+        lookahead.value().is_some_and(|v| v.contains("1.5")),
+        "{:?}",
+        lookahead.value()
+    );
+}

@@ -929,3 +929,59 @@ fn rectangle_footprint_outline_is_drawn_at_its_rotated_corners() {
         save_png(&img, std::path::Path::new(&path)).expect("save");
     }
 }
+
+#[test]
+fn a_guided_run_draws_its_global_path_and_local_goal() {
+    use dwa_render::fit_camera;
+    use dwa_studio::app::scene_from_run::{
+        scene_from_run, SceneOptions, LOCAL_GOAL_COLOR, PATH_COLOR,
+    };
+    let params = dwa_planner::Params {
+        guided: true,
+        ..dwa_planner::Params::paper_improved()
+    };
+    let mut run = run_on_test_map_with(params);
+    for _ in 0..20 {
+        run.step();
+    }
+    let options = SceneOptions {
+        candidates: false,
+        ..SceneOptions::default()
+    };
+    let scene = scene_from_run(&run, &options);
+    let path = run
+        .guide()
+        .and_then(|g| g.path())
+        .expect("a guided run has a path");
+    // The path is the first line, under the robot's trail.
+    assert_eq!(scene.trails[0].color, PATH_COLOR);
+    assert_eq!(scene.trails[0].points_m.len(), path.points().len());
+    let (w, h) = (480, 480);
+    let cam = fit_camera(&scene, w, h);
+    let mut off = gpu::offscreen();
+    let img = off.render(&scene, &cam, w, h).expect("render");
+    // Pixels of the path's colour lie along the path ahead of the robot (blended over the
+    // floor, so compared loosely), and the local goal's diamond is drawn.
+    let near = |c: [u8; 4], want: [u8; 4], tol: u8| (0..3).all(|i| c[i].abs_diff(want[i]) <= tol);
+    let bluish = img
+        .pixels()
+        .filter(|p| p.0[2] > 180 && p.0[0] < 170 && p.0[2] > p.0[0] + 40)
+        .count();
+    assert!(bluish > 100, "{bluish} path-coloured pixels");
+    let orange = img
+        .pixels()
+        .filter(|p| near(p.0, LOCAL_GOAL_COLOR, 40))
+        .count();
+    assert!(orange > 10, "{orange} local-goal pixels");
+    // Without guidance neither is drawn.
+    let mut local = run_on_test_map();
+    for _ in 0..20 {
+        local.step();
+    }
+    let plain = scene_from_run(&local, &options);
+    assert!(plain.trails.iter().all(|t| t.color != PATH_COLOR));
+    assert!(plain.outlines.is_empty());
+    if let Some(out) = std::env::var_os("DWA_RENDER_SAMPLE_GUIDED") {
+        save_png(&img, std::path::Path::new(&out)).expect("save");
+    }
+}

@@ -51,6 +51,26 @@ impl App {
             }
             ui.separator();
             ui.label(format!("cycle {cycles}"));
+            if let Some(guide) = self.state.run.guide() {
+                ui.separator();
+                let phase = guide.phase();
+                let recovering = phase != dwa_planner::guide::RecoveryPhase::None;
+                let text = format!(
+                    "path: {} replans, {} recoveries{}",
+                    guide.replans(),
+                    guide.recoveries(),
+                    if recovering {
+                        format!(" (recovering: {})", phase.as_str())
+                    } else {
+                        String::new()
+                    }
+                );
+                if recovering {
+                    ui.colored_label(crate::ui::palette::WARN, text);
+                } else {
+                    ui.label(text);
+                }
+            }
             ui.separator();
             let tool = if self.canvas.inspect {
                 "Inspect"
