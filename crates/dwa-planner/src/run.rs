@@ -14,7 +14,7 @@ use crate::field::DistanceField;
 use crate::fuzzy::FuzzySystem;
 use crate::geometry::distance_point_square;
 use crate::grid::{CellRect, Grid};
-use crate::guide::{inscribed_radius_m, Guide, Verdict};
+use crate::guide::{inscribed_radius_m, CycleState, Guide, Verdict};
 use crate::map::Map;
 use crate::params::{ParamError, Params};
 use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner, World};
@@ -314,15 +314,13 @@ impl Run {
                     None => field.distance_m(pose.x, pose.y) - radius,
                     Some(shape) => shape.clearance_m(grid, field, pose),
                 };
-                let verdict = guide.after_plan(
-                    self.steps,
-                    self.pose,
-                    self.twist,
-                    &aim,
-                    decision.braked,
-                    &self.params,
-                    &clearance,
-                );
+                let cycle = CycleState {
+                    step: self.steps,
+                    pose: self.pose,
+                    twist: self.twist,
+                    braked: decision.braked,
+                };
+                let verdict = guide.after_plan(cycle, &aim, &self.params, &clearance);
                 match verdict {
                     Verdict::Planner => {}
                     Verdict::Recovery(twist) => {

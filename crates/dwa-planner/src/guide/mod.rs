@@ -67,6 +67,19 @@ pub struct Aim {
     pub path_to_m: f64,
 }
 
+/// The robot and the planner's verdict at one cycle, for [`Guide::after_plan`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleState {
+    /// The cycle's index.
+    pub step: usize,
+    /// The pose at the start of the cycle.
+    pub pose: Pose,
+    /// The velocity now (the last command).
+    pub twist: Twist,
+    /// The planner found no admissible command.
+    pub braked: bool,
+}
+
 /// What a guided cycle decided after the planner ran.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Verdict {
@@ -301,19 +314,21 @@ impl Guide {
         })
     }
 
-    /// After the planner ran at cycle `step`: watches progress, starts, steps and ends
-    /// recoveries. `braked`: the planner found no admissible command; `clearance` gives the
-    /// robot's clearance at a pose in the known map.
+    /// After the planner ran: watches progress, starts, steps and ends recoveries.
+    /// `clearance` gives the robot's clearance at a pose in the known map.
     pub fn after_plan(
         &mut self,
-        step: usize,
-        pose: Pose,
-        now: Twist,
+        cycle: CycleState,
         aim: &Aim,
-        braked: bool,
         params: &Params,
         clearance: &dyn Fn(Pose) -> f64,
     ) -> Verdict {
+        let CycleState {
+            step,
+            pose,
+            twist: now,
+            braked,
+        } = cycle;
         if aim.path_to_go_m <= self.mark_to_go_m - PROGRESS_M {
             self.mark_to_go_m = aim.path_to_go_m;
             self.mark_step = step;

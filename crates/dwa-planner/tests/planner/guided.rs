@@ -25,9 +25,7 @@ fn brute_force_cost(
                 best = Some(i);
             }
         }
-        let Some(u) = best else {
-            return None;
-        };
+        let u = best?;
         if u == target {
             return Some(dist[u]);
         }
