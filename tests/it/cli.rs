@@ -781,3 +781,72 @@ fn footprint_flag_changes_the_robot_shape_in_every_form() {
         );
     }
 }
+
+#[test]
+fn guided_runs_report_their_guidance_and_bad_guidance_flags_exit_2() {
+    let local = json(&dwa(&["run", "--map", "maps/u-trap.ron", "--json"]));
+    assert_eq!(local["guided"], false);
+    assert_eq!(local["outcome"], "stuck");
+    let guided = json(&dwa(&[
+        "run",
+        "--map",
+        "maps/u-trap.ron",
+        "--guided",
+        "--json",
+    ]));
+    assert_eq!(guided["guided"], true);
+    assert_eq!(guided["outcome"], "reached");
+    assert!(guided["replans"].is_u64() && guided["recoveries"].is_u64());
+
+    // The log gains the guidance columns, and only for a guided run.
+    let dir = test_dir("guided-log");
+    let log = dir.join("guided.csv");
+    let output = dwa(&[
+        "run",
+        "--map",
+        "maps/u-trap.ron",
+        "--guided",
+        "--log",
+        &log.display().to_string(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = fs::read_to_string(&log).expect("log");
+    let header = text.lines().next().expect("header");
+    assert!(
+        header.ends_with("braked,local_goal_x_m,local_goal_y_m,path_to_go_m,recovery,replanned"),
+        "{header}"
+    );
+    let plain = dir.join("local.csv");
+    let output = dwa(&[
+        "run",
+        "--map",
+        "maps/u-trap.ron",
+        "--log",
+        &plain.display().to_string(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = fs::read_to_string(&plain).expect("log");
+    assert!(text.lines().next().expect("header").ends_with(",braked"));
+
+    for (arguments, flag) in [
+        (vec!["--guided", "--lookahead", "-1"], "--lookahead"),
+        (vec!["--guided", "--inflation", "0"], "--inflation"),
+        (vec!["--guided", "--path-weight", "-0.5"], "--path-weight"),
+        (vec!["--guided", "--recovery", "maybe"], "--recovery"),
+        (vec!["--lookahead", "2"], "--lookahead"),
+    ] {
+        let mut all = vec!["run", "--map", "maps/map1-dense.ron"];
+        all.extend(arguments);
+        assert_bad_input(&dwa(&all), flag);
+    }
+    // experiment takes the same switch; its table stays the paper's local planner without it.
+    let table = json(&dwa(&[
+        "experiment",
+        "--map",
+        "maps/u-trap.ron",
+        "--guided",
+        "--json",
+    ]));
+    let rows = table.as_array().expect("rows");
+    assert!(rows.iter().all(|row| row["guided"] == true));
+}
