@@ -673,6 +673,8 @@ fn add_compare_robot(scene: &mut Scene, run: &dwa_planner::Run, shown: Option<us
         color,
         scene_from_run::FOOTPRINT_WIDTH_PT,
     ));
+    let record = index.map_or_else(|| trace.last(), |i| trace.get(i));
+    scene_from_run::add_guidance(scene, run, record, pose);
 }
 
 /// The candidate path nearest `at_m` (world metres) within `radius_m`. Paths within `tie_m` of

@@ -28,11 +28,24 @@ restart on Reset and when the map or the parameters change, and both see painted
 The canvas shows two robots and two trails, the plots overlay both runs, and the Run table \
 lists both like the paper's Table 5.";
 
+/// What the second run of compare mode is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CompareWith {
+    /// The original DWA with fixed β and γ (the paper's comparison).
+    #[default]
+    Original,
+    /// The main run's own planner with the global path switched the other way: local vs
+    /// guided on the same map.
+    OtherGuidance,
+}
+
 /// Compare mode's settings and its second run.
 #[derive(Debug)]
 pub struct Compare {
     /// Whether compare mode is on (then `run` is `Some` unless the run could not start).
     pub enabled: bool,
+    /// What the second run is.
+    pub with: CompareWith,
     /// The original planner's fixed distance weight β.
     pub beta: f64,
     /// The original planner's fixed velocity weight γ.
@@ -45,6 +58,7 @@ impl Default for Compare {
     fn default() -> Self {
         Self {
             enabled: false,
+            with: CompareWith::Original,
             beta: DEFAULT_BETA,
             gamma: DEFAULT_GAMMA,
             run: None,
@@ -55,7 +69,24 @@ impl Default for Compare {
 impl Compare {
     /// The name of the second run in legends and tables, e.g. "original β 1.2 γ 1.3".
     pub fn label(&self) -> String {
-        format!("original β {:.1} γ {:.1}", self.beta, self.gamma)
+        match (self.with, &self.run) {
+            (CompareWith::OtherGuidance, Some(run)) if run.params().guided => "guided".to_string(),
+            (CompareWith::OtherGuidance, _) => "local".to_string(),
+            (CompareWith::Original, _) => {
+                format!("original β {:.1} γ {:.1}", self.beta, self.gamma)
+            }
+        }
+    }
+
+    /// The second run's parameters next to the main run's `main`.
+    pub fn params(&self, main: &Params) -> Params {
+        match self.with {
+            CompareWith::Original => original_params(main, self.beta, self.gamma),
+            CompareWith::OtherGuidance => Params {
+                guided: !main.guided,
+                ..main.clone()
+            },
+        }
     }
 }
 
@@ -106,6 +137,29 @@ mod tests {
         assert_eq!(p.sensor_range_m, Some(3.0));
         assert_eq!(p.improvements, Improvements::NONE);
         assert_eq!((p.beta, p.gamma), (0.8, 0.3));
+    }
+
+    #[test]
+    fn other_guidance_flips_only_the_global_path() {
+        let compare = Compare {
+            with: CompareWith::OtherGuidance,
+            ..Compare::default()
+        };
+        let main = Params::paper_improved();
+        let second = compare.params(&main);
+        assert!(second.guided);
+        assert_eq!(
+            Params {
+                guided: false,
+                ..second.clone()
+            },
+            main
+        );
+        let guided_main = Params {
+            guided: true,
+            ..main
+        };
+        assert!(!compare.params(&guided_main).guided);
     }
 
     #[test]

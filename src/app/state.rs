@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use dwa_planner::{CellRect, FuzzySystem, Params, Run};
 
-use super::compare::{original_params, Compare};
+use super::compare::Compare;
 use super::playback::{FrameSteps, Playback, MAX_SPEED_BUDGET_S};
 use super::recovery::Recovery;
 use crate::editor::history::{Edit, EditEffect, History};
@@ -148,6 +148,14 @@ impl AppState {
         self.reset_run();
     }
 
+    /// Chooses what the second run of compare mode is; in compare mode both runs restart.
+    pub fn set_compare_with(&mut self, with: crate::app::compare::CompareWith) {
+        self.compare.with = with;
+        if self.compare.enabled {
+            self.reset_run();
+        }
+    }
+
     /// Sets the original planner's fixed β and γ; in compare mode both runs restart.
     pub fn set_compare_weights(&mut self, beta: f64, gamma: f64) {
         self.compare.beta = beta;
@@ -164,7 +172,7 @@ impl AppState {
         if !self.compare.enabled {
             return;
         }
-        let params = original_params(&self.params, self.compare.beta, self.compare.gamma);
+        let params = self.compare.params(&self.params);
         match params
             .validate()
             .map_err(|e| e.to_string())

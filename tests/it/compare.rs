@@ -321,3 +321,32 @@ fn the_compare_toggle_explains_the_mode_in_the_papers_terms() {
         assert!(text.contains(term), "the tooltip names {term}: {text}");
     }
 }
+
+#[test]
+fn local_vs_guided_is_one_click_and_flips_only_the_global_path() {
+    let mut h = harness(map1_app());
+    h.run();
+    toggle_compare(&mut h);
+    h.get_by_label("local vs guided").click();
+    h.run();
+    let state = &h.state().state;
+    let other = state.compare.run.as_ref().expect("compare run");
+    assert!(!state.run.params().guided);
+    assert!(other.params().guided);
+    assert_eq!(
+        &Params {
+            guided: false,
+            ..other.params().clone()
+        },
+        state.run.params(),
+        "the same planner otherwise"
+    );
+    assert_eq!(state.compare.label(), "guided");
+    // Both drive in lockstep; the guided one plans a global path.
+    h.state_mut().state.step_once();
+    h.run();
+    let state = &h.state().state;
+    let other = state.compare.run.as_ref().expect("compare run");
+    assert_eq!((state.run.steps(), other.steps()), (1, 1));
+    assert!(other.guide().and_then(|g| g.path()).is_some());
+}

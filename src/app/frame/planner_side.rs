@@ -94,8 +94,25 @@ impl App {
 
     /// The original planner's fixed β and γ (compare mode), with the paper's pairs.
     pub(super) fn compare_settings_ui(&mut self, ui: &mut egui::Ui) {
-        use crate::app::compare::{PAPER_PAIRS, WEIGHT_RANGE};
+        use crate::app::compare::{CompareWith, PAPER_PAIRS, WEIGHT_RANGE};
         ui.add_space(4.0);
+        let mut with = self.state.compare.with;
+        ui.horizontal(|ui| {
+            ui.label("compare with");
+            ui.radio_value(&mut with, CompareWith::Original, "original DWA")
+                .on_hover_text(crate::app::compare::HELP);
+            ui.radio_value(&mut with, CompareWith::OtherGuidance, "local vs guided")
+                .on_hover_text(
+                    "The same planner as the main run with the global path switched the \
+                     other way: the paper's local planner beside guided navigation.",
+                );
+        });
+        if with != self.state.compare.with {
+            self.state.set_compare_with(with);
+        }
+        if with == CompareWith::OtherGuidance {
+            return;
+        }
         ui.label("Original DWA (Eq. 6), fixed weights")
             .on_hover_text(crate::app::compare::HELP);
         let (mut beta, mut gamma) = (self.state.compare.beta, self.state.compare.gamma);
