@@ -63,6 +63,9 @@ mod tests {
             fuzzy_infer_ns: 10.0,
             run_map1_ms: 11.0,
             experiment_map1_ms: 12.0,
+            global_plan_ms_600: 13.0,
+            global_plan_ms_2000: 14.0,
+            cycle_guided_us: 15.0,
             notes: vec!["not in the JSON".to_string()],
             cpu: vec![("cycle_paper_us", 0.5)],
         }
@@ -89,6 +92,9 @@ mod tests {
             "fuzzy_infer_ns",
             "run_map1_ms",
             "experiment_map1_ms",
+            "global_plan_ms_600",
+            "global_plan_ms_2000",
+            "cycle_guided_us",
         ];
         expected.sort_unstable();
         assert_eq!(keys, expected);

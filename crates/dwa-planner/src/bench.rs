@@ -60,6 +60,12 @@ pub struct BenchReport {
     pub run_map1_ms: f64,
     /// The whole experiment table (five fixed pairs and the improved planner) on Map 1.
     pub experiment_map1_ms: f64,
+    /// One global path across a 600 × 600 office floor at 0.05 m, clearances not cached.
+    pub global_plan_ms_600: f64,
+    /// The same on a 2000 × 2000 floor of the same offices.
+    pub global_plan_ms_2000: f64,
+    /// One guided cycle on Map 1: a whole guided run, path upkeep included, per cycle.
+    pub cycle_guided_us: f64,
     /// What was measured, for the human table (not serialised: the JSON has only figures).
     #[serde(skip)]
     pub notes: Vec<String>,
@@ -80,7 +86,7 @@ pub enum GoalKind {
 }
 
 /// The goals of the figures, by JSON key (figures without a goal are not listed).
-pub const GOALS: [(&str, GoalKind, f64); 10] = [
+pub const GOALS: [(&str, GoalKind, f64); 13] = [
     ("cycle_paper_us", GoalKind::AtMost, 10.0),
     ("cycle_paper_rect_us", GoalKind::AtMost, 40.0),
     ("cycle_dense_us", GoalKind::AtMost, 400.0),
@@ -91,11 +97,14 @@ pub const GOALS: [(&str, GoalKind, f64); 10] = [
     ("fuzzy_infer_ns", GoalKind::AtMost, 2000.0),
     ("run_map1_ms", GoalKind::AtMost, 10.0),
     ("experiment_map1_ms", GoalKind::AtMost, 60.0),
+    ("global_plan_ms_600", GoalKind::AtMost, 10.0),
+    ("global_plan_ms_2000", GoalKind::AtMost, 120.0),
+    ("cycle_guided_us", GoalKind::AtMost, 12.0),
 ];
 
 impl BenchReport {
     /// Every figure as (JSON key, value), in the order of the benchmark report.
-    pub fn figures(&self) -> [(&'static str, f64); 13] {
+    pub fn figures(&self) -> [(&'static str, f64); 16] {
         [
             ("cycle_paper_us", self.cycle_paper_us),
             ("cycle_paper_rect_us", self.cycle_paper_rect_us),
@@ -113,6 +122,9 @@ impl BenchReport {
             ("fuzzy_infer_ns", self.fuzzy_infer_ns),
             ("run_map1_ms", self.run_map1_ms),
             ("experiment_map1_ms", self.experiment_map1_ms),
+            ("global_plan_ms_600", self.global_plan_ms_600),
+            ("global_plan_ms_2000", self.global_plan_ms_2000),
+            ("cycle_guided_us", self.cycle_guided_us),
         ]
     }
 
@@ -622,6 +634,70 @@ pub fn brush_stroke(grid: &mut Grid, field: &mut DistanceField, rect: CellRect, 
     field.update(grid, rect);
 }
 
+/// An office floor of `side` × `side` cells at 0.05 m: an outer wall, corridors 2 m wide
+/// every 12 m, rooms 6 m wide between them, each room with a 0.9 m door onto each corridor
+/// beside it; the start and goal lie in opposite corner rooms.
+pub fn office_grid(side: usize) -> (Grid, [f64; 2], [f64; 2]) {
+    let res = 0.05;
+    let mut grid = Grid::new(side, side, res, [0.0, 0.0]);
+    let cells = |m: f64| (m / res).round() as usize;
+    let wall = 3;
+    let mut fill = |x0: usize, y0: usize, x1: usize, y1: usize, on: bool| {
+        for iy in y0..y1.min(side) {
+            for ix in x0..x1.min(side) {
+                grid.set(ix, iy, on);
+            }
+        }
+    };
+    fill(0, 0, side, wall, true);
+    fill(0, side - wall, side, side, true);
+    fill(0, 0, wall, side, true);
+    fill(side - wall, 0, side, side, true);
+    let (band, room_w, corridor) = (cells(12.0), cells(6.0), cells(2.0));
+    let mut y = band;
+    while y + wall < side {
+        // A corridor from y to y + corridor: walls along both sides, with one door per room.
+        for wall_y in [y - wall, y + corridor] {
+            fill(0, wall_y, side, wall_y + wall, true);
+            let mut x = wall;
+            while x + cells(3.0) < side {
+                let door = x + cells(2.0);
+                fill(door, wall_y, door + cells(0.9), wall_y + wall, false);
+                x += room_w;
+            }
+        }
+        // Room walls across the bands above and below the corridor.
+        let mut x = room_w;
+        while x + wall < side {
+            fill(
+                x,
+                y.saturating_sub(band) + corridor,
+                x + wall,
+                y - wall,
+                true,
+            );
+            fill(
+                x,
+                y + corridor + wall,
+                x + wall,
+                (y + band - wall).min(side),
+                true,
+            );
+            x += room_w;
+        }
+        y += band;
+    }
+    let extent = side as f64 * res;
+    (grid, [2.5, 2.5], [extent - 2.5, extent - 2.5])
+}
+
+/// One global path across `grid` with a planner whose clearances are not cached yet.
+fn global_plan(grid: &Grid, field: &DistanceField, start: [f64; 2], goal: [f64; 2]) -> bool {
+    let mut planner =
+        crate::guide::GlobalPlanner::new(grid, 0.2, crate::params::DEFAULT_INFLATION_M);
+    planner.plan(field, start, goal, 0.25).is_ok()
+}
+
 /// Fuzzy inputs spread over the ranges of the paper system (d_o, d_g), seeded.
 pub fn fuzzy_inputs(count: usize) -> Vec<(f64, f64)> {
     let mut rng = SplitMix64(0x46_5A5A);
@@ -715,6 +791,48 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         map.name
     ));
 
+    // Global paths across office floors (the 2000² one only in full runs), and guided runs.
+    let (office_600, start_600, goal_600) = office_grid(600);
+    let field_600 = DistanceField::new(&office_600);
+    let office_large = office_grid(large_side);
+    let field_large = DistanceField::new(&office_large.0);
+    for (grid, field, start, goal) in [
+        (&office_600, &field_600, start_600, goal_600),
+        (
+            &office_large.0,
+            &field_large,
+            office_large.1,
+            office_large.2,
+        ),
+    ] {
+        if !global_plan(grid, field, start, goal) {
+            return Err(format!(
+                "no global path across the {0}x{0} office benchmark floor",
+                grid.width()
+            ));
+        }
+    }
+    let guided_params = Params {
+        guided: true,
+        ..params.clone()
+    };
+    let guided_steps = Run::from_parts(
+        map.grid.clone(),
+        map.start,
+        map.goal,
+        guided_params.clone(),
+        fuzzy.clone(),
+    )
+    .map_err(|e| e.to_string())?
+    .run_to_end()
+    .steps
+    .max(1);
+    notes.push(format!(
+        "global paths: office floors of 600x600{} cells at 0.05 m, corner room to corner room; guided cycle: a whole guided run on {} ({guided_steps} cycles) per cycle",
+        if options.quick { " and 400x400 (QUICK)" } else { " and 2000x2000" },
+        map.name
+    ));
+
     // Every figure in rounds, each keeping its lowest median: a shared machine has slow
     // spells of a second or two that slow every figure in them, and rounds seconds apart
     // leave each figure at least one undisturbed median.
@@ -757,6 +875,29 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         rec.figure("experiment_map1_ms", 1e3, || {
             black_box(try_experiment_on(&map.grid, map.start, map.goal, &params, &fuzzy).ok());
         });
+        rec.figure("global_plan_ms_600", 1e3, || {
+            black_box(global_plan(&office_600, &field_600, start_600, goal_600));
+        });
+        rec.figure("global_plan_ms_2000", 1e3, || {
+            black_box(global_plan(
+                &office_large.0,
+                &field_large,
+                office_large.1,
+                office_large.2,
+            ));
+        });
+        rec.figure("cycle_guided_us", 1e6 / guided_steps as f64, || {
+            let run = Run::from_parts(
+                map.grid.clone(),
+                map.start,
+                map.goal,
+                guided_params.clone(),
+                fuzzy.clone(),
+            );
+            if let Ok(mut run) = run {
+                black_box(run.run_to_end());
+            }
+        });
     }
     let cycle_paper_us = rec.best("cycle_paper_us");
     let cycle_paper_naive_us = rec.best("cycle_paper_naive_us");
@@ -779,6 +920,9 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         fuzzy_infer_ns: rec.best("fuzzy_infer_ns"),
         run_map1_ms: rec.best("run_map1_ms"),
         experiment_map1_ms: rec.best("experiment_map1_ms"),
+        global_plan_ms_600: rec.best("global_plan_ms_600"),
+        global_plan_ms_2000: rec.best("global_plan_ms_2000"),
+        cycle_guided_us: rec.best("cycle_guided_us"),
         cpu: rec.cpu(),
         notes,
     })
