@@ -7,7 +7,7 @@
 //!
 //! # Code map
 //! From the bottom layer up; a module uses only modules above it in this list
-//! (`tests/architecture.rs` checks that no two top-level modules import each other):
+//! (`crates/dwa-planner/tests/planner/architecture.rs` checks that no two top-level modules import each other):
 //!
 //! - [`grid`]: the occupancy grid. [`random`]: seeded numbers and random grids.
 //! - [`geometry`]: exact point–square, point–border and polygon–square distances.

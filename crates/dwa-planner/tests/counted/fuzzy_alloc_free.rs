@@ -4,9 +4,7 @@
 
 use dwa_planner::FuzzySystem;
 
-mod counting_alloc;
-
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 
 #[test]
 fn infer_into_does_not_allocate() {

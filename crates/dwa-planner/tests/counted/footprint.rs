@@ -9,9 +9,7 @@ use dwa_planner::{
     Map, Outcome, Params, PlanRequest, Planner, Pose, Run, Twist, World,
 };
 
-mod counting_alloc;
-
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 
 fn rect(length_m: f64, width_m: f64, center_offset_m: f64) -> Footprint {
     Footprint::Rectangle {

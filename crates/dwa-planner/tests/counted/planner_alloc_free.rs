@@ -6,9 +6,7 @@
 use dwa_planner::World;
 use dwa_planner::{builtin_map1, FuzzySystem, Params, PlanRequest, Planner, Run};
 
-mod counting_alloc;
-
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 
 #[test]
 fn planning_cycles_along_a_run_do_not_allocate() {

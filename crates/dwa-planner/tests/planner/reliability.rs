@@ -910,7 +910,7 @@ fn save_in_limited_child(target: &Path, ignore_signal: bool) -> std::process::Ou
         .arg(exe)
         .args([
             "--exact",
-            "child_save_under_a_write_limit",
+            "reliability::child_save_under_a_write_limit",
             "--ignored",
             "--nocapture",
             "--test-threads=1",
