@@ -1,9 +1,9 @@
 //! `dwa-studio soak --maps N --seed S`: random maps, both planners, every cycle checked.
 //!
-//! Each map is generated from the seed alone (an inline SplitMix64, so the maps do not depend
+//! Each map is generated from the seed alone (the planner's SplitMix64, so the maps do not depend
 //! on any crate's random-number algorithm), written as RON text and read back with the real
 //! parser (so the soak also exercises it), then driven by the improved planner and by the
-//! original planner with one of the paper's fixed pairs. Runs go in parallel; each is wrapped
+//! original planner with one of the paper's fixed pairs, each local and guided. Runs go in parallel; each is wrapped
 //! in `catch_unwind` so a panic is counted, not fatal. Per cycle the soak checks:
 //!
 //! - the chosen command lies in Vs ∩ Vd (recomputed here from the previous command);
@@ -86,39 +86,7 @@ const WINDOW_TOLERANCE: f64 = 1e-9;
 /// Sensor range used on every third map, so that the sensor model is soaked too.
 const SOAK_SENSOR_RANGE_M: f64 = 3.0;
 
-/// SplitMix64 (Steele, Lea, Flood 2014): tiny, fast and good enough to place obstacles.
-#[derive(Clone, Debug)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// A generator started at `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self { state: seed }
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn unit(&mut self) -> f64 {
-        // The top 53 bits fill an f64 mantissa exactly.
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform integer in `[lo, hi]` (`lo <= hi`).
-    pub fn range(&mut self, lo: usize, hi: usize) -> usize {
-        let span = (hi - lo + 1) as u64;
-        lo + (self.next_u64() % span) as usize
-    }
-}
+pub use dwa_planner::random::SplitMix64;
 
 /// The RON text of random map number `index` of `seed`: a border-less grid of 16–48 cells a
 /// side at 0.25 or 0.5 m, random rectangles at 3–25 % density, sometimes a U-trap around the

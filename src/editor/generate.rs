@@ -1,6 +1,7 @@
 //! Whole-map edits: a new empty map, clearing, and random obstacles. Each returns a new map
 //! for an [`super::history::Edit::ReplaceMap`].
 
+use dwa_planner::random::SplitMix64;
 use dwa_planner::{Grid, Pose};
 
 use super::Map;
@@ -51,24 +52,6 @@ pub fn cleared(map: &Map) -> Map {
     out
 }
 
-/// SplitMix64: a tiny, well-known generator; the same seed gives the same map everywhere.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The map with each free cell made an obstacle with probability `density` (0…1), keeping
 /// a disc of [`KEEP_FREE_RADIUS_M`] around the start and the goal free. Existing obstacles
 /// stay. Deterministic in `seed`.
@@ -84,7 +67,7 @@ pub fn with_random_obstacles(map: &Map, density: f64, seed: u64) -> Map {
     for iy in 0..map.grid.height() {
         for ix in 0..map.grid.width() {
             // Draw for every cell so the pattern does not depend on which cells are kept free.
-            let draw = rng.next_f64();
+            let draw = rng.unit();
             let [cx, cy] = map.grid.cell_center_m(ix, iy);
             let near = |p: [f64; 2]| (cx - p[0]).hypot(cy - p[1]) <= KEEP_FREE_RADIUS_M;
             if draw < density && !near(start) && !near(map.goal) {
