@@ -88,9 +88,9 @@ pub struct GlobalPlanner {
     nodes: Vec<Node>,
     /// Stamps of the current plan: a node is open at `2·generation`, closed one above.
     generation: u32,
-    /// The open list, ordered by f, then by larger g (deeper first: fewer expansions in
-    /// open space), then by cell index.
-    open: BinaryHeap<Reverse<(u64, u64, u32)>>,
+    /// The open list, ordered by f (the bits of a non-negative `f64` order as its value),
+    /// then by cell index.
+    open: BinaryHeap<Reverse<(u64, u32)>>,
     /// Cells expanded by the last plan.
     expanded: usize,
 }
@@ -297,9 +297,9 @@ impl GlobalPlanner {
         let expanded = reached + 1;
         let (tx, ty) = ((target % w) as i64, (target / w) as i64);
         let diagonal = std::f64::consts::SQRT_2 * res;
-        let heuristic = |index: usize| -> f64 {
-            let dx = ((index % w) as i64 - tx).unsigned_abs() as f64;
-            let dy = ((index / w) as i64 - ty).unsigned_abs() as f64;
+        let heuristic = |ix: i64, iy: i64| -> f64 {
+            let dx = (ix - tx).unsigned_abs() as f64;
+            let dy = (iy - ty).unsigned_abs() as f64;
             let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
             ((hi - lo) * res) + lo * diagonal
         };
@@ -309,13 +309,11 @@ impl GlobalPlanner {
             parent: source as u32,
             stamp: reached,
         };
-        self.open.push(Reverse((
-            heuristic(source).to_bits(),
-            u64::MAX,
-            source as u32,
-        )));
+        let (sx, sy) = ((source % w) as i64, (source / w) as i64);
+        self.open
+            .push(Reverse((heuristic(sx, sy).to_bits(), source as u32)));
         let mut found = false;
-        while let Some(Reverse((_, _, index))) = self.open.pop() {
+        while let Some(Reverse((_, index))) = self.open.pop() {
             let index = index as usize;
             if self.nodes[index].stamp == expanded {
                 continue;
@@ -365,9 +363,8 @@ impl GlobalPlanner {
                         parent: index as u32,
                         stamp: reached,
                     };
-                    let f = g + heuristic(next);
-                    self.open
-                        .push(Reverse((f.to_bits(), u64::MAX - g.to_bits(), next as u32)));
+                    let f = g + heuristic(i64::from(nx), i64::from(ny));
+                    self.open.push(Reverse((f.to_bits(), next as u32)));
                 }
             }
         }
