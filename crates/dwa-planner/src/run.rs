@@ -18,7 +18,7 @@ use crate::guide::{inscribed_radius_m, CycleState, Guide, Verdict};
 use crate::map::Map;
 use crate::params::{ParamError, Params};
 use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner, World};
-use crate::robot::{step_pose, wrap_angle_rad, Pose, Twist};
+use crate::robot::{step_pose, wrap_angle_rad, FootprintShape, Pose, Twist};
 
 pub use metrics::{Metrics, Outcome};
 
@@ -39,6 +39,20 @@ pub const DEFAULT_CAPTURE_HISTORY: usize = 500;
 struct Known {
     grid: Grid,
     field: DistanceField,
+}
+
+/// The robot's clearance at `pose` in `world`: the disc's distance less `radius_m`, or the
+/// exact clearance of a non-disc footprint `shape`.
+fn robot_clearance_m(
+    shape: Option<&FootprintShape>,
+    radius_m: f64,
+    world: World<'_>,
+    pose: Pose,
+) -> f64 {
+    match shape {
+        None => world.field().distance_m(pose.x, pose.y) - radius_m,
+        Some(shape) => shape.clearance_m(world.grid(), world.field(), pose),
+    }
 }
 
 /// One simulated run.
@@ -106,10 +120,12 @@ impl Run {
             }
         }
         let world_field = DistanceField::new(&grid);
-        let min_clearance_m = match planner.footprint_shape() {
-            None => world_field.distance_m(start.x, start.y) - params.robot_radius_m,
-            Some(shape) => shape.clearance_m(&grid, &world_field, start),
-        };
+        let min_clearance_m = robot_clearance_m(
+            planner.footprint_shape(),
+            params.robot_radius_m,
+            World::new(&grid, &world_field),
+            start,
+        );
         let mut run = Run {
             start_goal_m: start.distance_to_point(goal),
             known: None,
@@ -278,14 +294,13 @@ impl Run {
             start_goal_m: self.start_goal_m,
             world,
         };
-        let (grid, field) = (world.grid(), world.field());
         let (decision, guide_record) = match self.guide.as_mut() {
             None => (self.planner.plan(&request), None),
             Some(guide) => {
                 let aim = match guide.prepare(
                     self.steps,
                     self.pose,
-                    field,
+                    world.field(),
                     self.goal,
                     self.params.goal_tolerance_m,
                 ) {
@@ -310,10 +325,7 @@ impl Run {
                 let mut decision = self.planner.plan_guided(&request, &guidance);
                 let footprint = self.planner.footprint_shape();
                 let radius = self.params.robot_radius_m;
-                let clearance = |pose: Pose| match footprint {
-                    None => field.distance_m(pose.x, pose.y) - radius,
-                    Some(shape) => shape.clearance_m(grid, field, pose),
-                };
+                let clearance = |pose: Pose| robot_clearance_m(footprint, radius, world, pose);
                 let cycle = CycleState {
                     step: self.steps,
                     pose: self.pose,
@@ -397,10 +409,12 @@ impl Run {
     /// The clearance of the robot at `pose` in the world (collisions and metrics): the disc's
     /// distance less its radius, or the exact polygon clearance of another footprint.
     pub fn clearance_at(&self, pose: Pose) -> f64 {
-        match self.planner.footprint_shape() {
-            None => self.world_field.distance_m(pose.x, pose.y) - self.params.robot_radius_m,
-            Some(shape) => shape.clearance_m(&self.world, &self.world_field, pose),
-        }
+        robot_clearance_m(
+            self.planner.footprint_shape(),
+            self.params.robot_radius_m,
+            World::new(&self.world, &self.world_field),
+            pose,
+        )
     }
 
     /// Steps until the run ends; returns the final metrics.

@@ -260,14 +260,13 @@ impl Guide {
     ) -> Result<Aim, NoPath> {
         self.replanned = false;
         let robot = [pose.x, pose.y];
-        if !self.replan_pending {
-            if let Some(path) = &self.path {
-                let window = self.lookahead_m + 2.0 * STRAY_M;
-                let projection = path.project(robot, self.segment, self.robot_arc_m + window);
-                if projection.distance_m > STRAY_M {
-                    self.replan_pending = true;
-                }
-            }
+        let mut projection = if self.replan_pending {
+            None
+        } else {
+            self.project(robot)
+        };
+        if projection.is_some_and(|p| p.distance_m > STRAY_M) {
+            self.replan_pending = true;
         }
         if self.replan_pending || self.path.is_none() {
             let path = self.planner.plan(field, robot, goal, tolerance_m)?;
@@ -284,12 +283,11 @@ impl Guide {
             self.mark_to_go_m = path.length_m();
             self.mark_step = step;
             self.path = Some(path);
+            projection = self.project(robot);
         }
-        let Some(path) = &self.path else {
+        let (Some(path), Some(projection)) = (&self.path, projection) else {
             return Err(NoPath::Unreachable);
         };
-        let window = self.lookahead_m + 2.0 * STRAY_M;
-        let projection = path.project(robot, self.segment, self.robot_arc_m + window);
         if projection.arc_m >= self.robot_arc_m {
             self.segment = projection.segment;
             self.robot_arc_m = projection.arc_m;
@@ -312,6 +310,14 @@ impl Guide {
             path_from_m: self.robot_arc_m,
             path_to_m: self.local_arc_m,
         })
+    }
+
+    /// Where `robot` projects onto the current path, looking ahead from the robot's last
+    /// arc position only (`None` without a path).
+    fn project(&self, robot: [f64; 2]) -> Option<path::Projection> {
+        let path = self.path.as_ref()?;
+        let until_m = self.robot_arc_m + self.lookahead_m + 2.0 * STRAY_M;
+        Some(path.project(robot, self.segment, until_m))
     }
 
     /// After the planner ran: watches progress, starts, steps and ends recoveries.
