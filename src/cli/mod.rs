@@ -5,11 +5,13 @@
 //! capability). Nothing a user types or feeds in may panic.
 
 pub mod args;
+pub mod batch;
 pub mod bench;
 pub mod convert;
 pub mod error;
 pub mod experiment;
 pub mod footprint_arg;
+pub mod generate;
 pub mod info;
 pub mod maps;
 pub mod open;
@@ -71,6 +73,10 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Planner timings: planning cycles and distance-field builds.
     Bench(bench::BenchArgs),
+    /// Every map (files, folders) under every configuration: a summary per configuration, CSV/JSON per run.
+    Batch(batch::BatchArgs),
+    /// Generate a set of maps (random, office, maze, corridor) for benchmarks.
+    Generate(generate::GenerateArgs),
     /// Soak test: N random maps, both planners; fails on any panic, NaN or broken invariant.
     Soak(soak::SoakArgs),
 }
@@ -110,6 +116,8 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Render(arguments)) => render::run(&arguments),
         Some(Command::Bench(arguments)) => bench::run(&arguments),
         Some(Command::Soak(arguments)) => soak::run(&arguments),
+        Some(Command::Batch(arguments)) => batch::run(&arguments),
+        Some(Command::Generate(arguments)) => generate::run(&arguments),
     }
 }
 

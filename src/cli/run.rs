@@ -2,8 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
-use dwa_planner::{FuzzySystem, Metrics, ParamError, Params, Run, PAPER_PAIRS};
+use clap::Args;
+use dwa_planner::preset::{FixedWeights, PlannerKind, Preset};
+use dwa_planner::{FuzzySystem, Metrics, ParamError, Params, Run};
 use serde::Serialize;
 
 use super::args::{parse_non_negative, parse_positive, MapArgs};
@@ -11,30 +12,11 @@ use super::maps::Map;
 use super::{print_stdout, CliError};
 use dwa_planner::run::trace_csv;
 
-/// Which planner drives the robot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlannerKind {
-    /// The paper's improved DWA, Eq. (9): vel', the goal term and fuzzy weights.
-    Improved,
-    /// The original DWA, Eq. (6), with fixed weights.
-    Original,
-}
-
-impl PlannerKind {
-    /// The name used in output and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Improved => "improved",
-            PlannerKind::Original => "original",
-        }
-    }
-}
-
 /// The planner flags shared by `run` and `render`.
 #[derive(Clone, Debug, Args)]
 pub struct PlannerArgs {
-    /// The planner.
-    #[arg(long, value_enum, default_value_t = PlannerKind::Improved)]
+    /// The planner: improved (Eq. 9, fuzzy weights) or original (Eq. 6, fixed weights).
+    #[arg(long, default_value = "improved", value_parser = parse_planner_kind)]
     pub planner: PlannerKind,
 
     /// Fixed β (dist weight). Original: default 0.8 (Table 5's first pair). Improved: fixes β,
@@ -130,6 +112,15 @@ impl GuideArgs {
     }
 }
 
+/// `improved` or `original`.
+pub fn parse_planner_kind(text: &str) -> Result<PlannerKind, String> {
+    match text {
+        "improved" => Ok(PlannerKind::Improved),
+        "original" => Ok(PlannerKind::Original),
+        _ => Err(format!("expected improved or original, got {text:?}")),
+    }
+}
+
 /// `on` or `off`.
 fn parse_on_off(text: &str) -> Result<bool, String> {
     match text {
@@ -172,35 +163,17 @@ pub struct PlannerSetup {
 
 /// Builds the parameters of a run from the flags.
 pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> {
-    let (mut params, fixed_beta_gamma) = match arguments.planner {
-        PlannerKind::Original => {
-            if arguments.theta.is_some() {
-                return Err(CliError::bad_input(
-                    "--theta applies to the improved planner only (the original DWA has no goal term)",
-                ));
-            }
-            let (default_beta, default_gamma) = PAPER_PAIRS[0];
-            let beta = arguments.beta.unwrap_or(default_beta);
-            let gamma = arguments.gamma.unwrap_or(default_gamma);
-            (Params::paper_original(beta, gamma), Some((beta, gamma)))
-        }
-        PlannerKind::Improved => {
-            let mut params = Params::paper_improved();
-            let fixes_weights =
-                arguments.beta.is_some() || arguments.gamma.is_some() || arguments.theta.is_some();
-            if fixes_weights {
-                // Fixed weights replace the fuzzy controller; vel' and the goal term stay on.
-                params.improvements.fuzzy_weights = false;
-                params.beta = arguments.beta.unwrap_or(params.beta);
-                params.gamma = arguments.gamma.unwrap_or(params.gamma);
-                params.theta = arguments.theta.unwrap_or(params.theta);
-                let pair = (params.beta, params.gamma);
-                (params, Some(pair))
-            } else {
-                (params, None)
-            }
-        }
+    let fixed = FixedWeights {
+        beta: arguments.beta,
+        gamma: arguments.gamma,
+        theta: arguments.theta,
     };
+    let Preset {
+        mut params,
+        fixed_beta_gamma,
+        ..
+    } = Preset::new(arguments.planner, fixed)
+        .map_err(|message| CliError::bad_input(message.replace("theta", "--theta")))?;
     if let Some(alpha) = arguments.alpha {
         params.alpha = alpha;
     }

@@ -27,7 +27,7 @@ const METRIC_KEYS: [&str; 9] = [
     "total_turn_rad",
 ];
 
-fn dwa(arguments: &[&str]) -> Output {
+pub fn dwa(arguments: &[&str]) -> Output {
     Command::new(BIN)
         .args(arguments)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -53,15 +53,15 @@ fn runtime_dir() -> &'static Path {
     })
 }
 
-fn stdout(output: &Output) -> String {
+pub fn stdout(output: &Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
-fn stderr(output: &Output) -> String {
+pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
-fn json(output: &Output) -> Value {
+pub fn json(output: &Output) -> Value {
     assert!(
         output.status.success(),
         "command failed ({:?}): {}",
@@ -74,7 +74,7 @@ fn json(output: &Output) -> Value {
 }
 
 /// A fresh folder for one test.
-fn test_dir(name: &str) -> PathBuf {
+pub fn test_dir(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("cli-tests")
         .join(name);
@@ -84,7 +84,7 @@ fn test_dir(name: &str) -> PathBuf {
 }
 
 /// A RON map from its parts; `rows` top first.
-fn map_ron(resolution: f64, start: (f64, f64, f64), goal: (f64, f64), rows: &[&str]) -> String {
+pub fn map_ron(resolution: f64, start: (f64, f64, f64), goal: (f64, f64), rows: &[&str]) -> String {
     let cells: String = rows
         .iter()
         .map(|row| format!("        \"{row}\",\n"))
@@ -97,7 +97,7 @@ fn map_ron(resolution: f64, start: (f64, f64, f64), goal: (f64, f64), rows: &[&s
     )
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> String {
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
     let path = dir.join(name);
     fs::write(&path, text).expect("write test file");
     path.to_string_lossy().into_owned()

@@ -16,9 +16,12 @@
 //! - [`fuzzy`]: the fuzzy weight controller.
 //! - [`field`]: the exact distance field. [`footprint`]: the exact clearance of a polygon.
 //! - [`map`]: a map and its validation. [`io`]: map files (RON, ROS, MovingAI, PNG).
+//! - [`generate`]: generated map sets (random blocks, offices, mazes, corridors).
 //! - [`naive`]: the slow reference the tests and benchmarks hold the fast paths to.
 //! - [`planner`]: one planning cycle. [`run`]: a simulated run, its metrics, the trace CSV and
 //!   the paper's experiment.
+//! - [`preset`]: which planner, with which fixed weights, as parameters.
+//! - [`evidence`]: batches over many maps and configurations, their summaries, weight sweeps.
 //! - [`bench`]: the timing figures.
 //!
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
@@ -30,9 +33,11 @@ pub mod bench;
 #[allow(unsafe_code)]
 mod cell_buffer;
 pub mod cost;
+pub mod evidence;
 pub mod field;
 pub mod footprint;
 pub mod fuzzy;
+pub mod generate;
 pub mod geometry;
 pub mod grid;
 pub mod guide;
@@ -41,6 +46,7 @@ pub mod map;
 pub mod naive;
 pub mod params;
 pub mod planner;
+pub mod preset;
 pub mod random;
 pub mod robot;
 pub mod run;

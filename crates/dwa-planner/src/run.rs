@@ -100,6 +100,20 @@ impl Run {
         params: Params,
         fuzzy: FuzzySystem,
     ) -> Result<Run, ParamError> {
+        let field = DistanceField::new(&grid);
+        Self::with_world_field(grid, field, start, goal, params, fuzzy)
+    }
+
+    /// [`from_parts`](Self::from_parts) with the world's distance field already built (it
+    /// must be `DistanceField::new(&grid)`), so that many runs on one map build it once.
+    pub fn with_world_field(
+        grid: Grid,
+        world_field: DistanceField,
+        start: Pose,
+        goal: [f64; 2],
+        params: Params,
+        fuzzy: FuzzySystem,
+    ) -> Result<Run, ParamError> {
         let planner = Planner::new(params.clone(), &fuzzy)?;
         for (what, value) in [
             ("start.x", start.x),
@@ -119,7 +133,6 @@ impl Run {
                 });
             }
         }
-        let world_field = DistanceField::new(&grid);
         let min_clearance_m = robot_clearance_m(
             planner.footprint_shape(),
             params.robot_radius_m,

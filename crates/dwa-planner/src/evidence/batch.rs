@@ -1,0 +1,162 @@
+//! Many runs at once: every map under every configuration, on a pool of threads.
+//!
+//! Work is split by map: a map is read once, its distance field built once, and its
+//! configurations then run in parallel with the other maps'. Every run is deterministic and
+//! its result lands at its own position, so the results do not depend on the thread count.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+
+use super::configs::NamedConfig;
+use super::shard::Shard;
+use crate::field::DistanceField;
+use crate::fuzzy::FuzzySystem;
+use crate::map::Map;
+use crate::run::{Metrics, Run};
+
+/// One run of a batch: a map and a configuration, by their positions in their lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BatchItem {
+    /// Position in the list of maps.
+    pub map: usize,
+    /// Position in the list of configurations.
+    pub config: usize,
+}
+
+/// The runs of a batch in their order (map by map, each map's configurations in order), or
+/// the `shard`'s slice of them.
+pub fn batch_items(maps: usize, configs: usize, shard: Shard) -> Vec<BatchItem> {
+    let range = shard.range(maps * configs);
+    range
+        .map(|i| BatchItem {
+            map: i / configs,
+            config: i % configs,
+        })
+        .collect()
+}
+
+/// What one run gave: its final metrics, or why it could not run (the map could not be read,
+/// or the parameters do not fit it).
+pub type ItemResult = Result<Metrics, String>;
+
+/// Runs `items` on `threads` threads (0: all cores). `load_map(i)` reads map `i` (called once
+/// per map that has items). `on_done` is called once per finished item, from any thread
+/// (for a progress bar). Results are in the order of `items`.
+///
+/// `cancel` stops the batch early: items not yet started are left out and `None` is
+/// returned.
+pub fn run_batch(
+    items: &[BatchItem],
+    configs: &[NamedConfig],
+    threads: usize,
+    load_map: &(dyn Fn(usize) -> Result<Map, String> + Sync),
+    on_done: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Option<Vec<ItemResult>> {
+    // Consecutive items of one map form a group; each group loads its map once.
+    let mut groups: Vec<&[BatchItem]> = Vec::new();
+    let mut rest = items;
+    while let Some(first) = rest.first() {
+        let len = rest.iter().take_while(|item| item.map == first.map).count();
+        let (group, tail) = rest.split_at(len);
+        groups.push(group);
+        rest = tail;
+    }
+    let work = || -> Vec<Vec<ItemResult>> {
+        groups
+            .par_iter()
+            .map(|group| run_group(group, configs, load_map, on_done, cancel))
+            .collect()
+    };
+    let results = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(work),
+        // No new pool (threads could not be started): the global one still runs the work.
+        Err(_) => work(),
+    };
+    if cancel.load(Ordering::Relaxed) {
+        return None;
+    }
+    Some(results.into_iter().flatten().collect())
+}
+
+/// The runs of one map.
+fn run_group(
+    group: &[BatchItem],
+    configs: &[NamedConfig],
+    load_map: &(dyn Fn(usize) -> Result<Map, String> + Sync),
+    on_done: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Vec<ItemResult> {
+    let Some(first) = group.first() else {
+        return Vec::new();
+    };
+    if cancel.load(Ordering::Relaxed) {
+        return Vec::new();
+    }
+    let map = match load_map(first.map) {
+        Ok(map) => map,
+        Err(message) => {
+            group.iter().for_each(|_| on_done());
+            return vec![Err(message); group.len()];
+        }
+    };
+    let field = DistanceField::new(&map.grid);
+    let fuzzy = FuzzySystem::paper();
+    group
+        .par_iter()
+        .map(|item| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err("cancelled".to_string());
+            }
+            let config = &configs[item.config];
+            let result = run_one(&map, &field, config, &fuzzy, cancel);
+            on_done();
+            result
+        })
+        .collect()
+}
+
+/// One run to its end (or until `cancel`).
+pub fn run_one(
+    map: &Map,
+    field: &DistanceField,
+    config: &NamedConfig,
+    fuzzy: &FuzzySystem,
+    cancel: &AtomicBool,
+) -> ItemResult {
+    let mut run = Run::with_world_field(
+        map.grid.clone(),
+        field.clone(),
+        map.start,
+        map.goal,
+        config.params.clone(),
+        fuzzy.clone(),
+    )
+    .map_err(|error| format!("invalid {error}"))?;
+    // Checking the flag every cycle costs nothing next to a cycle, and lets a long run stop.
+    while run.step().is_none() {
+        if cancel.load(Ordering::Relaxed) {
+            return Err("cancelled".to_string());
+        }
+    }
+    Ok(run.metrics())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn items_are_map_major_and_shards_concatenate_to_the_whole() {
+        let all = batch_items(3, 2, Shard::ALL);
+        assert_eq!(all.len(), 6);
+        assert_eq!(all[1], BatchItem { map: 0, config: 1 });
+        assert_eq!(all[2], BatchItem { map: 1, config: 0 });
+        let mut joined = Vec::new();
+        for index in 1..=4 {
+            joined.extend(batch_items(3, 2, Shard { index, count: 4 }));
+        }
+        assert_eq!(joined, all);
+    }
+}

@@ -1,0 +1,8 @@
+//! Evidence at scale: batches of runs over many maps and configurations, their summaries
+//! with confidence intervals, and sweeps of the fixed weights.
+
+pub mod batch;
+pub mod configs;
+pub mod shard;
+pub mod summary;
+pub mod wilson;
