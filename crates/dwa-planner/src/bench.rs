@@ -66,6 +66,11 @@ pub struct BenchReport {
     pub global_plan_ms_2000: f64,
     /// One guided cycle on Map 1: a whole guided run, path upkeep included, per cycle.
     pub cycle_guided_us: f64,
+    /// Runs per second of a batch of the improved planner over [`BATCH_MAPS`] generated
+    /// random maps, all cores.
+    pub batch_runs_per_s: f64,
+    /// The 441-pair sweep (β, γ ∈ 0:2:0.1) of Map 1, all cores, seconds.
+    pub sweep_map1_s: f64,
     /// What was measured, for the human table (not serialised: the JSON has only figures).
     #[serde(skip)]
     pub notes: Vec<String>,
@@ -86,7 +91,7 @@ pub enum GoalKind {
 }
 
 /// The goals of the figures, by JSON key (figures without a goal are not listed).
-pub const GOALS: [(&str, GoalKind, f64); 13] = [
+pub const GOALS: [(&str, GoalKind, f64); 15] = [
     ("cycle_paper_us", GoalKind::AtMost, 10.0),
     ("cycle_paper_rect_us", GoalKind::AtMost, 40.0),
     ("cycle_dense_us", GoalKind::AtMost, 400.0),
@@ -100,11 +105,13 @@ pub const GOALS: [(&str, GoalKind, f64); 13] = [
     ("global_plan_ms_600", GoalKind::AtMost, 10.0),
     ("global_plan_ms_2000", GoalKind::AtMost, 120.0),
     ("cycle_guided_us", GoalKind::AtMost, 12.0),
+    ("batch_runs_per_s", GoalKind::AtLeast, 300.0),
+    ("sweep_map1_s", GoalKind::AtMost, 2.5),
 ];
 
 impl BenchReport {
     /// Every figure as (JSON key, value), in the order of the benchmark report.
-    pub fn figures(&self) -> [(&'static str, f64); 16] {
+    pub fn figures(&self) -> [(&'static str, f64); 18] {
         [
             ("cycle_paper_us", self.cycle_paper_us),
             ("cycle_paper_rect_us", self.cycle_paper_rect_us),
@@ -125,6 +132,8 @@ impl BenchReport {
             ("global_plan_ms_600", self.global_plan_ms_600),
             ("global_plan_ms_2000", self.global_plan_ms_2000),
             ("cycle_guided_us", self.cycle_guided_us),
+            ("batch_runs_per_s", self.batch_runs_per_s),
+            ("sweep_map1_s", self.sweep_map1_s),
         ]
     }
 
@@ -899,6 +908,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
             }
         });
     }
+    let (batch_runs_per_s, sweep_map1_s) = evidence_figures(options, &map, &mut notes)?;
     let cycle_paper_us = rec.best("cycle_paper_us");
     let cycle_paper_naive_us = rec.best("cycle_paper_naive_us");
     let cycle_many_obstacles_us = rec.best("cycle_many_obstacles_us");
@@ -923,9 +933,68 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         global_plan_ms_600: rec.best("global_plan_ms_600"),
         global_plan_ms_2000: rec.best("global_plan_ms_2000"),
         cycle_guided_us: rec.best("cycle_guided_us"),
+        batch_runs_per_s,
+        sweep_map1_s,
         cpu: rec.cpu(),
         notes,
     })
+}
+
+/// The generated maps of `batch_runs_per_s`: random 12 × 12 m maps of seeds 1 to 100, the
+/// set `dwa-studio generate --kind random --count 100 --seed 1` writes.
+pub const BATCH_MAPS: usize = 100;
+
+/// `batch_runs_per_s` and `sweep_map1_s` (in that order): wall-clock time on all cores, the best of three
+/// (quick runs: one batch of 4 maps and a 3 × 3 sweep, scaled; rough).
+pub fn evidence_figures(
+    options: &BenchOptions,
+    map1: &Map,
+    notes: &mut Vec<String>,
+) -> Result<(f64, f64), String> {
+    use crate::evidence::configs::NamedConfig;
+    use crate::evidence::sweep::{run_sweep, Axis, SweepGrid};
+    use crate::generate::{generate_set, MapKind};
+    use std::sync::atomic::AtomicBool;
+
+    let (map_count, axis, repeats) = if options.quick {
+        (4, Axis::parse("0:2:1")?, 1)
+    } else {
+        (BATCH_MAPS, Axis::PAPER, 3)
+    };
+    let maps = generate_set(MapKind::Random, map_count, 1);
+    let improved = [NamedConfig {
+        name: "improved".to_string(),
+        kind: crate::preset::PlannerKind::Improved,
+        fixed_beta_gamma: None,
+        params: Params::paper_improved(),
+    }];
+    let items =
+        crate::evidence::batch::batch_items(maps.len(), 1, crate::evidence::shard::Shard::ALL);
+    let never = AtomicBool::new(false);
+    let grid = SweepGrid::new(axis, axis);
+    let (mut batch_s, mut sweep_s) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..repeats {
+        let t = Instant::now();
+        let load = |i: usize| Ok(maps[i].clone());
+        crate::evidence::batch::run_batch(&items, &improved, 0, &load, &|| {}, &never)
+            .ok_or("the batch benchmark was cancelled")?;
+        batch_s = batch_s.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let base = Params::paper_original(0.0, 0.0);
+        run_sweep(std::slice::from_ref(map1), &base, &grid, 0, &|| {}, &never)
+            .ok_or("the sweep benchmark was cancelled")?;
+        sweep_s = sweep_s.min(t.elapsed().as_secs_f64());
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    notes.push(format!(
+        "batch: improved planner on {} generated random maps (seeds 1..); sweep: {} pairs on {}; {threads} threads{}",
+        maps.len(),
+        grid.len(),
+        map1.name,
+        if options.quick { "; QUICK: a 3x3 sweep scaled to 441 pairs" } else { "" }
+    ));
+    let sweep_scale = 441.0 / grid.len() as f64;
+    Ok((maps.len() as f64 / batch_s, sweep_s * sweep_scale))
 }
 
 #[cfg(test)]

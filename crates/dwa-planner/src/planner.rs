@@ -261,6 +261,41 @@ pub struct Planner {
     footprint: Option<FootprintShape>,
     /// The polygon rollouts' reused buffers.
     footprint_scratch: Scratch,
+    /// Whether a cycle whose request equals the last one's reuses its evaluation (see
+    /// [`Planner::set_reuse_evaluation`]).
+    reuse_evaluation: bool,
+    /// The last cycle's evaluation, kept while reuse is on.
+    last: Option<Evaluation>,
+}
+
+/// What a cycle computed before the weights come in: the window, every candidate's terms
+/// (in the workspace) and their scales. Everything here is the same for every (β, γ, θ).
+#[derive(Clone, Copy, Debug)]
+struct Evaluation {
+    /// The request it was made for, bit for bit: pose, twist, goal, start–goal distance.
+    key: [u64; 8],
+    clearance_m: f64,
+    goal_distance_m: f64,
+    window: Window,
+    n: usize,
+    nw: usize,
+    admissible_count: usize,
+    scale: Scale,
+    path_divisor: f64,
+}
+
+/// The bits of a request that an evaluation depends on besides the world.
+fn request_key(req: &PlanRequest<'_>) -> [u64; 8] {
+    [
+        req.pose.x.to_bits(),
+        req.pose.y.to_bits(),
+        req.pose.heading_rad.to_bits(),
+        req.twist.v_mps.to_bits(),
+        req.twist.omega_radps.to_bits(),
+        req.goal[0].to_bits(),
+        req.goal[1].to_bits(),
+        req.start_goal_m.to_bits(),
+    ]
 }
 
 impl Planner {
@@ -288,7 +323,24 @@ impl Planner {
             ws,
             footprint,
             footprint_scratch: Scratch::default(),
+            reuse_evaluation: false,
+            last: None,
         })
+    }
+
+    /// When on, a [`plan`](Self::plan) whose request is bit for bit the last one's reuses
+    /// that cycle's window, rollouts and terms and only scores them again: for callers that
+    /// plan the same state with several weights (weight sweeps) and guarantee that the
+    /// world has not changed in between. Off by default; results are the same either way.
+    pub fn set_reuse_evaluation(&mut self, on: bool) {
+        self.reuse_evaluation = on;
+        self.last = None;
+    }
+
+    /// Replaces the fixed β and γ (used when the fuzzy weights are off).
+    pub fn set_fixed_weights(&mut self, beta: f64, gamma: f64) {
+        self.params.beta = beta;
+        self.params.gamma = gamma;
     }
 
     /// The parameters the planner was made with.
@@ -408,6 +460,80 @@ impl Planner {
     }
 
     fn plan_cycle(&mut self, req: &PlanRequest<'_>, guidance: Option<&Guidance<'_>>) -> Decision {
+        let eval = self.evaluation(req, guidance);
+        let (d_o_m, d_g_m, weights) = self.weights(eval.clearance_m, eval.goal_distance_m);
+        let path_term = guidance.filter(|g| g.path_weight > 0.0 && !g.path.is_empty());
+        let best = best_candidate(&mut self.ws, &eval, &weights, path_term, true);
+        let nw = eval.nw;
+        let ws = &self.ws;
+        let (twist, chosen_index, braked) = match best {
+            Some((i, _)) => (Twist::new(ws.v[i / nw], ws.omega[i % nw]), Some(i), false),
+            None => (eval.window.brake(), None, true),
+        };
+        Decision {
+            twist,
+            clearance_m: eval.clearance_m,
+            d_o_m,
+            d_g_m,
+            weights,
+            window: eval.window,
+            candidate_count: eval.n,
+            admissible_count: eval.admissible_count,
+            braked,
+            chosen_index,
+        }
+    }
+
+    /// The candidate each fixed `(β, γ)` of `pairs` would choose in the cycle of `req`
+    /// (`None`: none is admissible, the cycle brakes), evaluating the cycle once for all of
+    /// them. Only for fixed weights (fuzzy weights off) and cycles without guidance; the
+    /// choice for each pair is the one [`plan`](Self::plan) makes with those weights.
+    pub fn choices_for_weights(
+        &mut self,
+        req: &PlanRequest<'_>,
+        pairs: &[(f64, f64)],
+        out: &mut Vec<Option<usize>>,
+    ) {
+        let eval = self.evaluation(req, None);
+        let p = &self.params;
+        let theta = if p.improvements.goal_term {
+            p.theta
+        } else {
+            0.0
+        };
+        let alpha = p.alpha;
+        out.clear();
+        for &(beta, gamma) in pairs {
+            let weights = Weights {
+                alpha,
+                beta,
+                gamma,
+                theta,
+            };
+            out.push(best_candidate(&mut self.ws, &eval, &weights, None, false).map(|(i, _)| i));
+        }
+    }
+
+    /// The cycle's evaluation: reused when reuse is on and `req` is the last request, else
+    /// computed into the workspace.
+    fn evaluation(&mut self, req: &PlanRequest<'_>, guidance: Option<&Guidance<'_>>) -> Evaluation {
+        let key = request_key(req);
+        if self.reuse_evaluation && guidance.is_none() {
+            if let Some(last) = self.last.filter(|last| last.key == key) {
+                return last;
+            }
+        }
+        let eval = self.evaluate(req, guidance, key);
+        self.last = (self.reuse_evaluation && guidance.is_none()).then_some(eval);
+        eval
+    }
+
+    fn evaluate(
+        &mut self,
+        req: &PlanRequest<'_>,
+        guidance: Option<&Guidance<'_>>,
+        key: [u64; 8],
+    ) -> Evaluation {
         let pose = req.pose;
         let (grid, field) = (req.world.grid(), req.world.field());
         let radius = match &self.footprint {
@@ -428,7 +554,6 @@ impl Planner {
             Some(g) => g.d_g_m,
             None => pose.distance_to_point(req.goal),
         };
-        let (d_o_m, d_g_m, weights) = self.weights(clearance_m, goal_distance_m);
 
         let p = &self.params;
         let ws = &mut self.ws;
@@ -607,46 +732,61 @@ impl Planner {
             };
         }
 
-        // Scores; the first maximum in lattice order wins.
-        let mut best: Option<(usize, f64)> = None;
-        for i in 0..n {
-            if !ws.admissible[i] {
-                ws.score[i] = f64::NEG_INFINITY;
-                continue;
-            }
-            let mut g = cost::score(
-                &weights, &scale, ws.head[i], ws.dist[i], ws.vel[i], ws.goal[i],
-            );
-            if let Some(guide) = path_term {
-                if path_divisor != 0.0 {
-                    g += guide.path_weight * ws.path[i] / path_divisor;
-                }
-            }
-            ws.score[i] = g;
-            match best {
-                _ if g.is_nan() => {}
-                Some((_, b)) if g <= b => {}
-                _ => best = Some((i, g)),
-            }
-        }
-
-        let (twist, chosen_index, braked) = match best {
-            Some((i, _)) => (Twist::new(ws.v[i / nw], ws.omega[i % nw]), Some(i), false),
-            None => (window.brake(), None, true),
-        };
-        Decision {
-            twist,
+        Evaluation {
+            key,
             clearance_m,
-            d_o_m,
-            d_g_m,
-            weights,
+            goal_distance_m,
             window,
-            candidate_count: n,
+            n,
+            nw,
             admissible_count,
-            braked,
-            chosen_index,
+            scale,
+            path_divisor,
         }
     }
+}
+
+/// The best admissible candidate under `weights` (the first maximum in lattice order wins),
+/// with its score; `None` when no candidate is admissible. `store_scores` writes every
+/// candidate's score into the workspace (for capture).
+fn best_candidate(
+    ws: &mut Workspace,
+    eval: &Evaluation,
+    weights: &Weights,
+    path_term: Option<&Guidance<'_>>,
+    store_scores: bool,
+) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64)> = None;
+    for i in 0..eval.n {
+        if !ws.admissible[i] {
+            if store_scores {
+                ws.score[i] = f64::NEG_INFINITY;
+            }
+            continue;
+        }
+        let mut g = cost::score(
+            weights,
+            &eval.scale,
+            ws.head[i],
+            ws.dist[i],
+            ws.vel[i],
+            ws.goal[i],
+        );
+        if let Some(guide) = path_term {
+            if eval.path_divisor != 0.0 {
+                g += guide.path_weight * ws.path[i] / eval.path_divisor;
+            }
+        }
+        if store_scores {
+            ws.score[i] = g;
+        }
+        match best {
+            _ if g.is_nan() => {}
+            Some((_, b)) if g <= b => {}
+            _ => best = Some((i, g)),
+        }
+    }
+    best
 }
 
 /// Clamps into `range`, NaN to the low end.

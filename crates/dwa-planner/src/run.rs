@@ -419,6 +419,53 @@ impl Run {
         self.outcome
     }
 
+    /// The candidate each fixed `(β, γ)` of `pairs` would choose in the next cycle, found
+    /// with one evaluation of the cycle ([`Planner::choices_for_weights`]). Returns `false`
+    /// and writes nothing where that does not apply: the run has ended or ends at its start,
+    /// or it is guided, or its weights are fuzzy.
+    pub fn next_choices(&mut self, pairs: &[(f64, f64)], out: &mut Vec<Option<usize>>) -> bool {
+        if self.outcome.is_some() || self.guide.is_some() || self.params.improvements.fuzzy_weights
+        {
+            return false;
+        }
+        if self.steps == 0 {
+            let c = self.clearance_at(self.pose);
+            let at_goal = self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m;
+            if c.is_nan() || c <= 0.0 || at_goal {
+                return false;
+            }
+        }
+        self.sense(None);
+        let world = match &self.known {
+            Some(known) => World::new(&known.grid, &known.field),
+            None => World::new(&self.world, &self.world_field),
+        };
+        let request = PlanRequest {
+            pose: self.pose,
+            twist: self.twist,
+            goal: self.goal,
+            start_goal_m: self.start_goal_m,
+            world,
+        };
+        self.planner.choices_for_weights(&request, pairs, out);
+        true
+    }
+
+    /// Replaces the fixed β and γ from the next cycle on (weights sweeps; fuzzy weights
+    /// ignore them).
+    pub fn set_fixed_weights(&mut self, beta: f64, gamma: f64) {
+        self.params.beta = beta;
+        self.params.gamma = gamma;
+        self.planner.set_fixed_weights(beta, gamma);
+    }
+
+    /// Lets a cycle whose state equals the last evaluated one reuse that evaluation
+    /// ([`Planner::set_reuse_evaluation`]); for runs that plan each state with several
+    /// weights and never edit the world.
+    pub fn set_reuse_evaluation(&mut self, on: bool) {
+        self.planner.set_reuse_evaluation(on);
+    }
+
     /// The clearance of the robot at `pose` in the world (collisions and metrics): the disc's
     /// distance less its radius, or the exact polygon clearance of another footprint.
     pub fn clearance_at(&self, pose: Pose) -> f64 {

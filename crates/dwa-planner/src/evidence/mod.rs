@@ -4,5 +4,7 @@
 pub mod batch;
 pub mod configs;
 pub mod shard;
+pub mod shared_sweep;
 pub mod summary;
+pub mod sweep;
 pub mod wilson;

@@ -17,4 +17,5 @@ mod parser_mutation;
 mod properties;
 mod reliability;
 mod runs;
+mod sweeps;
 mod window_lattice;
