@@ -171,7 +171,7 @@ fn planner_flag_given(planner: &PlannerArgs) -> Option<&'static str> {
 }
 
 /// The map files: files as given, folders expanded to their map files by name.
-fn map_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+pub fn map_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     for path in paths {
         if !path.is_dir() {
@@ -206,7 +206,7 @@ fn is_map_file(path: &Path) -> bool {
 }
 
 /// A progress bar on stderr when it is a terminal, hidden otherwise.
-fn progress_bar(len: usize) -> indicatif::ProgressBar {
+pub fn progress_bar(len: usize) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }

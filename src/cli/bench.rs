@@ -38,7 +38,7 @@ pub fn run(arguments: &BenchArgs) -> Result<(), CliError> {
         print_stdout(&format!("{}\n", report_json(&report)?))
     } else {
         print_stdout(&format!(
-            "planner benchmarks (SPEC section 9): one thread, medians; release build expected\n{}",
+            "planner benchmarks (SPEC sections 9 and 13): one thread, medians (batch and sweep: all cores, best of three); release build expected\n{}",
             report.table()
         ))
     }
@@ -66,6 +66,8 @@ mod tests {
             global_plan_ms_600: 13.0,
             global_plan_ms_2000: 14.0,
             cycle_guided_us: 15.0,
+            batch_runs_per_s: 16.0,
+            sweep_map1_s: 17.0,
             notes: vec!["not in the JSON".to_string()],
             cpu: vec![("cycle_paper_us", 0.5)],
         }
@@ -95,6 +97,8 @@ mod tests {
             "global_plan_ms_600",
             "global_plan_ms_2000",
             "cycle_guided_us",
+            "batch_runs_per_s",
+            "sweep_map1_s",
         ];
         expected.sort_unstable();
         assert_eq!(keys, expected);

@@ -18,6 +18,8 @@ pub mod open;
 pub mod render;
 pub mod run;
 pub mod soak;
+pub mod sweep;
+pub mod sweep_picture;
 
 use std::ffi::OsString;
 use std::io::Write as _;
@@ -77,6 +79,8 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// Generate a set of maps (random, office, maze, corridor) for benchmarks.
     Generate(generate::GenerateArgs),
+    /// The original planner at every fixed (beta, gamma) of a grid on a map or a set: a heat map PNG, CSV, JSON.
+    Sweep(sweep::SweepArgs),
     /// Soak test: N random maps, both planners; fails on any panic, NaN or broken invariant.
     Soak(soak::SoakArgs),
 }
@@ -118,6 +122,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Soak(arguments)) => soak::run(&arguments),
         Some(Command::Batch(arguments)) => batch::run(&arguments),
         Some(Command::Generate(arguments)) => generate::run(&arguments),
+        Some(Command::Sweep(arguments)) => sweep::run(&arguments),
     }
 }
 

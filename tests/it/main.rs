@@ -4,11 +4,11 @@
 //!
 //! `tests/window.rs` (the real window under Xvfb) stays a binary of its own.
 
-mod batch;
 mod cli;
 mod common;
 mod compare;
 mod dependencies;
+mod evidence;
 mod export;
 mod inspect;
 mod panels;

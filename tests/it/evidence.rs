@@ -1,4 +1,4 @@
-//! `dwa-studio batch` and `generate` as a user runs them: one CSV row per (map,
+//! `dwa-studio batch`, `generate` and `sweep` as a user runs them: one CSV row per (map,
 //! configuration) equal to single runs, the same bytes whatever `--jobs`, shards that
 //! concatenate to the whole, and unreadable maps or configurations named with their place.
 
@@ -289,4 +289,136 @@ fn generate_is_deterministic_and_writes_count_maps_of_each_kind() {
     ]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("forest"));
+}
+
+/// Pixels of exactly this colour in the PNG at `path`.
+fn pixels_of(path: &Path, rgb: [u8; 3]) -> usize {
+    let image = image::open(path).expect("a PNG").to_rgb8();
+    image.pixels().filter(|p| p.0 == rgb).count()
+}
+
+const REACHED_GREEN: [u8; 3] = [46, 158, 91];
+const STUCK_ORANGE: [u8; 3] = [232, 163, 61];
+
+#[test]
+fn sweep_cells_equal_single_runs_and_the_picture_shows_their_outcomes() {
+    let dir = test_dir("sweep-one-map");
+    let map = "maps/map1-dense.ron";
+    let png = dir.join("sweep.png");
+    let out = dwa(&[
+        "sweep",
+        "--map",
+        map,
+        "--beta",
+        "0.6:1.2:0.3",
+        "--gamma",
+        "0:1:0.5",
+        "--max-steps",
+        "1200",
+        "--out",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    let report = json(&out);
+    let cells = report["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 3 * 3);
+    let mut outcomes = std::collections::BTreeSet::new();
+    for cell in cells {
+        let (beta, gamma) = (
+            cell["beta"].as_f64().unwrap(),
+            cell["gamma"].as_f64().unwrap(),
+        );
+        let single = json(&dwa(&[
+            "run",
+            "--json",
+            "--map",
+            map,
+            "--planner",
+            "original",
+            "--beta",
+            &beta.to_string(),
+            "--gamma",
+            &gamma.to_string(),
+            "--max-steps",
+            "1200",
+        ]));
+        assert_eq!(
+            cell["outcome"], single["outcome"],
+            "beta {beta} gamma {gamma}"
+        );
+        if single["outcome"] == "reached" {
+            assert_eq!(cell["mean_steps"].as_f64(), single["steps"].as_f64());
+        }
+        outcomes.insert(single["outcome"].as_str().unwrap().to_string());
+    }
+    assert!(
+        outcomes.contains("reached") && outcomes.contains("stuck"),
+        "{outcomes:?}"
+    );
+    let improved = &report["improved"][0];
+    assert!(
+        improved["weights"].as_array().unwrap().len()
+            == improved["steps"].as_u64().unwrap() as usize
+    );
+    // The picture: both outcomes' colours appear, as large cells.
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (1040, 780));
+    assert!(pixels_of(&png, REACHED_GREEN) > 10_000);
+    assert!(pixels_of(&png, STUCK_ORANGE) > 10_000);
+}
+
+#[test]
+fn a_sweep_where_every_pair_reaches_draws_no_stuck_cell() {
+    let dir = test_dir("sweep-all-reached");
+    let png = dir.join("sweep.png");
+    let out = dwa(&[
+        "sweep",
+        "--map",
+        "maps/map1-dense.ron",
+        "--beta",
+        "0.5:1.5:0.5",
+        "--gamma",
+        "1.2:1.6:0.4",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("fixed pairs: 6/6 runs reached"),
+        "{}",
+        stdout(&out)
+    );
+    // The legend's swatch is the only orange left.
+    assert!(pixels_of(&png, STUCK_ORANGE) < 1_000);
+    assert!(pixels_of(&png, REACHED_GREEN) > 100_000);
+}
+
+#[test]
+fn a_set_sweep_gives_success_rates_and_bad_axes_are_refused() {
+    let dir = test_dir("sweep-set");
+    let maps = map_set(&dir);
+    let out = dwa(&[
+        "sweep",
+        "--maps",
+        &maps,
+        "--beta",
+        "0.8:1.2:0.4",
+        "--gamma",
+        "0:1.2:1.2",
+        "--json",
+    ]);
+    let report = json(&out);
+    for cell in report["cells"].as_array().unwrap() {
+        assert_eq!(cell["runs"], 3);
+        let rate = cell["success_rate"].as_f64().unwrap();
+        assert_eq!(rate, cell["reached"].as_f64().unwrap() / 3.0);
+        assert!(cell.get("outcome").is_none());
+    }
+    assert_eq!(report["improved"].as_array().unwrap().len(), 3);
+    for bad in ["2:0:0.1", "0:2", "0:2:0"] {
+        let out = dwa(&["sweep", "--map", "maps/map1-dense.ron", "--beta", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+    }
+    let outcome_on_set = dwa(&["sweep", "--maps", &maps, "--metric", "outcome"]);
+    assert_eq!(outcome_on_set.status.code(), Some(2));
 }
