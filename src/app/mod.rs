@@ -19,6 +19,7 @@ pub mod settings;
 pub mod shell;
 pub mod state;
 pub mod surface;
+pub mod sweep;
 
 use std::path::PathBuf;
 use std::time::Duration;

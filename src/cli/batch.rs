@@ -96,7 +96,7 @@ pub fn run(arguments: &BatchArgs) -> Result<(), CliError> {
         load_map_with_overrides(&maps[i], &arguments.overrides, arguments.resolution)
             .map_err(|error| error.message)
     };
-    let tick = || progress.inc(1);
+    let tick = |_: usize, _: &ItemResult| progress.inc(1);
     let never = AtomicBool::new(false);
     let results = run_batch(&items, &configs, threads, &load, &tick, &never)
         .ok_or_else(|| CliError::failure("the batch was cancelled"))?;

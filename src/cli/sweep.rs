@@ -179,7 +179,7 @@ pub fn run(arguments: &SweepArgs) -> Result<(), CliError> {
     let threads = arguments.jobs.map_or(0, |jobs| jobs as usize);
     let never = AtomicBool::new(false);
     let progress = super::batch::progress_bar(maps.len() * grid.len());
-    let tick = || progress.inc(1);
+    let tick = |_: usize, _: &ItemResult| progress.inc(1);
     let results = run_sweep(&maps, &base, &grid, threads, &tick, &never)
         .ok_or_else(|| CliError::failure("the sweep was cancelled"))?;
     progress.finish_and_clear();

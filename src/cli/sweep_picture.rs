@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
 use super::sweep::{ImprovedRun, SweepCell, SweepMetric};
+use crate::ui::palette;
 
 /// Picture size, pixels.
 const WIDTH: u32 = 1040;
@@ -32,21 +33,11 @@ pub struct HeatMap<'a> {
     pub improved: &'a [ImprovedRun],
 }
 
-const REACHED: RGBColor = RGBColor(46, 158, 91);
-const STUCK: RGBColor = RGBColor(232, 163, 61);
-const COLLIDED: RGBColor = RGBColor(209, 73, 91);
-const TIMEOUT: RGBColor = RGBColor(141, 141, 141);
-const NO_PATH: RGBColor = RGBColor(123, 94, 167);
-const NO_VALUE: RGBColor = RGBColor(225, 225, 225);
+const fn colour([r, g, b]: [u8; 3]) -> RGBColor {
+    RGBColor(r, g, b)
+}
 
-/// The outcomes of the legend, with their colours.
-const OUTCOMES: [(&str, RGBColor); 5] = [
-    ("reached", REACHED),
-    ("stuck", STUCK),
-    ("collided", COLLIDED),
-    ("timeout", TIMEOUT),
-    ("no_path", NO_PATH),
-];
+const NO_VALUE: RGBColor = colour(palette::SWEEP_PENDING_RGB);
 
 /// A perceptually ordered ramp (dark blue → teal → yellow) at `t` in [0, 1].
 fn ramp(t: f64) -> RGBColor {
@@ -85,10 +76,7 @@ fn value(cell: &SweepCell, metric: SweepMetric) -> Option<f64> {
 }
 
 fn outcome_colour(outcome: Option<&str>) -> RGBColor {
-    OUTCOMES
-        .iter()
-        .find(|(name, _)| Some(*name) == outcome)
-        .map_or(NO_VALUE, |&(_, colour)| colour)
+    colour(palette::outcome_rgb(outcome.unwrap_or("")))
 }
 
 /// Half the spacing of `values` (1 for a single value), for the cells' extent.
@@ -230,8 +218,11 @@ fn draw_panel(
     if map.metric == SweepMetric::Outcome {
         panel.draw(&text("outcome", y, 18))?;
         y += 30;
-        for (name, colour) in OUTCOMES {
-            panel.draw(&Rectangle::new([(10, y), (34, y + 20)], colour.filled()))?;
+        for (name, rgb) in palette::OUTCOME_RGB {
+            panel.draw(&Rectangle::new(
+                [(10, y), (34, y + 20)],
+                colour(rgb).filled(),
+            ))?;
             panel.draw(&Text::new(
                 name.to_string(),
                 (44, y + 2),

@@ -86,6 +86,26 @@ pub fn score_color(t: f64) -> Color32 {
     Color32::from_rgb(lerp(r0, r1), lerp(g0, g1), lerp(b0, b1))
 }
 
+/// The colour of each run outcome in sweep heat maps (the app's view and the `sweep` PNG).
+pub const OUTCOME_RGB: [(&str, [u8; 3]); 5] = [
+    ("reached", [46, 158, 91]),
+    ("stuck", [232, 163, 61]),
+    ("collided", [209, 73, 91]),
+    ("timeout", [141, 141, 141]),
+    ("no_path", [123, 94, 167]),
+];
+
+/// A sweep cell whose run has not finished yet (or has no value for the chosen metric).
+pub const SWEEP_PENDING_RGB: [u8; 3] = [225, 225, 225];
+
+/// The sweep colour of outcome `name` (the pending colour for anything else).
+pub fn outcome_rgb(name: &str) -> [u8; 3] {
+    OUTCOME_RGB
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(SWEEP_PENDING_RGB, |&(_, rgb)| rgb)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,5 +15,6 @@ mod panels;
 mod reliability_cli;
 mod render;
 mod shaders;
+mod sweep_view;
 mod ui;
 mod unused_dependencies;

@@ -976,13 +976,20 @@ pub fn evidence_figures(
     for _ in 0..repeats {
         let t = Instant::now();
         let load = |i: usize| Ok(maps[i].clone());
-        crate::evidence::batch::run_batch(&items, &improved, 0, &load, &|| {}, &never)
+        crate::evidence::batch::run_batch(&items, &improved, 0, &load, &|_, _| {}, &never)
             .ok_or("the batch benchmark was cancelled")?;
         batch_s = batch_s.min(t.elapsed().as_secs_f64());
         let t = Instant::now();
         let base = Params::paper_original(0.0, 0.0);
-        run_sweep(std::slice::from_ref(map1), &base, &grid, 0, &|| {}, &never)
-            .ok_or("the sweep benchmark was cancelled")?;
+        run_sweep(
+            std::slice::from_ref(map1),
+            &base,
+            &grid,
+            0,
+            &|_, _| {},
+            &never,
+        )
+        .ok_or("the sweep benchmark was cancelled")?;
         sweep_s = sweep_s.min(t.elapsed().as_secs_f64());
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

@@ -12,6 +12,7 @@ mod dialogs;
 mod planner_side;
 mod shortcuts;
 mod status_bar;
+mod sweep_panel;
 mod toolbar;
 mod tools;
 
@@ -58,6 +59,8 @@ pub struct App {
     /// Open velocity space at start instead of collapsed (screenshots: a fresh headless
     /// context cannot click it open).
     pub expand_views: bool,
+    /// The weight sweep of the map (runs while its section is open).
+    pub sweep: crate::app::sweep::SweepView,
 }
 
 impl App {
@@ -87,6 +90,7 @@ impl App {
             fuzzy_editor,
             inspected: None,
             expand_views: false,
+            sweep: crate::app::sweep::SweepView::default(),
         }
     }
 
@@ -198,6 +202,7 @@ impl App {
             }
         }
         self.dialogs_ui(&ctx);
+        self.update_sweep(&ctx);
 
         self.autosave_if_due();
         // The next frame: when the next cycle is due while playing (controls drawn this

@@ -62,6 +62,7 @@ impl App {
         egui::CollapsingHeader::new("Velocity space (this cycle's candidates)")
             .default_open(self.expand_views)
             .show(ui, |ui| self.velocity_space_ui(ui, record.as_ref()));
+        self.sweep_section_ui(ui);
         // The inspector stands on its own, so a candidate picked on the canvas is explained
         // without opening velocity space.
         if let (Some(record), Some(index)) = (record.as_ref(), self.inspected) {

@@ -40,9 +40,13 @@ pub fn batch_items(maps: usize, configs: usize, shard: Shard) -> Vec<BatchItem> 
 /// or the parameters do not fit it).
 pub type ItemResult = Result<Metrics, String>;
 
+/// Called with each finished item's position and result.
+pub type OnResult<'a> = dyn Fn(usize, &ItemResult) + Sync + 'a;
+
 /// Runs `items` on `threads` threads (0: all cores). `load_map(i)` reads map `i` (called once
-/// per map that has items). `on_done` is called once per finished item, from any thread
-/// (for a progress bar). Results are in the order of `items`.
+/// per map that has items). `on_result(i, result)` is called once per finished item `i` (its
+/// position in `items`), from any thread, as soon as it is known (for progress bars and
+/// results shown as they come). Results are in the order of `items`.
 ///
 /// `cancel` stops the batch early: items not yet started are left out and `None` is
 /// returned.
@@ -51,22 +55,24 @@ pub fn run_batch(
     configs: &[NamedConfig],
     threads: usize,
     load_map: &(dyn Fn(usize) -> Result<Map, String> + Sync),
-    on_done: &(dyn Fn() + Sync),
+    on_result: &OnResult<'_>,
     cancel: &AtomicBool,
 ) -> Option<Vec<ItemResult>> {
     // Consecutive items of one map form a group; each group loads its map once.
-    let mut groups: Vec<&[BatchItem]> = Vec::new();
+    let mut groups: Vec<(usize, &[BatchItem])> = Vec::new();
     let mut rest = items;
+    let mut offset = 0;
     while let Some(first) = rest.first() {
         let len = rest.iter().take_while(|item| item.map == first.map).count();
         let (group, tail) = rest.split_at(len);
-        groups.push(group);
+        groups.push((offset, group));
+        offset += len;
         rest = tail;
     }
     let work = || -> Vec<Vec<ItemResult>> {
         groups
             .par_iter()
-            .map(|group| run_group(group, configs, load_map, on_done, cancel))
+            .map(|&(offset, group)| run_group(offset, group, configs, load_map, on_result, cancel))
             .collect()
     };
     let results = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -80,12 +86,13 @@ pub fn run_batch(
     Some(results.into_iter().flatten().collect())
 }
 
-/// The runs of one map.
+/// The runs of one map, items `offset..` of the batch.
 fn run_group(
+    offset: usize,
     group: &[BatchItem],
     configs: &[NamedConfig],
     load_map: &(dyn Fn(usize) -> Result<Map, String> + Sync),
-    on_done: &(dyn Fn() + Sync),
+    on_result: &OnResult<'_>,
     cancel: &AtomicBool,
 ) -> Vec<ItemResult> {
     let Some(first) = group.first() else {
@@ -97,21 +104,23 @@ fn run_group(
     let map = match load_map(first.map) {
         Ok(map) => map,
         Err(message) => {
-            group.iter().for_each(|_| on_done());
-            return vec![Err(message); group.len()];
+            let failed = Err(message);
+            (0..group.len()).for_each(|i| on_result(offset + i, &failed));
+            return vec![failed; group.len()];
         }
     };
     let field = DistanceField::new(&map.grid);
     let fuzzy = FuzzySystem::paper();
     group
         .par_iter()
-        .map(|item| {
+        .enumerate()
+        .map(|(i, item)| {
             if cancel.load(Ordering::Relaxed) {
                 return Err("cancelled".to_string());
             }
             let config = &configs[item.config];
             let result = run_one(&map, &field, config, &fuzzy, cancel);
-            on_done();
+            on_result(offset + i, &result);
             result
         })
         .collect()

@@ -11,7 +11,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
-use super::batch::ItemResult;
+use super::batch::{ItemResult, OnResult};
 use crate::field::DistanceField;
 use crate::fuzzy::FuzzySystem;
 use crate::map::Map;
@@ -22,7 +22,9 @@ use crate::run::Run;
 struct Shared<'a> {
     pairs: &'a [(f64, f64)],
     results: Mutex<Vec<Option<ItemResult>>>,
-    on_done: &'a (dyn Fn() + Sync),
+    /// Position of this map's first pair in the whole sweep (for `on_result`).
+    offset: usize,
+    on_result: &'a OnResult<'a>,
     cancel: &'a AtomicBool,
 }
 
@@ -33,19 +35,22 @@ impl Shared<'_> {
                 results[m] = Some(result.clone());
             }
         }
-        members.iter().for_each(|_| (self.on_done)());
+        for &m in members {
+            (self.on_result)(self.offset + m, &result);
+        }
     }
 }
 
 /// The results of `params` (fixed weights, no guidance) with each `(β, γ)` of `pairs` on
 /// `map`, in the order of `pairs`, computed on the current rayon pool; `None` when
-/// cancelled.
+/// cancelled. `on_result(offset + i, result)` is called as pair `i` finishes.
 pub fn shared_sweep(
     map: &Map,
     field: &DistanceField,
     params: &Params,
     pairs: &[(f64, f64)],
-    on_done: &(dyn Fn() + Sync),
+    offset: usize,
+    on_result: &OnResult<'_>,
     cancel: &AtomicBool,
 ) -> Option<Vec<ItemResult>> {
     let Some(&(beta, gamma)) = pairs.first() else {
@@ -67,15 +72,17 @@ pub fn shared_sweep(
     let mut run = match start {
         Ok(run) => run,
         Err(error) => {
-            pairs.iter().for_each(|_| on_done());
-            return Some(vec![Err(format!("invalid {error}")); pairs.len()]);
+            let failed = Err(format!("invalid {error}"));
+            (0..pairs.len()).for_each(|i| on_result(offset + i, &failed));
+            return Some(vec![failed; pairs.len()]);
         }
     };
     run.set_reuse_evaluation(true);
     let shared = Shared {
         pairs,
         results: Mutex::new(vec![None; pairs.len()]),
-        on_done,
+        offset,
+        on_result,
         cancel,
     };
     let members: Vec<usize> = (0..pairs.len()).collect();

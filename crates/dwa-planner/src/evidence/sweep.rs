@@ -5,7 +5,7 @@ use std::sync::atomic::AtomicBool;
 
 use rayon::prelude::*;
 
-use super::batch::{run_batch, BatchItem, ItemResult};
+use super::batch::{run_batch, BatchItem, ItemResult, OnResult};
 use super::configs::NamedConfig;
 use super::shared_sweep::shared_sweep;
 use crate::field::DistanceField;
@@ -152,13 +152,14 @@ impl SweepGrid {
 /// Runs every pair of `grid` on every map of `maps` (map-major: map `m`'s results are
 /// `[m · grid.len() .. (m + 1) · grid.len()]`) on `threads` threads (0: all cores), sharing
 /// the work of pairs that are still in the same state ([`shared_sweep`]); `None` when
-/// cancelled. Guided runs, whose cycles depend on more than the state, run one by one.
+/// cancelled; `on_result(i, result)` as result `i` is known. Guided runs, whose cycles
+/// depend on more than the state, run one by one.
 pub fn run_sweep(
     maps: &[Map],
     base: &Params,
     grid: &SweepGrid,
     threads: usize,
-    on_done: &(dyn Fn() + Sync),
+    on_result: &OnResult<'_>,
     cancel: &AtomicBool,
 ) -> Option<Vec<ItemResult>> {
     let configs = grid.configs(base);
@@ -167,15 +168,24 @@ pub fn run_sweep(
             .flat_map(|map| (0..configs.len()).map(move |config| BatchItem { map, config }))
             .collect();
         let load = |i: usize| Ok(maps[i].clone());
-        return run_batch(&items, &configs, threads, &load, on_done, cancel);
+        return run_batch(&items, &configs, threads, &load, on_result, cancel);
     }
     let pairs: Vec<(f64, f64)> = (0..grid.len()).map(|i| grid.pair(i)).collect();
     let params = &configs.first()?.params;
     let work = || -> Option<Vec<Vec<ItemResult>>> {
         maps.par_iter()
-            .map(|map| {
+            .enumerate()
+            .map(|(m, map)| {
                 let field = DistanceField::new(&map.grid);
-                shared_sweep(map, &field, params, &pairs, on_done, cancel)
+                shared_sweep(
+                    map,
+                    &field,
+                    params,
+                    &pairs,
+                    m * pairs.len(),
+                    on_result,
+                    cancel,
+                )
             })
             .collect()
     };

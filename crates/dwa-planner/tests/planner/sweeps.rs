@@ -18,8 +18,10 @@ fn own_run(map: &Map, params: &Params) -> Metrics {
 
 fn check_sweep_equals_own_runs(maps: &[Map], base: &Params, grid: &SweepGrid, threads: usize) {
     let done = AtomicUsize::new(0);
-    let on_done = || {
+    let seen = std::sync::Mutex::new(vec![false; maps.len() * grid.len()]);
+    let on_done = |i: usize, _: &dwa_planner::evidence::batch::ItemResult| {
         done.fetch_add(1, Ordering::Relaxed);
+        seen.lock().unwrap()[i] = true;
     };
     let never = AtomicBool::new(false);
     let results = run_sweep(maps, base, grid, threads, &on_done, &never).expect("not cancelled");
@@ -95,7 +97,7 @@ fn a_cancelled_sweep_returns_nothing() {
         &Params::paper_original(0.0, 0.0),
         &grid,
         2,
-        &|| {},
+        &|_, _| {},
         &cancel,
     );
     assert!(out.is_none());
@@ -114,7 +116,7 @@ fn a_batch_gives_each_map_and_configuration_its_own_run() {
     let items = batch_items(maps.len(), configs.len(), Shard::ALL);
     let never = AtomicBool::new(false);
     let load = |i: usize| Ok(maps[i].clone());
-    let results = run_batch(&items, &configs, 2, &load, &|| {}, &never).unwrap();
+    let results = run_batch(&items, &configs, 2, &load, &|_, _| {}, &never).unwrap();
     for (item, result) in items.iter().zip(&results) {
         let own = own_run(&maps[item.map], &configs[item.config].params);
         assert_eq!(result.as_ref().unwrap(), &own);
