@@ -136,9 +136,24 @@ pub fn clearance_that_matters_m(v_mps: f64, omega_radps: f64, params: &Params) -
     need
 }
 
-/// The four divisors of the normalisation for one cycle: a raw term is divided by its divisor
+/// One term of a score: the four of Eqs. (6) and (9), and the path term of guided cycles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Term {
+    /// The heading term (weight α).
+    Head,
+    /// The dist (clearance) term (weight β).
+    Dist,
+    /// The velocity term, vel or vel' (weight γ).
+    Vel,
+    /// The goal term of Eq. (8) (weight θ).
+    Goal,
+    /// The path term of a guided cycle (its path weight).
+    Path,
+}
+
+/// The divisors of the normalisation for one cycle: a raw term is divided by its divisor
 /// (0 means the term is 0 for every candidate).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Scale {
     /// Divisor of the heading term.
     pub head: f64,
@@ -148,11 +163,14 @@ pub struct Scale {
     pub vel: f64,
     /// Divisor of the goal term.
     pub goal: f64,
+    /// Divisor of the path term: 0 unless the cycle is guided with a path term, which sets it.
+    #[serde(default)]
+    pub path: f64,
 }
 
 impl Scale {
     /// The divisors for `normalization`, from the sums of absolute values over the admissible
-    /// candidates (used by `Sum`).
+    /// candidates (used by `Sum`). The path divisor is 0 (no path term).
     pub fn new(normalization: Normalization, abs_sums: [f64; 4], dist_cap_m: f64) -> Self {
         match normalization {
             Normalization::Sum => Self {
@@ -160,14 +178,35 @@ impl Scale {
                 dist: abs_sums[1],
                 vel: abs_sums[2],
                 goal: abs_sums[3],
+                path: 0.0,
             },
             Normalization::Bounds => Self {
                 head: 1.0,
                 dist: dist_cap_m,
                 vel: 1.0,
                 goal: 1.0,
+                path: 0.0,
             },
         }
+    }
+
+    /// The divisor of `term`.
+    pub fn divisor(&self, term: Term) -> f64 {
+        match term {
+            Term::Head => self.head,
+            Term::Dist => self.dist,
+            Term::Vel => self.vel,
+            Term::Goal => self.goal,
+            Term::Path => self.path,
+        }
+    }
+
+    /// The raw value `raw` of `term` normalised as the score uses it: divided by the term's
+    /// divisor, 0 when that is 0 — the division [`score`] makes, so a term shown on its own is
+    /// exactly the value the score weighted.
+    #[inline]
+    pub fn normalized(&self, term: Term, raw: f64) -> f64 {
+        scaled(raw, self.divisor(term))
     }
 }
 

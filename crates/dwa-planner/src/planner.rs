@@ -36,7 +36,7 @@ mod shapes;
 
 use serde::{Deserialize, Serialize};
 
-use crate::cost::{self, Scale, Weights};
+use crate::cost::{self, Scale, Term, Weights};
 use crate::field::DistanceField;
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::Grid;
@@ -65,6 +65,9 @@ pub struct Candidate {
     pub vel: f64,
     /// Raw goal term (Eq. 8), computed even when the goal term is off.
     pub goal: f64,
+    /// Raw path term of a guided cycle with a path term (0 in every other cycle).
+    #[serde(default)]
+    pub path: f64,
     /// Weighted normalised score; `-inf` for candidates that are not admissible.
     pub score: f64,
     /// Minimum clearance along the rollout (exact when captured); for a colliding candidate,
@@ -76,6 +79,19 @@ pub struct Candidate {
     pub colliding: bool,
     /// The last predicted pose.
     pub endpoint: Pose,
+}
+
+impl Candidate {
+    /// The raw value of `term` (normalise it with the cycle's [`Scale`]).
+    pub fn raw(&self, term: Term) -> f64 {
+        match term {
+            Term::Head => self.head,
+            Term::Dist => self.dist,
+            Term::Vel => self.vel,
+            Term::Goal => self.goal,
+            Term::Path => self.path,
+        }
+    }
 }
 
 /// Everything a cycle decided, without the per-candidate data.
@@ -91,6 +107,8 @@ pub struct Decision {
     pub d_g_m: f64,
     /// The weights used.
     pub weights: Weights,
+    /// The divisors the cycle normalised its terms with.
+    pub scale: Scale,
     /// The dynamic window of the cycle.
     pub window: Window,
     /// Number of candidates (the window's lattice).
@@ -120,6 +138,10 @@ pub struct CycleRecord {
     pub d_g_m: f64,
     /// The weights used.
     pub weights: Weights,
+    /// The divisors the cycle normalised its terms with: a captured candidate's term `t`
+    /// entered the score as `scale.normalized(t, candidate.raw(t))`.
+    #[serde(default)]
+    pub scale: Scale,
     /// Firing strength of each fuzzy rule (empty when the fuzzy weights are off).
     pub rule_strengths: Vec<f64>,
     /// The dynamic window of the cycle.
@@ -244,6 +266,8 @@ struct Workspace {
     score: Vec<f64>,
     /// Per candidate: the raw path term (guided cycles with a path weight only).
     path: Vec<f64>,
+    /// Whether the last cycle had a path term (else `path` is stale).
+    path_term: bool,
     rule_strengths: Vec<f64>,
     /// Distance queries of the last cycle.
     queries: usize,
@@ -353,6 +377,7 @@ impl Planner {
                 dist: ws.dist[i],
                 vel: ws.vel[i],
                 goal: ws.goal[i],
+                path: if ws.path_term { ws.path[i] } else { 0.0 },
                 score: ws.score[i],
                 clearance_m: ws.clearance[i],
                 admissible: ws.admissible[i],
@@ -583,7 +608,7 @@ impl Planner {
                 }
             }
         }
-        let scale = Scale::new(p.normalization, sums, p.dist_cap_m);
+        let mut scale = Scale::new(p.normalization, sums, p.dist_cap_m);
         // The path term: how close each endpoint ends to the path ahead.
         let path_term = guidance.filter(|g| g.path_weight > 0.0 && !g.path.is_empty());
         let mut path_divisor = 0.0;
@@ -606,6 +631,8 @@ impl Planner {
                 Normalization::Bounds => 1.0,
             };
         }
+        ws.path_term = path_term.is_some();
+        scale.path = path_divisor;
 
         // Scores; the first maximum in lattice order wins.
         let mut best: Option<(usize, f64)> = None;
@@ -640,6 +667,7 @@ impl Planner {
             d_o_m,
             d_g_m,
             weights,
+            scale,
             window,
             candidate_count: n,
             admissible_count,

@@ -356,6 +356,7 @@ impl Run {
             d_o_m: decision.d_o_m,
             d_g_m: decision.d_g_m,
             weights: decision.weights,
+            scale: decision.scale,
             rule_strengths: self.planner.rule_strengths().to_vec(),
             window: decision.window,
             candidate_count: decision.candidate_count,

@@ -138,6 +138,7 @@ mod tests {
                 gamma: 0.1,
                 theta: 0.0,
             },
+            scale: Default::default(),
             rule_strengths,
             window: Window::new(Twist::default(), &Params::default()),
             candidate_count: 95,
