@@ -10,6 +10,8 @@ use egui::{PointerButton, Pos2, Rect, Sense, Stroke};
 use super::scene_from_run;
 use super::state::AppState;
 use crate::editor::{Preview, Tool};
+use crate::ui::candidate_colours::{colour_range, fmt_value, normalisation_text};
+use crate::ui::ColourBy;
 use dwa_render::egui_bridge::PrepareReport;
 use dwa_render::glam::Vec2;
 use dwa_render::scene::{next_revision, robot_color};
@@ -38,6 +40,8 @@ pub struct CanvasView {
     pub candidates: bool,
     pub distance_field: bool,
     pub grid_lines: bool,
+    /// What the candidates are coloured by, here and in velocity space.
+    pub colour_by: ColourBy,
 }
 
 impl Default for CanvasView {
@@ -46,6 +50,7 @@ impl Default for CanvasView {
             candidates: true,
             distance_field: false,
             grid_lines: true,
+            colour_by: ColourBy::Score,
         }
     }
 }
@@ -174,6 +179,14 @@ impl Canvas {
         self.last_scene.as_ref().map(|(_, scene)| scene)
     }
 
+    /// The key of the shown cycle's candidates in the colouring in effect, when a cycle has
+    /// run: a new colouring makes new paths (and a new upload), like a new cycle.
+    fn candidate_key(&self, state: &AppState) -> Option<CandidateKey> {
+        let shown = crate::ui::shown_cycle(state.selected_cycle, state.run.trace().len())?;
+        let colour = self.view.colour_by.or_score(state.run.params());
+        Some((state.run_generation, shown, colour))
+    }
+
     /// Whether the pointer picks candidates this frame: the Inspect tool, or Alt held.
     fn inspecting(&self, ui: &egui::Ui) -> bool {
         self.inspect || ui.input(|i| i.modifiers.alt)
@@ -187,7 +200,7 @@ impl Canvas {
         state: &AppState,
         f: impl FnOnce(&[CandidatePath]) -> R,
     ) -> Option<R> {
-        let key = candidate_key(state)?;
+        let key = self.candidate_key(state)?;
         if let Some((Some(k), scene)) = &self.last_scene {
             if *k == key {
                 return Some(f(&scene.candidates));
@@ -235,7 +248,7 @@ impl Canvas {
         // window's 110 000 segments takes most of a millisecond.
         let pick_key = at
             .filter(|_| self.view.candidates)
-            .zip(candidate_key(state))
+            .zip(self.candidate_key(state))
             .map(|(at, key)| (key, [at[0].to_bits(), at[1].to_bits(), per_pt.to_bits()]));
         if let (Some(k), Some((cached, hovered))) = (pick_key, self.pick_cache) {
             if k == cached {
@@ -443,9 +456,75 @@ impl Canvas {
             });
     }
 
+    /// The colour bar of a term's colours in the canvas's bottom-right corner (Map 1's start
+    /// is bottom-left, its goal top-right): which term, how it is normalised and the range of
+    /// this cycle. Nothing while the candidates are hidden or coloured by the score, whose
+    /// colours the velocity space's line already explains.
+    fn colour_legend_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect) {
+        let params = state.run.params();
+        let colour = self.view.colour_by.or_score(params);
+        if !self.view.candidates || colour == ColourBy::Score {
+            return;
+        }
+        let trace = state.run.trace();
+        let Some(record) =
+            crate::ui::shown_cycle(state.selected_cycle, trace.len()).and_then(|i| trace.get(i))
+        else {
+            return;
+        };
+        let Some(range) = colour_range(record, colour) else {
+            return;
+        };
+        egui::Area::new(egui::Id::unique("dwa-colour-legend"))
+            .order(egui::Order::Foreground)
+            .interactable(false)
+            .fade_in(false)
+            .pivot(egui::Align2::RIGHT_BOTTOM)
+            .fixed_pos(rect.right_bottom() + egui::vec2(-8.0, -8.0))
+            .show(ui.ctx(), |ui| {
+                egui::Frame::popup(ui.style())
+                    .inner_margin(egui::Margin::symmetric(8, 4))
+                    .show(ui, |ui| {
+                        const BAR_WIDTH_PT: f32 = 200.0;
+                        ui.set_max_width(BAR_WIDTH_PT);
+                        ui.label(format!("colour: {}", colour.label(params)));
+                        ui.weak(format!("normalised {}", normalisation_text(params)));
+                        // The bar: the canvas's colour scale, low (left) to high (right).
+                        let (bar, _) =
+                            ui.allocate_exact_size(egui::vec2(BAR_WIDTH_PT, 10.0), Sense::hover());
+                        const STEPS: usize = 32;
+                        let w = bar.width() / STEPS as f32;
+                        for i in 0..STEPS {
+                            let t = (i as f64 + 0.5) / STEPS as f64;
+                            let x = bar.left() + w * i as f32;
+                            ui.painter().rect_filled(
+                                Rect::from_min_size(
+                                    Pos2::new(x, bar.top()),
+                                    egui::vec2(w + 0.5, bar.height()),
+                                ),
+                                0.0,
+                                crate::ui::palette::candidate_color(t),
+                            );
+                        }
+                        let (lo, hi) = range;
+                        ui.horizontal(|ui| {
+                            ui.set_width(BAR_WIDTH_PT);
+                            ui.weak(fmt_value(lo));
+                            ui.with_layout(
+                                egui::Layout::right_to_left(egui::Align::Center),
+                                |ui| {
+                                    ui.weak(fmt_value(hi));
+                                },
+                            );
+                        });
+                    });
+            });
+    }
+
     /// Editor previews and the brush outline, drawn with egui's painter over the GPU canvas.
     fn overlay_ui(&self, ui: &egui::Ui, state: &AppState, rect: Rect, inspecting: bool) {
         self.legend_ui(ui, state, rect);
+        self.colour_legend_ui(ui, state, rect);
         let painter = ui.painter_at(rect);
         let size = [rect.width(), rect.height()];
         let to_screen = |w: [f64; 2]| {
@@ -557,7 +636,7 @@ impl Canvas {
         if self.view.distance_field {
             scene.distance = Some(self.distance_image(state));
         }
-        let key = candidate_key(state).filter(|_| self.view.candidates);
+        let key = self.candidate_key(state).filter(|_| self.view.candidates);
         if let Some(key) = key {
             scene.candidates = self.take_candidate_paths(state, key);
             scene.candidates_revision = match self.candidates_revision {
@@ -620,18 +699,13 @@ impl Canvas {
     }
 }
 
-/// Which cycle's candidates: (`AppState::run_generation`, index of the shown cycle).
-type CandidateKey = (u64, usize);
+/// Which cycle's candidates, coloured how: (`AppState::run_generation`, index of the shown
+/// cycle, the colouring in effect).
+type CandidateKey = (u64, usize, ColourBy);
 
 /// A pick and what it was made for: the cycle, and the bits of the cursor's world x, y and
 /// the metres per point.
 type PickCache = ((CandidateKey, [u64; 3]), Option<usize>);
-
-/// The key of the shown cycle's candidates, when a cycle has run.
-fn candidate_key(state: &AppState) -> Option<CandidateKey> {
-    let shown = crate::ui::shown_cycle(state.selected_cycle, state.run.trace().len())?;
-    Some((state.run_generation, shown))
-}
 
 /// The candidate paths of the cycle of `key` (empty if the run has no such cycle).
 fn fresh_candidate_paths(state: &AppState, key: CandidateKey) -> Vec<CandidatePath> {
@@ -639,7 +713,7 @@ fn fresh_candidate_paths(state: &AppState, key: CandidateKey) -> Vec<CandidatePa
         .run
         .trace()
         .get(key.1)
-        .map(|record| scene_from_run::candidate_paths(record, state.run.params()))
+        .map(|record| scene_from_run::candidate_paths_by(record, state.run.params(), key.2))
         .unwrap_or_default()
 }
 

@@ -20,6 +20,8 @@ use dwa_render::scene::{
 };
 use dwa_render::{render_scene_png, RenderError};
 
+use crate::ui::candidate_colours::{self, ColourBy};
+
 /// What [`scene_from_run`] includes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneOptions {
@@ -149,8 +151,15 @@ fn origin_f32(origin_m: [f64; 2]) -> Vec2 {
 }
 
 /// The candidates of one cycle as paths (each starting at the cycle's pose, then its
-/// predicted poses), with admissible scores rescaled to [0, 1] over the cycle. Empty when the
-/// cycle did not capture candidates.
+/// predicted poses), coloured by their scores rescaled to [0, 1] over the cycle's admissible
+/// candidates. Empty when the cycle did not capture candidates.
+pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePath> {
+    candidate_paths_by(record, params, ColourBy::Score)
+}
+
+/// The candidate paths of [`candidate_paths`], coloured by `colour`: the score or one of its
+/// normalised terms ([`crate::ui::candidate_colours`]), rescaled to [0, 1] over the cycle's
+/// admissible candidates (the score where the planner of `params` does not weight the term).
 ///
 /// The poses are those of [`rollout`] (Eq. 1, Euler with the old heading) to within f64
 /// rounding, far below the f32 the paths are drawn in, but computed without per-pose
@@ -158,16 +167,17 @@ fn origin_f32(origin_m: [f64; 2]) -> Vec2 {
 /// offsets `dt·Σ(cos θ_j, sin θ_j)` are computed once per ω ([`RolloutShapes`]) and a
 /// candidate's poses are the cycle's pose plus v times them (a dense window has 3 700
 /// candidates but only about 90 distinct ω).
-pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePath> {
+pub fn candidate_paths_by(
+    record: &CycleRecord,
+    params: &Params,
+    colour: ColourBy,
+) -> Vec<CandidatePath> {
     let Some(candidates) = &record.candidates else {
         return Vec::new();
     };
-    let (lo, hi) = candidates
-        .iter()
-        .filter(|c| c.admissible && c.score.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-            (lo.min(c.score), hi.max(c.score))
-        });
+    let colour = colour.or_score(params);
+    let (lo, hi) = candidate_colours::colour_range(record, colour)
+        .unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
     let mut shapes = RolloutShapes::new(record.pose, params);
     let start = point(&record.pose);
     candidates
@@ -183,9 +193,15 @@ pub fn candidate_paths(record: &CycleRecord, params: &Params) -> Vec<CandidatePa
             } else {
                 CandidateKind::Admissible
             };
-            let score = if c.score.is_finite() && hi > lo {
-                ((c.score - lo) / (hi - lo)) as f32
-            } else if c.score.is_finite() {
+            // Only admissible candidates are drawn by their value (the others by their kind).
+            let value = if c.admissible {
+                candidate_colours::colour_value(record, c, colour)
+            } else {
+                f64::NAN
+            };
+            let score = if value.is_finite() && hi > lo {
+                ((value - lo) / (hi - lo)) as f32
+            } else if value.is_finite() {
                 1.0
             } else {
                 0.0

@@ -158,3 +158,9 @@ passes narrow doors.";
 /// Path-term weight.
 pub const PATH_WEIGHT: &str = "Weight of the path term: how close a candidate's endpoint ends \
 to the global path ahead (normalised like the other terms). 0: no path term.";
+/// What the candidates are coloured by.
+pub const COLOUR_BY: &str = "Colour the candidates on the canvas and in velocity space by the \
+score G, or by one of its terms as the planner normalised it this cycle (the value its weight \
+multiplied): head, dist, vel or vel', goal (improved planner), path (guided, with a path \
+weight). The colours span this cycle's admissible candidates, lowest dark to highest green; \
+colliding and refused candidates keep their marks.";

@@ -4,6 +4,7 @@
 //!
 //! Colours are shared through [`palette`]: β, γ, θ (and α) have one colour everywhere.
 
+pub mod candidate_colours;
 pub mod candidate_inspector;
 pub mod fuzzy_editor;
 pub mod fuzzy_panel;
@@ -17,6 +18,7 @@ pub mod timeline;
 pub mod velocity_space;
 pub mod widgets;
 
+pub use candidate_colours::{colour_by_ui, ColourBy};
 pub use candidate_inspector::candidate_inspector_ui;
 pub use fuzzy_editor::{load_fuzzy_file, save_fuzzy_file, FuzzyEditor, FuzzyEditorAction};
 pub use fuzzy_panel::{fuzzy_gauges_ui, rules_ui};

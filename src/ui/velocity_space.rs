@@ -1,7 +1,7 @@
 //! The velocity space view: the classic figure of Fox et al., live. The dynamic window of
 //! this cycle in the (ω, v) plane — Vs (every velocity the robot may have), Vd (those it can
-//! reach within one cycle), the sampled candidates coloured by their score G, the ones that
-//! collide or fail Va marked, and the chosen command.
+//! reach within one cycle), the sampled candidates coloured by their score G (or one of its
+//! terms, [`ColourBy`]), the ones that collide or fail Va marked, and the chosen command.
 //!
 //! The window is tiny next to Vs (with the paper's numbers 0.04 m/s × 9 °/s inside
 //! 1 m/s × 90 °/s), so the plot is zoomed on the window and an inset shows where it sits in Vs.
@@ -13,11 +13,12 @@ use egui::{
 };
 use egui_plot::{Line, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, Points, Polygon};
 
+use super::candidate_colours::{colour_range, colour_value, legend_text, ColourBy};
 use super::help;
 use super::palette;
 use super::widgets::{fmt_num, nice_grid_spacer, tick_label};
 
-/// Number of colour bins the scores are drawn with (one plot item per bin).
+/// Number of colour bins the samples are drawn with (one plot item per bin).
 const SCORE_BINS: usize = 16;
 
 /// What the user did in the velocity space this frame.
@@ -29,22 +30,11 @@ pub struct VelocitySpaceResponse {
     pub clicked: Option<usize>,
 }
 
-/// The score range of the admissible candidates, for colouring (`None` when none is).
-pub fn score_range(candidates: &[Candidate]) -> Option<(f64, f64)> {
-    candidates
-        .iter()
-        .filter(|c| c.admissible && c.score.is_finite())
-        .fold(None, |acc, c| match acc {
-            None => Some((c.score, c.score)),
-            Some((lo, hi)) => Some((lo.min(c.score), hi.max(c.score))),
-        })
-}
-
-/// Where a score sits in the cycle's range, in [0, 1] (0.5 when all scores are equal).
-fn score_fraction(score: f64, range: (f64, f64)) -> f64 {
+/// Where a colour value sits in the cycle's range, in [0, 1] (0.5 when all are equal).
+fn colour_fraction(value: f64, range: (f64, f64)) -> f64 {
     let (lo, hi) = range;
     if hi > lo {
-        ((score - lo) / (hi - lo)).clamp(0.0, 1.0)
+        ((value - lo) / (hi - lo)).clamp(0.0, 1.0)
     } else {
         0.5
     }
@@ -75,7 +65,8 @@ pub fn summary_text(record: &CycleRecord) -> String {
 /// start of that cycle (the previous command; zero at the first), the centre of Vd.
 ///
 /// `inspected` (an index into the record's candidates, e.g. the one shown in the candidate
-/// inspector) is drawn with a square marker.
+/// inspector) is drawn with a square marker. The admissible samples are coloured by `colour`
+/// (the score where the planner of `params` does not weight that term).
 ///
 /// Without captured candidates (`record.candidates == None`) only the windows and the command
 /// are drawn, with a note.
@@ -85,7 +76,9 @@ pub fn velocity_space_ui(
     current: Twist,
     params: &Params,
     inspected: Option<usize>,
+    colour: ColourBy,
 ) -> VelocitySpaceResponse {
+    let colour = colour.or_score(params);
     let mut out = VelocitySpaceResponse::default();
     // The theme's strongest colour marks Vd, the current velocity and the chosen command,
     // so they read on dark and light backgrounds alike.
@@ -116,7 +109,7 @@ pub fn velocity_space_ui(
             window.v_hi + 0.45 * v_span,
         ],
     );
-    let range = score_range(candidates);
+    let range = colour_range(record, colour);
     let height =
         (ui.available_height() - 2.0 * ui.text_style_height(&egui::TextStyle::Body) - 16.0)
             .clamp(140.0, 420.0);
@@ -182,7 +175,8 @@ pub fn velocity_space_ui(
         let mut bins: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SCORE_BINS];
         if let Some(range) = range {
             for c in candidates.iter().filter(|c| c.admissible) {
-                let bin = ((score_fraction(c.score, range) * SCORE_BINS as f64) as usize)
+                let value = colour_value(record, c, colour);
+                let bin = ((colour_fraction(value, range) * SCORE_BINS as f64) as usize)
                     .min(SCORE_BINS - 1);
                 bins[bin].push(point(c));
             }
@@ -279,12 +273,8 @@ pub fn velocity_space_ui(
     ui.label(summary_text(record));
     if record.candidates.is_none() {
         ui.weak("Candidates were not captured for this cycle.");
-    } else if let Some((lo, hi)) = range {
-        ui.weak(format!(
-            "score G from {} (dark) to {} (green)",
-            fmt_num(lo, 4),
-            fmt_num(hi, 4)
-        ));
+    } else if let Some(range) = range {
+        ui.weak(legend_text(colour, range, params));
     }
     out
 }

@@ -8,7 +8,7 @@ use dwa_planner::{
 };
 use dwa_studio::ui::{
     candidate_inspector, fuzzy_editor, fuzzy_panel, fuzzy_views, metrics_panel, params_panel,
-    plots, timeline, velocity_space,
+    plots, timeline, velocity_space, ColourBy,
 };
 use egui::accesskit::Role;
 use egui::Vec2;
@@ -440,8 +440,14 @@ fn velocity_space_shows_this_cycles_window_and_command() {
         .with_size(Vec2::new(520.0, 420.0))
         .build_ui_state(
             move |ui, hovered: &mut Option<usize>| {
-                let response =
-                    velocity_space::velocity_space_ui(ui, Some(&shown), current, &params, None);
+                let response = velocity_space::velocity_space_ui(
+                    ui,
+                    Some(&shown),
+                    current,
+                    &params,
+                    None,
+                    ColourBy::Score,
+                );
                 *hovered = response.hovered;
             },
             None,
@@ -504,6 +510,7 @@ fn views_in_the_light_theme() {
                         current,
                         &params,
                         record.chosen_index,
+                        ColourBy::Score,
                     );
                 });
                 ui.vertical(|ui| {

@@ -169,8 +169,9 @@ pub struct CandidatePath {
     pub points_m: Vec<Vec2>,
     /// How it fared.
     pub kind: CandidateKind,
-    /// Normalised score in [0, 1] among the cycle's admissible candidates (only used for
-    /// [`CandidateKind::Admissible`]).
+    /// The value it is coloured by, in [0, 1] among the cycle's admissible candidates: its
+    /// score, or whatever the caller colours by (only used for [`CandidateKind::Admissible`],
+    /// and for their draw order).
     pub score: f32,
 }
 

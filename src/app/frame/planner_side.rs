@@ -179,6 +179,7 @@ impl App {
             current,
             self.state.run.params(),
             self.inspected,
+            self.canvas.view.colour_by,
         );
         if let Some(clicked) = response.clicked {
             self.inspected = Some(clicked);

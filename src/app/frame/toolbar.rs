@@ -92,6 +92,7 @@ impl App {
             ui.separator();
             let view = &mut self.canvas.view;
             ui.checkbox(&mut view.candidates, "candidates");
+            crate::ui::colour_by_ui(ui, &mut view.colour_by, self.state.run.params());
             ui.checkbox(&mut view.distance_field, "distance field");
             ui.checkbox(&mut view.grid_lines, "grid lines");
             if ui
