@@ -210,6 +210,35 @@ fn velocity_space_is_coloured_and_labelled_by_the_same_choice() {
         });
     h.run();
     let _ = h.get_by_label(&expected);
+    let by_dist = h.render().expect("velocity space renders");
+    // The same cycle coloured by the score: the samples change colour.
+    let (shown, shown_params) = (record.clone(), params.clone());
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(520.0, 420.0))
+        .build_ui(move |ui| {
+            velocity_space_ui(
+                ui,
+                Some(&shown),
+                current,
+                &shown_params,
+                None,
+                ColourBy::Score,
+            );
+        });
+    h.run();
+    let by_score = h.render().expect("velocity space renders");
+    let changed = by_dist
+        .pixels()
+        .zip(by_score.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(changed > 200, "{changed} pixels changed");
+    if let Some(dir) = std::env::var_os("DWA_COLOUR_BY_PNGS") {
+        let dir = std::path::PathBuf::from(dir);
+        by_dist
+            .save(dir.join("velocity-space-dist.png"))
+            .expect("save");
+    }
     // A term the planner does not weight falls back to the score's line.
     let score_range = colour_range(&record, ColourBy::Score).expect("admissible candidates");
     let original = Params::paper_original(0.8, 0.3);
