@@ -424,6 +424,7 @@ mod tests {
             total_turn_rad: 2.5,
             recoveries: 0,
             replans: 0,
+            min_mover_clearance_m: None,
         }
     }
 

@@ -32,7 +32,23 @@ pub struct ConvertArgs {
 pub fn run(arguments: &ConvertArgs) -> Result<(), CliError> {
     let map =
         load_map_with_overrides(&arguments.input, &arguments.overrides, arguments.resolution)?;
+    let keeps_movers = arguments
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("ron"));
     super::maps::save_map(&arguments.output, &map)?;
+    if !map.movers.is_empty() && !keeps_movers {
+        // A warning, not an error: the grid, start and goal are still worth converting.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "warning: {}: the {} mover(s) of {} are not written: only the RON format holds movers",
+            arguments.output.display(),
+            map.movers.len(),
+            arguments.input.display()
+        );
+    }
     print_stdout(&format!(
         "{} -> {} ({} × {} cells)\n",
         arguments.input.display(),

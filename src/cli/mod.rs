@@ -16,6 +16,7 @@ pub mod open;
 pub mod render;
 pub mod run;
 pub mod soak;
+pub mod soak_movers;
 
 use std::ffi::OsString;
 use std::io::Write as _;

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use dwa_planner::{FuzzySystem, Metrics, ParamError, Params, Run, PAPER_PAIRS};
+use dwa_planner::{FuzzySystem, Metrics, MoverPlanning, ParamError, Params, Run, PAPER_PAIRS};
 use serde::Serialize;
 
 use super::args::{parse_non_negative, parse_positive, MapArgs};
@@ -68,10 +68,35 @@ pub struct PlannerArgs {
     #[arg(long, value_name = "SHAPE", value_parser = super::footprint_arg::parse_footprint, allow_hyphen_values = true)]
     pub footprint: Option<dwa_planner::Footprint>,
 
+    /// How the planner treats the map's moving obstacles: `static` (where they are now, as
+    /// obstacles that do not move) or `predict` (extrapolated at constant velocity from their
+    /// last two observed positions). No effect on a map without movers.
+    #[arg(long, value_enum, value_name = "static|predict", default_value_t = MoversArg::Predict)]
+    pub movers: MoversArg,
+
     /// Guided navigation: follow a global path planned on the known grid (replanned as the
     /// map becomes known), with recovery from stalls.
     #[command(flatten)]
     pub guide: GuideArgs,
+}
+
+/// The values of `--movers`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MoversArg {
+    /// Each cycle sees the movers where they are now, as obstacles that do not move.
+    Static,
+    /// Each predicted pose is checked against the movers extrapolated at constant velocity.
+    Predict,
+}
+
+impl MoversArg {
+    /// The planner's switch.
+    pub fn planning(self) -> MoverPlanning {
+        match self {
+            MoversArg::Static => MoverPlanning::Static,
+            MoversArg::Predict => MoverPlanning::Predict,
+        }
+    }
 }
 
 /// The guided-navigation flags shared by every command that runs the planner.
@@ -214,6 +239,7 @@ pub fn planner_setup(arguments: &PlannerArgs) -> Result<PlannerSetup, CliError> 
     if let Some(footprint) = &arguments.footprint {
         params.footprint = footprint.clone();
     }
+    params.movers = arguments.movers.planning();
     arguments.guide.apply(&mut params)?;
     params
         .validate()
@@ -262,6 +288,12 @@ pub struct RunReport {
     pub recoveries: usize,
     /// Global paths planned after the first (guided runs).
     pub replans: usize,
+    /// Maps with movers: `static` or `predict`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub movers: Option<&'static str>,
+    /// Maps with movers: the minimum clearance to a mover over the executed poses, metres.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_mover_clearance_m: Option<f64>,
 }
 
 impl RunReport {
@@ -290,7 +322,17 @@ impl RunReport {
             guided,
             recoveries: metrics.recoveries,
             replans: metrics.replans,
+            movers: None,
+            min_mover_clearance_m: metrics.min_mover_clearance_m,
         }
+    }
+
+    /// Names the mover planning in the report when the run had movers.
+    pub fn with_mover_planning(mut self, planning: MoverPlanning) -> Self {
+        if self.min_mover_clearance_m.is_some() {
+            self.movers = Some(planning.as_str());
+        }
+        self
     }
 
     /// Human-readable lines, one metric per line.
@@ -337,13 +379,20 @@ impl RunReport {
                 self.recoveries, self.replans
             ));
         }
+        if let (Some(planning), Some(clearance)) = (self.movers, self.min_mover_clearance_m) {
+            text.push_str(&format!(
+                "min_mover_clearance_m       {clearance:.4} ({planning})\n"
+            ));
+        }
         text
     }
 }
 
-/// A run on `map` from its start, at rest.
+/// A run on `map` (its movers included) from its start, at rest.
 pub fn start_run(map: &Map, params: Params, fuzzy: FuzzySystem) -> Result<Run, ParamError> {
-    Run::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)
+    let mut run = Run::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)?;
+    run.set_movers(map.movers.clone())?;
+    Ok(run)
 }
 
 /// One complete run on a loaded map; returns the run (for its trace) and its report.
@@ -356,7 +405,8 @@ pub fn run_once(map: &Map, setup: &PlannerSetup) -> Result<(Run, RunReport), Cli
         setup.planner,
         setup.fixed_beta_gamma,
         setup.params.guided,
-    );
+    )
+    .with_mover_planning(setup.params.movers);
     Ok((run, report))
 }
 

@@ -37,6 +37,7 @@ pub fn new_map(width_m: f64, height_m: f64, resolution_m: f64) -> Result<Map, St
         grid,
         start: Pose::new(margin_x, margin_y, 18f64.to_radians()),
         goal: [w - margin_x, h - margin_y],
+        movers: Vec::new(),
     })
 }
 

@@ -168,6 +168,7 @@ mod tests {
             grid: Grid::new(4, 4, 0.5, [0.0, 0.0]),
             start: Pose::new(0.25, 0.25, 0.0),
             goal: [1.75, 1.75],
+            movers: Vec::new(),
         }
     }
 

@@ -280,6 +280,7 @@ mod tests {
             grid: Grid::new(10, 10, 0.5, [0.0, 0.0]),
             start: Pose::new(0.25, 0.25, 0.0),
             goal: [4.0, 4.0],
+            movers: Vec::new(),
         }
     }
 

@@ -72,6 +72,7 @@ mod tests {
             grid: Grid::new(8, 6, 0.5, [0.0, 0.0]),
             start: Pose::new(0.25, 0.25, 0.0),
             goal: [3.0, 2.0],
+            movers: Vec::new(),
         };
         let r1 = rect_between(&map, [1.1, 0.6], [-5.0, 2.4]).expect("rect");
         let r2 = rect_between(&map, [-5.0, 2.4], [1.1, 0.6]).expect("rect");

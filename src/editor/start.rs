@@ -44,6 +44,7 @@ mod tests {
             grid,
             start: Pose::new(0.5, 0.5, 0.3),
             goal: [2.5, 2.5],
+            movers: Vec::new(),
         };
         let up = start_from_drag(&map, [1.0, 1.0], [1.0, 2.0], 0.3).expect("free cell");
         assert!((up.heading_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);

@@ -10,6 +10,7 @@ mod compare;
 mod dependencies;
 mod export;
 mod inspect;
+mod movers_cli;
 mod panels;
 mod reliability_cli;
 mod render;

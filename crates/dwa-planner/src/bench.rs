@@ -21,6 +21,7 @@ use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::{CellRect, Grid};
 use crate::io::builtin_map1;
 use crate::map::Map;
+use crate::movers::{MoverShape, TrackedMover};
 use crate::naive::naive_plan;
 use crate::params::Params;
 use crate::planner::{Decision, PlanRequest, Planner, World};
@@ -66,6 +67,12 @@ pub struct BenchReport {
     pub global_plan_ms_2000: f64,
     /// One guided cycle on Map 1: a whole guided run, path upkeep included, per cycle.
     pub cycle_guided_us: f64,
+    /// One predict cycle of the paper state (disc robot) among 5 disc movers around the
+    /// robot ([`movers_around`]).
+    pub cycle_movers_us: f64,
+    /// The same for the 0.5 × 0.3 m rectangle robot of `cycle_paper_rect_us` among 5
+    /// rectangle movers (every pose near a mover is a parry2d polygon–cuboid query).
+    pub cycle_movers_rect_us: f64,
     /// What was measured, for the human table (not serialised: the JSON has only figures).
     #[serde(skip)]
     pub notes: Vec<String>,
@@ -86,7 +93,7 @@ pub enum GoalKind {
 }
 
 /// The goals of the figures, by JSON key (figures without a goal are not listed).
-pub const GOALS: [(&str, GoalKind, f64); 13] = [
+pub const GOALS: [(&str, GoalKind, f64); 14] = [
     ("cycle_paper_us", GoalKind::AtMost, 10.0),
     ("cycle_paper_rect_us", GoalKind::AtMost, 40.0),
     ("cycle_dense_us", GoalKind::AtMost, 400.0),
@@ -100,11 +107,12 @@ pub const GOALS: [(&str, GoalKind, f64); 13] = [
     ("global_plan_ms_600", GoalKind::AtMost, 10.0),
     ("global_plan_ms_2000", GoalKind::AtMost, 120.0),
     ("cycle_guided_us", GoalKind::AtMost, 12.0),
+    ("cycle_movers_us", GoalKind::AtMost, 50.0),
 ];
 
 impl BenchReport {
     /// Every figure as (JSON key, value), in the order of the benchmark report.
-    pub fn figures(&self) -> [(&'static str, f64); 16] {
+    pub fn figures(&self) -> [(&'static str, f64); 18] {
         [
             ("cycle_paper_us", self.cycle_paper_us),
             ("cycle_paper_rect_us", self.cycle_paper_rect_us),
@@ -125,6 +133,8 @@ impl BenchReport {
             ("global_plan_ms_600", self.global_plan_ms_600),
             ("global_plan_ms_2000", self.global_plan_ms_2000),
             ("cycle_guided_us", self.cycle_guided_us),
+            ("cycle_movers_us", self.cycle_movers_us),
+            ("cycle_movers_rect_us", self.cycle_movers_rect_us),
         ]
     }
 
@@ -582,6 +592,52 @@ fn time_cycle_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> R
     }))
 }
 
+/// Microseconds per planning cycle on `state` among `movers`, as figure `key`.
+fn time_movers_cycle_us(
+    rec: &mut Recorder,
+    key: &'static str,
+    state: &CycleState,
+    movers: &[TrackedMover],
+) -> Result<f64, String> {
+    let mut planner = state.planner()?;
+    let request = state.request();
+    Ok(rec.figure(key, 1e6, || {
+        black_box(planner.plan_with_movers(black_box(&request), None, black_box(movers)));
+    }))
+}
+
+/// Five movers as the predict planner sees them around `pose`: 1.2 to 2.8 m away, spread
+/// round the robot, each walking at 0.5 m/s across the robot's heading (so that every one
+/// can come within reach of some candidate's poses). Discs of 0.3 m radius, or 0.6 × 0.4 m
+/// rectangles facing their direction of travel.
+pub fn movers_around(pose: Pose, rectangles: bool) -> Vec<TrackedMover> {
+    (0..5)
+        .map(|k| {
+            let angle = pose.heading_rad + (k as f64 * 72.0 - 20.0).to_radians();
+            let distance_m = 1.2 + 0.4 * k as f64;
+            let travel = pose.heading_rad + if k % 2 == 0 { 1.5 } else { -1.5 };
+            let shape = if rectangles {
+                MoverShape::Rect {
+                    length_m: 0.6,
+                    width_m: 0.4,
+                }
+            } else {
+                MoverShape::Disc { radius_m: 0.3 }
+            };
+            TrackedMover {
+                index: k,
+                shape,
+                pose: Pose::new(
+                    pose.x + distance_m * angle.cos(),
+                    pose.y + distance_m * angle.sin(),
+                    travel,
+                ),
+                velocity_mps: [0.5 * travel.cos(), 0.5 * travel.sin()],
+            }
+        })
+        .collect()
+}
+
 /// Microseconds per naive reference cycle on `state`, as figure `key`.
 fn time_naive_us(rec: &mut Recorder, key: &'static str, state: &CycleState) -> Result<f64, String> {
     let controller = FuzzyController::new(&state.fuzzy).map_err(|e| e.to_string())?;
@@ -739,6 +795,14 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         dense.plan_once()?.candidate_count
     ));
 
+    let movers = movers_around(paper.pose, false);
+    let rect_movers = movers_around(rect.pose, true);
+    notes.push(
+        "movers: the paper cycle (and the rectangle cycle) in predict mode among 5 movers 1.2-2.8 m \
+         around the robot, walking at 0.5 m/s (discs of 0.3 m; 0.6 x 0.4 m rectangles for the rectangle robot)"
+            .to_string(),
+    );
+
     let many = many_obstacles_state()?;
     if !options.quick {
         // A scan of 57 600 cells per pose: seconds in a debug build, so full runs only.
@@ -843,6 +907,8 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         time_cycle_us(&mut rec, "cycle_paper_rect_us", &rect)?;
         time_cycle_us(&mut rec, "cycle_dense_us", &dense)?;
         time_cycle_us(&mut rec, "cycle_many_obstacles_us", &many)?;
+        time_movers_cycle_us(&mut rec, "cycle_movers_us", &paper, &movers)?;
+        time_movers_cycle_us(&mut rec, "cycle_movers_rect_us", &rect, &rect_movers)?;
         rec.figure("field_build_ms_240", 1e3, || {
             black_box(DistanceField::new(black_box(&grid_240)));
         });
@@ -923,6 +989,8 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
         global_plan_ms_600: rec.best("global_plan_ms_600"),
         global_plan_ms_2000: rec.best("global_plan_ms_2000"),
         cycle_guided_us: rec.best("cycle_guided_us"),
+        cycle_movers_us: rec.best("cycle_movers_us"),
+        cycle_movers_rect_us: rec.best("cycle_movers_rect_us"),
         cpu: rec.cpu(),
         notes,
     })

@@ -15,6 +15,8 @@
 //! - [`params`], [`cost`], [`window`]: parameters, cost terms, the dynamic window.
 //! - [`fuzzy`]: the fuzzy weight controller.
 //! - [`field`]: the exact distance field. [`footprint`]: the exact clearance of a polygon.
+//! - [`movers`]: moving obstacles: their path kinematics, robot–mover clearance (parry2d),
+//!   and what the planner knows of them (sensor range, static or predicted).
 //! - [`map`]: a map and its validation. [`io`]: map files (RON, ROS, MovingAI, PNG).
 //! - [`naive`]: the slow reference the tests and benchmarks hold the fast paths to.
 //! - [`planner`]: one planning cycle. [`run`]: a simulated run, its metrics, the trace CSV and
@@ -38,6 +40,7 @@ pub mod grid;
 pub mod guide;
 pub mod io;
 pub mod map;
+pub mod movers;
 pub mod naive;
 pub mod params;
 pub mod planner;
@@ -61,7 +64,8 @@ pub use fuzzy::{
 pub use grid::{CellRect, Grid};
 pub use io::{builtin_map1, load_map, map_to_ron_string, parse_map_ron, save_map};
 pub use map::{validate_map, Map, MapError};
-pub use params::{Improvements, Normalization, ParamError, Params};
+pub use movers::{Mover, MoverShape, PathMode, TrackedMover};
+pub use params::{Improvements, MoverPlanning, Normalization, ParamError, Params};
 pub use planner::{Candidate, CycleRecord, Decision, Guidance, PlanRequest, Planner, World};
 pub use robot::{Footprint, FootprintShape, Horizon, Pose, Twist};
 pub use run::trace_csv::write_trace_csv;

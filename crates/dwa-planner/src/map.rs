@@ -24,6 +24,7 @@
 use std::fmt;
 
 use crate::grid::Grid;
+use crate::movers::Mover;
 use crate::robot::Pose;
 
 /// The largest map accepted, in cells per side.
@@ -40,6 +41,8 @@ pub struct Map {
     pub start: Pose,
     /// Goal position.
     pub goal: [f64; 2],
+    /// Moving obstacles (none in most maps; only the RON format holds them).
+    pub movers: Vec<Mover>,
 }
 
 /// A refused map file: which file, where in it when known, and what is wrong.
@@ -158,6 +161,19 @@ pub(crate) fn validate_at(map: &Map, file: &str, places: &FieldPlaces) -> Result
             format!("goal ({gx}, {gy}) is outside the map {bounds}"),
         ));
     }
+    for (k, mover) in map.movers.iter().enumerate() {
+        if let Err((field, message)) = mover.check() {
+            let place = places
+                .movers
+                .get(k)
+                .and_then(|m| m.field(field).or(m.start));
+            return Err(MapError::at(
+                file,
+                place,
+                format!("mover {}: {message}", k + 1),
+            ));
+        }
+    }
     if let Some((ix, iy)) = touching_obstacle(grid, start.x, start.y) {
         return Err(MapError::at(
             file,
@@ -243,4 +259,25 @@ pub(crate) struct FieldPlaces {
     pub(crate) goal: Option<Place>,
     pub(crate) cells: Option<Place>,
     pub(crate) rows: Vec<Place>,
+    /// Each entry of `movers`, in order.
+    pub(crate) movers: Vec<MoverPlaces>,
+}
+
+/// Where one mover of `movers` and its fields start in the text.
+#[derive(Debug, Default)]
+pub(crate) struct MoverPlaces {
+    /// The mover's opening parenthesis.
+    pub(crate) start: Option<Place>,
+    /// Its fields by name (`shape`, `path`, `speed_mps`, `mode`, `phase_s`).
+    pub(crate) fields: Vec<(String, Place)>,
+}
+
+impl MoverPlaces {
+    /// Where the field `name` starts.
+    pub(crate) fn field(&self, name: &str) -> Option<Place> {
+        self.fields
+            .iter()
+            .find(|(field, _)| field == name)
+            .map(|(_, place)| *place)
+    }
 }

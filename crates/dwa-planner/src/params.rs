@@ -20,6 +20,29 @@ pub enum Normalization {
     Bounds,
 }
 
+/// How the planner treats the map's moving obstacles (no effect on a map without them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MoverPlanning {
+    /// The classic DWA: each cycle sees the movers where they are now, as obstacles that do
+    /// not move.
+    Static,
+    /// Each predicted pose at time k·dt is checked against each mover extrapolated at
+    /// constant velocity from its last two observed positions (the default).
+    #[default]
+    Predict,
+}
+
+impl MoverPlanning {
+    /// The lowercase name (`static`, `predict`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            MoverPlanning::Static => "static",
+            MoverPlanning::Predict => "predict",
+        }
+    }
+}
+
 /// The paper's three improvements, as independent switches (for ablation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
@@ -119,6 +142,8 @@ pub struct Params {
     pub inflation_m: f64,
     /// Under guidance, the weight of the path term (0: no path term).
     pub path_weight: f64,
+    /// Moving obstacles: static or predicted (default: predict).
+    pub movers: MoverPlanning,
 }
 
 impl Default for Params {
@@ -194,6 +219,7 @@ impl Params {
             lookahead_m: DEFAULT_LOOKAHEAD_M,
             inflation_m: DEFAULT_INFLATION_M,
             path_weight: DEFAULT_PATH_WEIGHT,
+            movers: MoverPlanning::Predict,
         }
     }
 

@@ -31,6 +31,7 @@
 
 mod bracket;
 mod disc;
+mod mover_pass;
 mod polygon;
 mod shapes;
 
@@ -40,10 +41,12 @@ use crate::cost::{self, Scale, Weights};
 use crate::field::DistanceField;
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::Grid;
+use crate::movers::{RobotBody, TrackedMover};
 use crate::params::{Normalization, ParamError, Params};
 use crate::robot::{FootprintShape, Pose, Twist};
 use crate::window::{push_samples, Window};
 use disc::{DiscRollouts, CAP_HEADROOM_M};
+use mover_pass::{MoverPass, PassOut};
 use polygon::{RolloutOut, Rollouts, Scratch};
 use shapes::{path_shapes, ShapeEnds};
 
@@ -137,6 +140,14 @@ pub struct CycleRecord {
     /// The guidance of this cycle (guided runs only).
     #[serde(default)]
     pub guide: Option<crate::guide::GuideRecord>,
+    /// Every mover's true pose at the start of the cycle, in the map's order (maps with
+    /// movers only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub movers: Vec<Pose>,
+    /// The movers the planner knew in this cycle, as it saw them (their predicted poses at a
+    /// trajectory's time steps are [`TrackedMover::pose_after`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mover_view: Vec<TrackedMover>,
 }
 
 /// The world a cycle plans in: the grid and its distance field, borrowed together so that
@@ -245,6 +256,8 @@ struct Workspace {
     /// Per candidate: the raw path term (guided cycles with a path weight only).
     path: Vec<f64>,
     rule_strengths: Vec<f64>,
+    /// The movers that can matter in this cycle (indices into the cycle's movers).
+    active_movers: Vec<usize>,
     /// Distance queries of the last cycle.
     queries: usize,
 }
@@ -261,6 +274,8 @@ pub struct Planner {
     footprint: Option<FootprintShape>,
     /// The polygon rollouts' reused buffers.
     footprint_scratch: Scratch,
+    /// The footprint as the robot–mover queries see it.
+    body: RobotBody,
 }
 
 impl Planner {
@@ -280,6 +295,7 @@ impl Planner {
             rule_strengths: vec![0.0; fuzzy.rule_count()],
             ..Workspace::default()
         };
+        let body = RobotBody::new(footprint.as_ref(), params.robot_radius_m);
         Ok(Self {
             params,
             steps,
@@ -288,6 +304,7 @@ impl Planner {
             ws,
             footprint,
             footprint_scratch: Scratch::default(),
+            body,
         })
     }
 
@@ -299,6 +316,11 @@ impl Planner {
     /// The validated polygon of a non-disc footprint (`None` for the disc).
     pub fn footprint_shape(&self) -> Option<&FootprintShape> {
         self.footprint.as_ref()
+    }
+
+    /// The footprint as the robot–mover clearance queries see it.
+    pub fn robot_body(&self) -> &RobotBody {
+        &self.body
     }
 
     /// The compiled fuzzy controller.
@@ -397,17 +419,36 @@ impl Planner {
     /// best command (or braking when none is admissible). A non-disc footprint's clearance is
     /// exact against the world's grid (see [`crate::footprint`]).
     pub fn plan(&mut self, req: &PlanRequest<'_>) -> Decision {
-        self.plan_cycle(req, None)
+        self.plan_cycle(req, None, &[])
     }
 
     /// One guided planning cycle: as [`plan`](Self::plan) with the request's goal the local
     /// goal, the fuzzy input d_g the path length still to go, and the path term added when
     /// its weight is positive.
     pub fn plan_guided(&mut self, req: &PlanRequest<'_>, guidance: &Guidance<'_>) -> Decision {
-        self.plan_cycle(req, Some(guidance))
+        self.plan_cycle(req, Some(guidance), &[])
     }
 
-    fn plan_cycle(&mut self, req: &PlanRequest<'_>, guidance: Option<&Guidance<'_>>) -> Decision {
+    /// A planning cycle among moving obstacles: as [`plan`](Self::plan) (or
+    /// [`plan_guided`](Self::plan_guided) with `guidance`), with the movers the planner knows
+    /// counted as obstacles in the current clearance and in every candidate's clearance,
+    /// pose k checked against each mover's pose k·dt ahead ([`TrackedMover::pose_after`]).
+    /// With no movers it is exactly `plan` (or `plan_guided`).
+    pub fn plan_with_movers(
+        &mut self,
+        req: &PlanRequest<'_>,
+        guidance: Option<&Guidance<'_>>,
+        movers: &[TrackedMover],
+    ) -> Decision {
+        self.plan_cycle(req, guidance, movers)
+    }
+
+    fn plan_cycle(
+        &mut self,
+        req: &PlanRequest<'_>,
+        guidance: Option<&Guidance<'_>>,
+        movers: &[TrackedMover],
+    ) -> Decision {
         let pose = req.pose;
         let (grid, field) = (req.world.grid(), req.world.field());
         let radius = match &self.footprint {
@@ -424,6 +465,9 @@ impl Planner {
             ),
             None => field.distance_m(pose.x, pose.y) - radius,
         };
+        let clearance_m = movers.iter().fold(clearance_m, |c, mover| {
+            c.min(self.body.clearance_m(pose, &mover.shape, mover.pose))
+        });
         let goal_distance_m = match guidance {
             Some(g) => g.d_g_m,
             None => pose.distance_to_point(req.goal),
@@ -554,6 +598,29 @@ impl Planner {
         };
 
         ws.queries = queries;
+        let admissible_count = if movers.is_empty() {
+            admissible_count
+        } else {
+            MoverPass {
+                movers,
+                body: &self.body,
+                params: p,
+                pose,
+                v: &ws.v,
+                omega: &ws.omega,
+                shape_x: &ws.shape_x,
+                shape_y: &ws.shape_y,
+                steps,
+                capture,
+                clearance_cap,
+            }
+            .apply(PassOut {
+                clearance: &mut ws.clearance,
+                colliding: &mut ws.colliding,
+                admissible: &mut ws.admissible,
+                active: &mut ws.active_movers,
+            })
+        };
 
         // Raw terms and their sums over the admissible candidates.
         let mut sums = [0.0f64; 4];

@@ -5,6 +5,12 @@
 //! two are the same; with one, the known grid starts empty and obstacle cells are copied in
 //! from the world as they come within range, and the planner's distance field is updated
 //! incrementally over the changed cells only.
+//!
+//! Movers (a map's moving obstacles) are placed at each cycle's time `t = steps · dt` by
+//! their path formula; the planner is given the ones it sees ([`crate::movers::tracking`]),
+//! and every executed pose is checked against every mover's true pose at that pose's time:
+//! touching one (clearance ≤ 0) ends the run `collided`. A map without movers takes none of
+//! these steps.
 
 pub mod experiment;
 mod metrics;
@@ -16,6 +22,7 @@ use crate::geometry::distance_point_square;
 use crate::grid::{CellRect, Grid};
 use crate::guide::{inscribed_radius_m, CycleState, Guide, Verdict};
 use crate::map::Map;
+use crate::movers::{Mover, MoverTracker, Observation, TrackedMover};
 use crate::params::{ParamError, Params};
 use crate::planner::{CycleRecord, Guidance, PlanRequest, Planner, World};
 use crate::robot::{step_pose, wrap_angle_rad, FootprintShape, Pose, Twist};
@@ -83,13 +90,62 @@ pub struct Run {
     sign_changes: usize,
     last_dv_sign: f64,
     total_turn_rad: f64,
+    /// The map's moving obstacles.
+    movers: Vec<Mover>,
+    /// What the planner has observed of them.
+    tracker: MoverTracker,
+    /// The movers the planner knows in the current cycle (reused buffer).
+    mover_view: Vec<TrackedMover>,
+    /// Minimum clearance to a mover over the executed poses (infinite without movers).
+    min_mover_clearance_m: f64,
 }
 
 impl Run {
     /// A run on `map` from its start pose at rest. Refuses invalid parameters, an invalid
     /// fuzzy system (`parameter: "fuzzy"`) and a non-finite start or goal.
     pub fn new(map: &Map, params: Params, fuzzy: FuzzySystem) -> Result<Run, ParamError> {
-        Self::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)
+        let mut run = Self::from_parts(map.grid.clone(), map.start, map.goal, params, fuzzy)?;
+        run.set_movers(map.movers.clone())?;
+        Ok(run)
+    }
+
+    /// Replaces the moving obstacles (refused, with the mover's number, if one is invalid:
+    /// see [`Mover::validate`]). The planner's observations start afresh; the run keeps its
+    /// pose and time.
+    pub fn set_movers(&mut self, movers: Vec<Mover>) -> Result<(), ParamError> {
+        for (k, mover) in movers.iter().enumerate() {
+            mover.validate().map_err(|message| ParamError {
+                parameter: "movers",
+                message: format!("mover {}: {message}", k + 1),
+            })?;
+        }
+        self.movers = movers;
+        self.tracker.reset();
+        self.mover_view.clear();
+        if self.steps == 0 {
+            self.min_mover_clearance_m = self.mover_clearance_at(self.pose, 0.0);
+        }
+        Ok(())
+    }
+
+    /// The moving obstacles.
+    pub fn movers(&self) -> &[Mover] {
+        &self.movers
+    }
+
+    /// The movers the planner knew in the last cycle, as it saw them.
+    pub fn mover_view(&self) -> &[TrackedMover] {
+        &self.mover_view
+    }
+
+    /// The robot's clearance at `pose` to every mover at its true pose at time `t_s`
+    /// (infinite without movers).
+    pub fn mover_clearance_at(&self, pose: Pose, t_s: f64) -> f64 {
+        let body = self.planner.robot_body();
+        self.movers
+            .iter()
+            .map(|mover| body.clearance_m(pose, &mover.shape, mover.pose_at(t_s)))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// A run on `grid` from `start` (at rest) to `goal`.
@@ -150,6 +206,10 @@ impl Run {
             sign_changes: 0,
             last_dv_sign: 0.0,
             total_turn_rad: 0.0,
+            movers: Vec::new(),
+            tracker: MoverTracker::default(),
+            mover_view: Vec::new(),
+            min_mover_clearance_m: f64::INFINITY,
             params,
         };
         run.reset_knowledge();
@@ -273,7 +333,9 @@ impl Run {
             // The start pose counts as executed: a start inside an obstacle is a collision,
             // a start within tolerance of the goal is already there.
             let c = self.clearance_at(self.pose);
+            let c_movers = self.min_mover_clearance_m;
             if self.end_if(c.is_nan() || c <= 0.0, Outcome::Collided)
+                || self.end_if(c_movers.is_nan() || c_movers <= 0.0, Outcome::Collided)
                 || self.end_if(
                     self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
                     Outcome::Reached,
@@ -283,6 +345,19 @@ impl Run {
             }
         }
         self.sense(None);
+        let time_s = self.steps as f64 * self.params.dt_s;
+        if !self.movers.is_empty() {
+            let observation = Observation {
+                t_s: time_s,
+                dt_s: self.params.dt_s,
+                robot: self.pose,
+                sensor_range_m: self.params.sensor_range_m,
+                planning: self.params.movers,
+            };
+            self.tracker
+                .observe(&self.movers, observation, &mut self.mover_view);
+        }
+        let movers = &self.mover_view;
         let world = match &self.known {
             Some(known) => World::new(&known.grid, &known.field),
             None => World::new(&self.world, &self.world_field),
@@ -295,7 +370,8 @@ impl Run {
             world,
         };
         let (decision, guide_record) = match self.guide.as_mut() {
-            None => (self.planner.plan(&request), None),
+            None if self.movers.is_empty() => (self.planner.plan(&request), None),
+            None => (self.planner.plan_with_movers(&request, None, movers), None),
             Some(guide) => {
                 let aim = match guide.prepare(
                     self.steps,
@@ -322,7 +398,12 @@ impl Run {
                     path_weight: self.params.path_weight,
                     path_scale_m: self.params.lookahead_m,
                 };
-                let mut decision = self.planner.plan_guided(&request, &guidance);
+                let mut decision = if self.movers.is_empty() {
+                    self.planner.plan_guided(&request, &guidance)
+                } else {
+                    self.planner
+                        .plan_with_movers(&request, Some(&guidance), movers)
+                };
                 let footprint = self.planner.footprint_shape();
                 let radius = self.params.robot_radius_m;
                 let clearance = |pose: Pose| robot_clearance_m(footprint, radius, world, pose);
@@ -348,8 +429,11 @@ impl Run {
             }
         };
         let candidates = self.capture.then(|| self.planner.candidates());
+        let mover_poses = self.movers.iter().map(|m| m.pose_at(time_s)).collect();
         self.trace.push(CycleRecord {
-            time_s: self.steps as f64 * self.params.dt_s,
+            movers: mover_poses,
+            mover_view: self.mover_view.clone(),
+            time_s,
             pose: self.pose,
             twist: decision.twist,
             clearance_m: decision.clearance_m,
@@ -391,12 +475,20 @@ impl Run {
 
         let clearance = self.clearance_at(next);
         self.min_clearance_m = self.min_clearance_m.min(clearance);
+        let mover_clearance = if self.movers.is_empty() {
+            f64::INFINITY
+        } else {
+            self.mover_clearance_at(next, self.steps as f64 * self.params.dt_s)
+        };
+        self.min_mover_clearance_m = self.min_mover_clearance_m.min(mover_clearance);
         // With recovery on, a guided run is stuck only when its recoveries fail.
         let recovering = self.params.guided && self.params.recovery;
         let stuck = !recovering
             && self.steps >= STUCK_CYCLES
             && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
+        let touched_mover = mover_clearance.is_nan() || mover_clearance <= 0.0;
         let _ = self.end_if(clearance.is_nan() || clearance <= 0.0, Outcome::Collided)
+            || self.end_if(touched_mover, Outcome::Collided)
             || self.end_if(
                 next.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
                 Outcome::Reached,
@@ -444,6 +536,7 @@ impl Run {
             total_turn_rad: self.total_turn_rad,
             recoveries: self.guide.as_ref().map_or(0, Guide::recoveries),
             replans: self.guide.as_ref().map_or(0, Guide::replans),
+            min_mover_clearance_m: (!self.movers.is_empty()).then_some(self.min_mover_clearance_m),
         }
     }
 

@@ -174,6 +174,7 @@ pub fn imported_into_map(imported: ImportedMap, file: &str) -> Result<Map, MapEr
         grid: imported.grid,
         start,
         goal,
+        movers: Vec::new(),
     };
     validate_map(&map, file)?;
     Ok(map)

@@ -7,7 +7,8 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::grid::Grid;
-use crate::map::{check_size, validate_at, FieldPlaces, Map, MapError, Place};
+use crate::map::{check_size, validate_at, FieldPlaces, Map, MapError, MoverPlaces, Place};
+use crate::movers::{Mover, MoverShape, PathMode};
 use crate::robot::Pose;
 
 /// The map file formats, by extension.
@@ -152,6 +153,13 @@ pub fn map_to_ron_string(map: &Map) -> String {
         "    goal: (x: {:?}, y: {:?}),\n",
         map.goal[0], map.goal[1]
     ));
+    if !map.movers.is_empty() {
+        out.push_str("    movers: [\n");
+        for mover in &map.movers {
+            out.push_str(&format!("        {},\n", mover_to_ron(mover)));
+        }
+        out.push_str("    ],\n");
+    }
     out.push_str(
         "    // one string per row, the first row is the TOP of the map; '#' obstacle, '.' free\n",
     );
@@ -162,6 +170,31 @@ pub fn map_to_ron_string(map: &Map) -> String {
     }
     out.push_str("    ],\n)\n");
     out
+}
+
+/// One mover as RON, on one line, with every number in its shortest exact form.
+fn mover_to_ron(mover: &Mover) -> String {
+    let shape = match mover.shape {
+        MoverShape::Disc { radius_m } => format!("Disc(radius_m: {radius_m:?})"),
+        MoverShape::Rect { length_m, width_m } => {
+            format!("Rect(length_m: {length_m:?}, width_m: {width_m:?})")
+        }
+    };
+    let path: Vec<String> = mover
+        .path
+        .iter()
+        .map(|p| format!("({:?}, {:?})", p[0], p[1]))
+        .collect();
+    let mode = match mover.mode {
+        PathMode::Loop => "Loop",
+        PathMode::PingPong => "PingPong",
+    };
+    format!(
+        "(shape: {shape}, path: [{}], speed_mps: {:?}, mode: {mode}, phase_s: {:?})",
+        path.join(", "),
+        mover.speed_mps,
+        mover.phase_s
+    )
 }
 
 /// Degrees for the file: rounded to 1e-9° when that converts back to exactly the same
@@ -221,6 +254,8 @@ struct RawMap {
     start: RawStart,
     goal: RawPoint,
     cells: Vec<String>,
+    #[serde(default)]
+    movers: Vec<Mover>,
 }
 
 #[derive(Deserialize)]
@@ -311,6 +346,7 @@ impl RawMap {
                 self.start.heading_deg.to_radians(),
             ),
             goal: [self.goal.x, self.goal.y],
+            movers: self.movers,
         })
     }
 }
@@ -332,6 +368,8 @@ impl FieldPlaces {
         let mut depth = 0usize;
         let mut in_cells = false;
         let mut cells_depth = 0usize;
+        // Inside `movers: [ (…), (…) ]`: each entry opens at depth 2, its fields at depth 3.
+        let mut in_movers = false;
         // Advance one character, keeping line and column.
         let step = |k: &mut usize, line: &mut usize, column: &mut usize| {
             if chars[*k] == '\n' {
@@ -383,12 +421,21 @@ impl FieldPlaces {
                     step(&mut k, &mut line, &mut column);
                 }
             } else if c == '(' || c == '[' || c == '{' {
+                if in_movers && depth == 2 {
+                    places.movers.push(MoverPlaces {
+                        start: Some(Place { line, column }),
+                        fields: Vec::new(),
+                    });
+                }
                 depth += 1;
                 step(&mut k, &mut line, &mut column);
             } else if c == ')' || c == ']' || c == '}' {
                 depth = depth.saturating_sub(1);
                 if in_cells && depth <= cells_depth {
                     in_cells = false;
+                }
+                if in_movers && depth <= 1 {
+                    in_movers = false;
                 }
                 step(&mut k, &mut line, &mut column);
             } else if c.is_ascii_alphabetic() || c == '_' {
@@ -398,8 +445,17 @@ impl FieldPlaces {
                     ident.push(chars[k]);
                     step(&mut k, &mut line, &mut column);
                 }
+                if in_movers && depth == 3 {
+                    if let Some(mover) = places.movers.last_mut() {
+                        mover.fields.push((ident.clone(), place));
+                    }
+                }
                 if depth == 1 {
                     match ident.as_str() {
+                        "movers" => {
+                            places.movers.clear();
+                            in_movers = true;
+                        }
                         "resolution" => places.resolution = Some(place),
                         "origin" => places.origin = Some(place),
                         "start" => places.start = Some(place),

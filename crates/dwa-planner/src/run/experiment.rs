@@ -103,6 +103,7 @@ fn empty_metrics() -> Metrics {
         total_turn_rad: 0.0,
         recoveries: 0,
         replans: 0,
+        min_mover_clearance_m: None,
     }
 }
 
@@ -133,7 +134,16 @@ pub fn try_experiment(
     base: &Params,
     fuzzy: &FuzzySystem,
 ) -> Result<Vec<ExperimentRow>, crate::params::ParamError> {
-    try_experiment_on(&map.grid, map.start, map.goal, base, fuzzy)
+    if map.movers.is_empty() {
+        return try_experiment_on(&map.grid, map.start, map.goal, base, fuzzy);
+    }
+    let mut rows = Vec::new();
+    for (mut row, params) in experiment_params(base) {
+        let mut run = Run::new(map, params, fuzzy.clone())?;
+        row.metrics = run.run_to_end();
+        rows.push(row);
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]

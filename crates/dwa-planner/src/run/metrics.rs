@@ -68,4 +68,9 @@ pub struct Metrics {
     /// Guided runs: global paths planned after the first (0 otherwise).
     #[serde(default)]
     pub replans: usize,
+    /// Maps with movers: the minimum over the executed poses (start included) of the
+    /// clearance to every mover at that pose's time. `None` (and no key in JSON) on a map
+    /// without movers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_mover_clearance_m: Option<f64>,
 }

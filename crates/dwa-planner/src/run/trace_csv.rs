@@ -39,10 +39,16 @@ pub const GUIDE_COLUMNS: [&str; 5] = [
     "replanned",
 ];
 
+/// The columns of mover `N` (1-based), after the guided columns (only on maps with movers):
+/// its true pose at the start of the cycle, and whether the planner knew it in that cycle.
+pub const MOVER_COLUMNS: [&str; 4] = ["x_m", "y_m", "heading_rad", "seen"];
+
 /// Writes `trace` as CSV: header row, one row per cycle.
 ///
 /// The number of rule columns is the largest number of rule strengths of any cycle (9 with the
-/// paper's rules; 0 when fuzzy weights are off); shorter rows leave those cells empty.
+/// paper's rules; 0 when fuzzy weights are off); shorter rows leave those cells empty. On a
+/// map with movers, each mover adds the columns `mover_N_x_m`, `mover_N_y_m`,
+/// `mover_N_heading_rad` and `mover_N_seen` ([`MOVER_COLUMNS`]).
 pub fn write_trace_csv<W: Write>(writer: &mut W, trace: &[CycleRecord]) -> io::Result<()> {
     let rule_count = trace
         .iter()
@@ -55,6 +61,18 @@ pub fn write_trace_csv<W: Write>(writer: &mut W, trace: &[CycleRecord]) -> io::R
     let guided = trace.iter().any(|record| record.guide.is_some());
     if guided {
         header.extend(GUIDE_COLUMNS.iter().map(|name| name.to_string()));
+    }
+    let mover_count = trace
+        .iter()
+        .map(|record| record.movers.len())
+        .max()
+        .unwrap_or(0);
+    for index in 1..=mover_count {
+        header.extend(
+            MOVER_COLUMNS
+                .iter()
+                .map(|name| format!("mover_{index}_{name}")),
+        );
     }
     writeln!(writer, "{}", header.join(","))?;
 
@@ -102,6 +120,18 @@ pub fn write_trace_csv<W: Write>(writer: &mut W, trace: &[CycleRecord]) -> io::R
                 None => row.extend(std::iter::repeat_n(String::new(), GUIDE_COLUMNS.len())),
             }
         }
+        for index in 0..mover_count {
+            match record.movers.get(index) {
+                Some(pose) => {
+                    row.push(pose.x.to_string());
+                    row.push(pose.y.to_string());
+                    row.push(pose.heading_rad.to_string());
+                    let seen = record.mover_view.iter().any(|m| m.index == index);
+                    row.push(seen.to_string());
+                }
+                None => row.extend(std::iter::repeat_n(String::new(), MOVER_COLUMNS.len())),
+            }
+        }
         writeln!(writer, "{}", row.join(","))?;
     }
     Ok(())
@@ -126,6 +156,8 @@ mod tests {
     fn record(rule_strengths: Vec<f64>) -> CycleRecord {
         CycleRecord {
             guide: None,
+            movers: Vec::new(),
+            mover_view: Vec::new(),
             time_s: 0.1,
             pose: Pose::new(1.0, 2.5, -0.25),
             twist: Twist::new(0.5, 0.125),

@@ -1,0 +1,131 @@
+//! The clearance between the robot and a mover: both shapes placed at their poses, by
+//! parry2d's distance query, after a bounding-circle test that most poses fail (the robot is
+//! usually far from every mover, and then parry2d is not asked).
+//!
+//! A disc robot against a disc mover takes the closed form (centre distance less both
+//! radii), which the tests hold to parry2d. Every other pair (disc, rectangle or polygon
+//! footprint against a disc or rectangle mover) is a parry2d query: `Ball`, `ConvexPolygon`
+//! and `Cuboid` shapes placed by `Pose` isometries.
+//!
+//! # Returns
+//! A clearance in metres: positive while apart, 0 (parry2d) or the negative overlap (disc
+//! against disc) when the shapes touch or overlap. Either way `≤ 0` means touching.
+
+use parry2d_f64::math::{Pose as Iso, Vector};
+use parry2d_f64::query;
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
+
+use super::MoverShape;
+use crate::robot::{FootprintShape, Pose};
+
+/// The robot's shape as the mover queries see it, built once per planner or run.
+#[derive(Clone, Debug)]
+pub enum RobotBody {
+    /// A disc footprint of this radius.
+    Disc {
+        /// Radius (metres).
+        radius_m: f64,
+    },
+    /// A polygon footprint (rectangle or convex polygon) in the robot frame.
+    Polygon {
+        /// The footprint as a parry2d shape.
+        polygon: ConvexPolygon,
+        /// Radius of the circle about the rotation centre that holds it.
+        circumradius_m: f64,
+    },
+}
+
+impl RobotBody {
+    /// The body of a disc of `radius_m` (`shape` is `None`) or of the polygon `shape`. A
+    /// polygon that parry2d will not take (it cannot happen for a validated footprint) is
+    /// replaced by its circumscribed disc, which errs on the safe side.
+    pub fn new(shape: Option<&FootprintShape>, radius_m: f64) -> Self {
+        let Some(shape) = shape else {
+            return RobotBody::Disc { radius_m };
+        };
+        let points = shape
+            .vertices_m()
+            .iter()
+            .map(|v| Vector::new(v[0], v[1]))
+            .collect();
+        match ConvexPolygon::from_convex_polyline(points) {
+            Some(polygon) => RobotBody::Polygon {
+                polygon,
+                circumradius_m: shape.circumradius_m(),
+            },
+            None => RobotBody::Disc {
+                radius_m: shape.circumradius_m(),
+            },
+        }
+    }
+
+    /// Radius of the circle about the robot's rotation centre that holds the robot.
+    pub fn bounding_radius_m(&self) -> f64 {
+        match self {
+            RobotBody::Disc { radius_m } => *radius_m,
+            RobotBody::Polygon { circumradius_m, .. } => *circumradius_m,
+        }
+    }
+
+    /// The clearance between the robot at `robot` and the mover `shape` at `mover`, exact
+    /// (see the module's description of the sign).
+    pub fn clearance_m(&self, robot: Pose, shape: &MoverShape, mover: Pose) -> f64 {
+        if let (RobotBody::Disc { radius_m }, MoverShape::Disc { radius_m: r }) = (self, shape) {
+            return (robot.x - mover.x).hypot(robot.y - mover.y) - radius_m - r;
+        }
+        let robot_at = Iso::new(Vector::new(robot.x, robot.y), robot.heading_rad);
+        let mover_at = Iso::new(Vector::new(mover.x, mover.y), mover.heading_rad);
+        let ball;
+        let cuboid;
+        let mover_shape: &dyn Shape = match *shape {
+            MoverShape::Disc { radius_m } => {
+                ball = Ball::new(radius_m);
+                &ball
+            }
+            MoverShape::Rect { length_m, width_m } => {
+                cuboid = Cuboid::new(Vector::new(0.5 * length_m, 0.5 * width_m));
+                &cuboid
+            }
+        };
+        let robot_ball;
+        let robot_shape: &dyn Shape = match self {
+            RobotBody::Disc { radius_m } => {
+                robot_ball = Ball::new(*radius_m);
+                &robot_ball
+            }
+            RobotBody::Polygon { polygon, .. } => polygon,
+        };
+        match query::distance(&robot_at, robot_shape, &mover_at, mover_shape) {
+            Ok(d) => d.distance,
+            // Every pair used here is supported; the bounding circles are the safe answer
+            // should one not be.
+            Err(_) => self.lower_bound_m(robot, shape, mover),
+        }
+    }
+
+    /// A lower bound of [`clearance_m`](Self::clearance_m) from the bounding circles: the
+    /// broad phase.
+    pub fn lower_bound_m(&self, robot: Pose, shape: &MoverShape, mover: Pose) -> f64 {
+        (robot.x - mover.x).hypot(robot.y - mover.y)
+            - self.bounding_radius_m()
+            - shape.bounding_radius_m()
+    }
+
+    /// The clearance when it is below `below_m`, else any value of at least `below_m`
+    /// (without asking parry2d): what a minimum over many poses needs.
+    #[inline]
+    pub fn clearance_below_m(
+        &self,
+        robot: Pose,
+        shape: &MoverShape,
+        mover: Pose,
+        below_m: f64,
+    ) -> f64 {
+        let reach = below_m + self.bounding_radius_m() + shape.bounding_radius_m();
+        let (dx, dy) = (robot.x - mover.x, robot.y - mover.y);
+        if reach > 0.0 && dx * dx + dy * dy >= reach * reach {
+            return below_m;
+        }
+        self.clearance_m(robot, shape, mover)
+    }
+}
