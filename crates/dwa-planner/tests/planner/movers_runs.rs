@@ -127,9 +127,9 @@ fn a_predicted_mover_has_the_velocity_of_its_last_two_observations() {
 
 #[test]
 fn a_mover_that_runs_into_a_standing_robot_ends_the_run_collided() {
-    // The robot may not move (v_max 0); the mover walks into it.
+    // The robot can hardly move (a_v of 1e-6 m/s²); the mover walks into it.
     let params = Params {
-        v_max_mps: 0.0,
+        accel_v_mps2: 1e-6,
         max_steps: 200,
         ..with(MoverPlanning::Predict)
     };
