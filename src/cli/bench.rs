@@ -66,6 +66,8 @@ mod tests {
             global_plan_ms_600: 13.0,
             global_plan_ms_2000: 14.0,
             cycle_guided_us: 15.0,
+            cycle_movers_us: 16.0,
+            cycle_movers_rect_us: 17.0,
             notes: vec!["not in the JSON".to_string()],
             cpu: vec![("cycle_paper_us", 0.5)],
         }
@@ -95,6 +97,8 @@ mod tests {
             "global_plan_ms_600",
             "global_plan_ms_2000",
             "cycle_guided_us",
+            "cycle_movers_us",
+            "cycle_movers_rect_us",
         ];
         expected.sort_unstable();
         assert_eq!(keys, expected);
