@@ -192,7 +192,7 @@ pub fn drive_movers_run(
 /// Escape scenario `index` of `seed` (see the module's description): the run, and a line
 /// that describes it for a report.
 pub fn escape_scenario(seed: u64, index: u64) -> Result<(Run, String), String> {
-    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0xE5CA_9E);
+    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x00E5_CA9E);
     // 30 x 20 m open map; the scene lies in its middle, more than 5 m from the border.
     let grid = Grid::new(60, 40, 0.5, [0.0, 0.0]);
     let start = Pose::new(8.0, 10.0, 0.0);

@@ -62,7 +62,9 @@ impl MoverPass<'_> {
                 distance_point_segment([self.pose.x, self.pose.y], [from.x, from.y], [to.x, to.y]);
             let lower =
                 apart - reach_m - self.body.bounding_radius_m() - mover.shape.bounding_radius_m();
-            if !(lower >= self.clearance_cap) {
+            // Kept unless certainly beyond the clearance that matters (a NaN bound keeps it).
+            let beyond = lower >= self.clearance_cap;
+            if !beyond {
                 out.active.push(j);
             }
         }
