@@ -606,15 +606,15 @@ fn time_movers_cycle_us(
     }))
 }
 
-/// Five movers as the predict planner sees them around `pose`: 1.2 to 2.8 m away, spread
+/// Five movers as the predict planner sees them around `pose`: 1.5 to 2.9 m away, spread
 /// round the robot, each walking at 0.5 m/s across the robot's heading (so that every one
 /// can come within reach of some candidate's poses). Discs of 0.3 m radius, or 0.6 × 0.4 m
 /// rectangles facing their direction of travel.
 pub fn movers_around(pose: Pose, rectangles: bool) -> Vec<TrackedMover> {
     (0..5)
         .map(|k| {
-            let angle = pose.heading_rad + (k as f64 * 72.0 - 20.0).to_radians();
-            let distance_m = 1.2 + 0.4 * k as f64;
+            let angle = pose.heading_rad + (k as f64 * 72.0 + 36.0).to_radians();
+            let distance_m = 1.5 + 0.35 * k as f64;
             let travel = pose.heading_rad + if k % 2 == 0 { 1.5 } else { -1.5 };
             let shape = if rectangles {
                 MoverShape::Rect {
@@ -798,7 +798,7 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let movers = movers_around(paper.pose, false);
     let rect_movers = movers_around(rect.pose, true);
     notes.push(
-        "movers: the paper cycle (and the rectangle cycle) in predict mode among 5 movers 1.2-2.8 m \
+        "movers: the paper cycle (and the rectangle cycle) in predict mode among 5 movers 1.5-2.9 m \
          around the robot, walking at 0.5 m/s (discs of 0.3 m; 0.6 x 0.4 m rectangles for the rectangle robot)"
             .to_string(),
     );

@@ -3,7 +3,10 @@
 //! usually far from every mover, and then parry2d is not asked).
 //!
 //! A disc robot against a disc mover takes the closed form (centre distance less both
-//! radii), which the tests hold to parry2d. Every other pair (disc, rectangle or polygon
+//! radii), which the tests hold to parry2d. For a polygon footprint a second, tighter bound
+//! comes before parry2d: the distance from the mover's centre to the footprint less the
+//! mover's bounding radius, and from the robot's centre to the mover's shape less the
+//! footprint's circumradius. Every other pair (disc, rectangle or polygon
 //! footprint against a disc or rectangle mover) is a parry2d query: `Ball`, `ConvexPolygon`
 //! and `Cuboid` shapes placed by `Pose` isometries.
 //!
@@ -30,6 +33,8 @@ pub enum RobotBody {
     Polygon {
         /// The footprint as a parry2d shape.
         polygon: ConvexPolygon,
+        /// Its vertices, counter-clockwise, robot frame (for the tighter bound).
+        vertices_m: Vec<[f64; 2]>,
         /// Radius of the circle about the rotation centre that holds it.
         circumradius_m: f64,
     },
@@ -51,6 +56,7 @@ impl RobotBody {
         match ConvexPolygon::from_convex_polyline(points) {
             Some(polygon) => RobotBody::Polygon {
                 polygon,
+                vertices_m: shape.vertices_m().to_vec(),
                 circumradius_m: shape.circumradius_m(),
             },
             None => RobotBody::Disc {
@@ -126,6 +132,49 @@ impl RobotBody {
         if reach > 0.0 && dx * dx + dy * dy >= reach * reach {
             return below_m;
         }
+        if let RobotBody::Polygon {
+            vertices_m,
+            circumradius_m,
+            ..
+        } = self
+        {
+            let to_footprint = distance_to_placed_polygon(vertices_m, robot, [mover.x, mover.y])
+                - shape.bounding_radius_m();
+            let to_mover = shape.distance_from_point_m(mover, robot.x, robot.y) - circumradius_m;
+            if to_footprint.max(to_mover) >= below_m {
+                return below_m;
+            }
+        }
         self.clearance_m(robot, shape, mover)
+    }
+}
+
+/// Distance from the world point `p` to the convex polygon `vertices` (counter-clockwise,
+/// robot frame) placed at `pose`; 0 inside.
+fn distance_to_placed_polygon(vertices: &[[f64; 2]], pose: Pose, p: [f64; 2]) -> f64 {
+    let (s, c) = pose.heading_rad.sin_cos();
+    let (wx, wy) = (p[0] - pose.x, p[1] - pose.y);
+    let q = [c * wx + s * wy, -s * wx + c * wy];
+    let mut inside = true;
+    let mut best = f64::INFINITY;
+    for i in 0..vertices.len() {
+        let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
+        let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+        let (vx, vy) = (q[0] - a[0], q[1] - a[1]);
+        if ux * vy - uy * vx < 0.0 {
+            inside = false;
+        }
+        let length2 = ux * ux + uy * uy;
+        let f = if length2 > 0.0 {
+            ((vx * ux + vy * uy) / length2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        best = best.min((vx - f * ux).hypot(vy - f * uy));
+    }
+    if inside {
+        0.0
+    } else {
+        best
     }
 }

@@ -197,3 +197,72 @@ fn an_invalid_mover_is_refused_by_the_run() {
         error.message
     );
 }
+
+#[test]
+fn every_candidates_clearance_is_the_minimum_over_its_poses_to_the_grid_and_the_movers() {
+    use dwa_planner::bench::{movers_around, paper_state, rect_state};
+    use dwa_planner::movers::RobotBody;
+    use dwa_planner::robot::rollout;
+    for (state, rectangles) in [
+        (paper_state().expect("paper state"), false),
+        (rect_state().expect("rectangle state"), true),
+    ] {
+        let movers = movers_around(state.pose, rectangles);
+        let mut planner = state.planner().expect("planner");
+        planner.set_exact_clearance(true);
+        let plain = planner.plan(&state.request());
+        let decision = planner.plan_with_movers(&state.request(), None, &movers);
+        let candidates = planner.candidates();
+        let shape = state.params.footprint.shape().expect("footprint");
+        let body = RobotBody::new(shape.as_ref(), state.params.robot_radius_m);
+        let dt = state.params.dt_s;
+        let (mut below_static, mut colliding) = (0, 0);
+        for candidate in &candidates {
+            let poses = rollout(state.pose, candidate.twist, &state.params);
+            let mut grid_min = f64::INFINITY;
+            let mut mover_min = f64::INFINITY;
+            for (k, pose) in poses.iter().enumerate() {
+                let grid_c = match &shape {
+                    None => state.field.distance_m(pose.x, pose.y) - state.params.robot_radius_m,
+                    Some(s) => s.clearance_m(&state.grid, &state.field, *pose),
+                };
+                grid_min = grid_min.min(grid_c);
+                for mover in &movers {
+                    let c = body.clearance_m(
+                        *pose,
+                        &mover.shape,
+                        mover.pose_after((k + 1) as f64 * dt),
+                    );
+                    mover_min = mover_min.min(c);
+                }
+            }
+            let expected = grid_min.min(mover_min);
+            if mover_min < grid_min {
+                below_static += 1;
+            }
+            if expected <= 0.0 {
+                colliding += 1;
+                assert!(
+                    candidate.colliding && !candidate.admissible && candidate.clearance_m <= 0.0,
+                    "{candidate:?}"
+                );
+                continue;
+            }
+            assert!(
+                (candidate.clearance_m - expected).abs() < 1e-9,
+                "{:?}: {} vs {expected}",
+                candidate.twist,
+                candidate.clearance_m
+            );
+        }
+        // The movers matter in this state: they lower clearances and rule candidates out,
+        // leaving some admissible.
+        assert!(
+            below_static > 10 && decision.admissible_count > 0,
+            "{below_static} nearer a mover, {colliding} colliding, {} admissible",
+            decision.admissible_count
+        );
+        assert!(decision.admissible_count < plain.admissible_count);
+        assert!(decision.clearance_m <= plain.clearance_m);
+    }
+}
