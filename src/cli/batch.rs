@@ -166,6 +166,10 @@ fn planner_flag_given(planner: &PlannerArgs) -> Option<&'static str> {
         ("--sensor-range", planner.sensor_range.is_some()),
         ("--footprint", planner.footprint.is_some()),
         ("--guided", planner.guide.guided),
+        (
+            "--movers static",
+            planner.movers == super::run::MoversArg::Static,
+        ),
     ];
     given.iter().find(|(_, set)| *set).map(|(flag, _)| *flag)
 }
@@ -233,12 +237,15 @@ pub fn batch_rows(
             let config = &configs[item.config];
             let (report, error) = match result {
                 Ok(metrics) => (
-                    Some(RunReport::new(
-                        metrics,
-                        config.kind.name(),
-                        config.fixed_beta_gamma,
-                        config.params.guided,
-                    )),
+                    Some(
+                        RunReport::new(
+                            metrics,
+                            config.kind.name(),
+                            config.fixed_beta_gamma,
+                            config.params.guided,
+                        )
+                        .with_mover_planning(config.params.movers),
+                    ),
                     None,
                 ),
                 Err(message) => (None, Some(message.clone())),
@@ -254,7 +261,7 @@ pub fn batch_rows(
 }
 
 /// The CSV columns, in order.
-pub const CSV_COLUMNS: [&str; 18] = [
+pub const CSV_COLUMNS: [&str; 20] = [
     "map",
     "config",
     "outcome",
@@ -272,6 +279,8 @@ pub const CSV_COLUMNS: [&str; 18] = [
     "guided",
     "recoveries",
     "replans",
+    "movers",
+    "min_mover_clearance_m",
     "error",
 ];
 
@@ -301,6 +310,8 @@ pub fn batch_csv(rows: &[BatchRow]) -> String {
                     r.guided.to_string(),
                     r.recoveries.to_string(),
                     r.replans.to_string(),
+                    r.movers.unwrap_or("").to_string(),
+                    optional(r.min_mover_clearance_m),
                     String::new(),
                 ]);
             }

@@ -68,6 +68,8 @@ mod tests {
             cycle_guided_us: 15.0,
             batch_runs_per_s: 16.0,
             sweep_map1_s: 17.0,
+            cycle_movers_us: 18.0,
+            cycle_movers_rect_us: 19.0,
             notes: vec!["not in the JSON".to_string()],
             cpu: vec![("cycle_paper_us", 0.5)],
         }
@@ -99,6 +101,8 @@ mod tests {
             "cycle_guided_us",
             "batch_runs_per_s",
             "sweep_map1_s",
+            "cycle_movers_us",
+            "cycle_movers_rect_us",
         ];
         expected.sort_unstable();
         assert_eq!(keys, expected);

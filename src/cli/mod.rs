@@ -18,6 +18,7 @@ pub mod open;
 pub mod render;
 pub mod run;
 pub mod soak;
+pub mod soak_movers;
 pub mod sweep;
 pub mod sweep_picture;
 

@@ -19,7 +19,7 @@ use std::collections::HashSet;
 
 use serde::Deserialize;
 
-use crate::params::{Improvements, Normalization, Params};
+use crate::params::{Improvements, MoverPlanning, Normalization, Params};
 use crate::preset::{FixedWeights, PlannerKind, Preset};
 use crate::robot::Footprint;
 
@@ -126,6 +126,7 @@ param_overrides! {
     lookahead_m: f64,
     inflation_m: f64,
     path_weight: f64,
+    movers: MoverPlanning,
 }
 
 /// `"improved"` or `"original"`, as strings (as the command line's `--planner` spells them).

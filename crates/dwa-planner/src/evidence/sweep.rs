@@ -152,8 +152,8 @@ impl SweepGrid {
 /// Runs every pair of `grid` on every map of `maps` (map-major: map `m`'s results are
 /// `[m · grid.len() .. (m + 1) · grid.len()]`) on `threads` threads (0: all cores), sharing
 /// the work of pairs that are still in the same state ([`shared_sweep`]); `None` when
-/// cancelled; `on_result(i, result)` as result `i` is known. Guided runs, whose cycles
-/// depend on more than the state, run one by one.
+/// cancelled; `on_result(i, result)` as result `i` is known. Guided runs and maps with
+/// movers, whose cycles depend on more than the state, run pair by pair.
 pub fn run_sweep(
     maps: &[Map],
     base: &Params,
@@ -163,7 +163,9 @@ pub fn run_sweep(
     cancel: &AtomicBool,
 ) -> Option<Vec<ItemResult>> {
     let configs = grid.configs(base);
-    if base.guided {
+    // Guided cycles and cycles among movers depend on more than the state: such sweeps
+    // run pair by pair.
+    if base.guided || maps.iter().any(|map| !map.movers.is_empty()) {
         let items: Vec<BatchItem> = (0..maps.len())
             .flat_map(|map| (0..configs.len()).map(move |config| BatchItem { map, config }))
             .collect();

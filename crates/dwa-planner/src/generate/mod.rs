@@ -93,6 +93,7 @@ pub fn generate_map(kind: MapKind, seed: u64) -> Option<Map> {
             grid: draft.grid,
             start: draft.start,
             goal: draft.goal,
+            movers: Vec::new(),
         })
     })
 }
