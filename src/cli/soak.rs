@@ -87,7 +87,7 @@ fn inject(fault: Fault, record: &CycleRecord) -> CycleRecord {
 const WINDOW_TOLERANCE: f64 = 1e-9;
 
 /// Sensor range used on every third map, so that the sensor model is soaked too.
-const SOAK_SENSOR_RANGE_M: f64 = 3.0;
+pub(super) const SOAK_SENSOR_RANGE_M: f64 = 3.0;
 
 pub use dwa_planner::random::SplitMix64;
 
@@ -365,7 +365,8 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
             }
         }
     }
-    let mover_violations = soak_movers_part(seed, arguments.maps, max_steps, &mut report);
+    let mover_violations =
+        super::soak_movers::soak_movers_part(seed, arguments.maps, max_steps, &mut report);
     let violation_count = violation_count + mover_violations;
     print_stdout(&report)?;
     if violation_count > 0 {
@@ -376,154 +377,6 @@ pub fn run(arguments: &SoakArgs) -> Result<(), CliError> {
         )));
     }
     Ok(())
-}
-
-/// The movers part (see [`super::soak_movers`]): every map with random movers in static and
-/// predict mode, and one escape scenario per map. Appends its lines to `report`; returns the
-/// number of violations.
-fn soak_movers_part(seed: u64, maps: u64, max_steps: Option<usize>, report: &mut String) -> usize {
-    use super::soak_movers::{
-        drive_movers_run, escape_scenario, random_movers_ron, with_movers_ron,
-    };
-    use dwa_planner::MoverPlanning;
-
-    let jobs: Vec<(u64, MoverPlanning)> = (0..maps)
-        .flat_map(|index| {
-            [
-                (index, MoverPlanning::Static),
-                (index, MoverPlanning::Predict),
-            ]
-        })
-        .collect();
-    let results: Vec<(u64, MoverPlanning, Option<Outcome>, Vec<String>)> = jobs
-        .into_par_iter()
-        .map(|(index, planning)| {
-            let mut violations = Vec::new();
-            let checked = catch_unwind(AssertUnwindSafe(|| {
-                let plain = random_map_ron(seed, index);
-                let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F));
-                // The map's size from the parsed plain map, for the movers' waypoints.
-                let plain_map = parse_map_ron(&plain, "soak.ron").map_err(|e| e.to_string())?;
-                let [w, h] = plain_map.grid.max_corner_m();
-                let movers = random_movers_ron(&mut rng, w, h);
-                let text = with_movers_ron(&plain, &movers);
-                let map = parse_map_ron(&text, &format!("soak-movers-{seed}-{index}.ron"))
-                    .map_err(|e| format!("generated map with movers refused: {e}"))?;
-                let mut params = Params {
-                    movers: planning,
-                    ..Params::paper_improved()
-                };
-                if index % 3 == 2 {
-                    params.sensor_range_m = Some(SOAK_SENSOR_RANGE_M);
-                }
-                if let Some(max_steps) = max_steps {
-                    params.max_steps = max_steps;
-                }
-                let fuzzy = FuzzySystem::paper();
-                let run =
-                    start_run(&map, params.clone(), fuzzy.clone()).map_err(|e| e.to_string())?;
-                let mut local = Vec::new();
-                let (run, outcome) = drive_movers_run(run, &params, &mut local);
-                if index.is_multiple_of(5) {
-                    let mut again = start_run(&map, params, fuzzy).map_err(|e| e.to_string())?;
-                    let metrics = again.run_to_end();
-                    if metrics != run.metrics() || again.trail() != run.trail() {
-                        local.push("the same run among movers gave different results".to_string());
-                    }
-                }
-                Ok::<_, String>((outcome, local))
-            }));
-            let outcome = match checked {
-                Ok(Ok((outcome, local))) => {
-                    violations.extend(local);
-                    outcome
-                }
-                Ok(Err(error)) => {
-                    violations.push(error);
-                    None
-                }
-                Err(_) => {
-                    violations.push("panic in a run among movers".to_string());
-                    None
-                }
-            };
-            (index, planning, outcome, violations)
-        })
-        .collect();
-    let escapes: Vec<(u64, Option<Outcome>, String, Vec<String>)> = (0..maps)
-        .into_par_iter()
-        .map(|index| {
-            let checked = catch_unwind(AssertUnwindSafe(|| {
-                let (run, label) = escape_scenario(seed, index)?;
-                let params = run.params().clone();
-                let mut local = Vec::new();
-                let (_, outcome) = super::soak_movers::drive_movers_run(run, &params, &mut local);
-                if outcome == Some(Outcome::Collided) {
-                    local.push(format!(
-                        "{label}: predict mode collided although an escape existed"
-                    ));
-                }
-                Ok::<_, String>((outcome, label, local))
-            }));
-            match checked {
-                Ok(Ok((outcome, label, local))) => (index, outcome, label, local),
-                Ok(Err(error)) => (index, None, String::new(), vec![error]),
-                Err(_) => (
-                    index,
-                    None,
-                    String::new(),
-                    vec!["panic in an escape scenario".to_string()],
-                ),
-            }
-        })
-        .collect();
-
-    let mut violations = 0;
-    for planning in [MoverPlanning::Static, MoverPlanning::Predict] {
-        let count = |wanted: Option<Outcome>| {
-            results
-                .iter()
-                .filter(|r| r.1 == planning && r.2 == wanted)
-                .count()
-        };
-        let _ = writeln!(
-            report,
-            "movers {:<9} reached {:>4}  collided {:>4}  stuck {:>4}  timeout {:>4}  unfinished {:>4}",
-            planning.as_str(),
-            count(Some(Outcome::Reached)),
-            count(Some(Outcome::Collided)),
-            count(Some(Outcome::Stuck)),
-            count(Some(Outcome::Timeout)),
-            count(None),
-        );
-    }
-    let escaped = escapes
-        .iter()
-        .filter(|e| matches!(e.1, Some(o) if o != Outcome::Collided))
-        .count();
-    let _ = writeln!(
-        report,
-        "escape scenarios (predict): {} run, {escaped} without collision",
-        escapes.len()
-    );
-    for (index, planning, _, found) in &results {
-        violations += found.len();
-        for violation in found.iter().take(5) {
-            let _ = writeln!(
-                report,
-                "  map {index} with movers ({}): {violation}",
-                planning.as_str()
-            );
-        }
-    }
-    for (index, _, _, found) in &escapes {
-        violations += found.len();
-        for violation in found.iter().take(5) {
-            let _ = writeln!(report, "  escape {index}: {violation}");
-        }
-    }
-    let _ = writeln!(report, "mover violations: {violations}");
-    violations
 }
 
 fn planner_label(planner: SoakPlanner) -> String {

@@ -20,12 +20,18 @@
 //! 1 m plus both radii from the start, so an escape exists: the robot may wait at the start.
 //! In predict mode such a run must not end `collided`. (Static mode gets no such promise.)
 
+use std::fmt::Write as _;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
 use dwa_planner::{
     CycleRecord, FuzzySystem, Grid, Mover, MoverPlanning, MoverShape, Outcome, Params, PathMode,
     Pose, Run, Twist,
 };
+use rayon::prelude::*;
 
-use super::soak::{check_cycle, SplitMix64};
+use super::maps::parse_map_ron;
+use super::run::start_run;
+use super::soak::{check_cycle, random_map_ron, SplitMix64, SOAK_SENSOR_RANGE_M};
 
 /// Metres within which a recorded mover pose must equal the independent recomputation.
 const POSE_TOLERANCE_M: f64 = 1e-9;
@@ -235,6 +241,159 @@ pub fn escape_scenario(seed: u64, index: u64) -> Result<(Run, String), String> {
         angle.to_degrees()
     );
     Ok((run, label))
+}
+
+/// The movers part (see [`super::soak_movers`]): every map with random movers in static and
+/// predict mode, and one escape scenario per map. Appends its lines to `report`; returns the
+/// number of violations.
+pub fn soak_movers_part(
+    seed: u64,
+    maps: u64,
+    max_steps: Option<usize>,
+    report: &mut String,
+) -> usize {
+    use super::soak_movers::{
+        drive_movers_run, escape_scenario, random_movers_ron, with_movers_ron,
+    };
+    use dwa_planner::MoverPlanning;
+
+    let jobs: Vec<(u64, MoverPlanning)> = (0..maps)
+        .flat_map(|index| {
+            [
+                (index, MoverPlanning::Static),
+                (index, MoverPlanning::Predict),
+            ]
+        })
+        .collect();
+    let results: Vec<(u64, MoverPlanning, Option<Outcome>, Vec<String>)> = jobs
+        .into_par_iter()
+        .map(|(index, planning)| {
+            let mut violations = Vec::new();
+            let checked = catch_unwind(AssertUnwindSafe(|| {
+                let plain = random_map_ron(seed, index);
+                let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F));
+                // The map's size from the parsed plain map, for the movers' waypoints.
+                let plain_map = parse_map_ron(&plain, "soak.ron").map_err(|e| e.to_string())?;
+                let [w, h] = plain_map.grid.max_corner_m();
+                let movers = random_movers_ron(&mut rng, w, h);
+                let text = with_movers_ron(&plain, &movers);
+                let map = parse_map_ron(&text, &format!("soak-movers-{seed}-{index}.ron"))
+                    .map_err(|e| format!("generated map with movers refused: {e}"))?;
+                let mut params = Params {
+                    movers: planning,
+                    ..Params::paper_improved()
+                };
+                if index % 3 == 2 {
+                    params.sensor_range_m = Some(SOAK_SENSOR_RANGE_M);
+                }
+                if let Some(max_steps) = max_steps {
+                    params.max_steps = max_steps;
+                }
+                let fuzzy = FuzzySystem::paper();
+                let run =
+                    start_run(&map, params.clone(), fuzzy.clone()).map_err(|e| e.to_string())?;
+                let mut local = Vec::new();
+                let (run, outcome) = drive_movers_run(run, &params, &mut local);
+                if index.is_multiple_of(5) {
+                    let mut again = start_run(&map, params, fuzzy).map_err(|e| e.to_string())?;
+                    let metrics = again.run_to_end();
+                    if metrics != run.metrics() || again.trail() != run.trail() {
+                        local.push("the same run among movers gave different results".to_string());
+                    }
+                }
+                Ok::<_, String>((outcome, local))
+            }));
+            let outcome = match checked {
+                Ok(Ok((outcome, local))) => {
+                    violations.extend(local);
+                    outcome
+                }
+                Ok(Err(error)) => {
+                    violations.push(error);
+                    None
+                }
+                Err(_) => {
+                    violations.push("panic in a run among movers".to_string());
+                    None
+                }
+            };
+            (index, planning, outcome, violations)
+        })
+        .collect();
+    let escapes: Vec<(u64, Option<Outcome>, String, Vec<String>)> = (0..maps)
+        .into_par_iter()
+        .map(|index| {
+            let checked = catch_unwind(AssertUnwindSafe(|| {
+                let (run, label) = escape_scenario(seed, index)?;
+                let params = run.params().clone();
+                let mut local = Vec::new();
+                let (_, outcome) = drive_movers_run(run, &params, &mut local);
+                if outcome == Some(Outcome::Collided) {
+                    local.push(format!(
+                        "{label}: predict mode collided although an escape existed"
+                    ));
+                }
+                Ok::<_, String>((outcome, label, local))
+            }));
+            match checked {
+                Ok(Ok((outcome, label, local))) => (index, outcome, label, local),
+                Ok(Err(error)) => (index, None, String::new(), vec![error]),
+                Err(_) => (
+                    index,
+                    None,
+                    String::new(),
+                    vec!["panic in an escape scenario".to_string()],
+                ),
+            }
+        })
+        .collect();
+
+    let mut violations = 0;
+    for planning in [MoverPlanning::Static, MoverPlanning::Predict] {
+        let count = |wanted: Option<Outcome>| {
+            results
+                .iter()
+                .filter(|r| r.1 == planning && r.2 == wanted)
+                .count()
+        };
+        let _ = writeln!(
+            report,
+            "movers {:<9} reached {:>4}  collided {:>4}  stuck {:>4}  timeout {:>4}  unfinished {:>4}",
+            planning.as_str(),
+            count(Some(Outcome::Reached)),
+            count(Some(Outcome::Collided)),
+            count(Some(Outcome::Stuck)),
+            count(Some(Outcome::Timeout)),
+            count(None),
+        );
+    }
+    let escaped = escapes
+        .iter()
+        .filter(|e| matches!(e.1, Some(o) if o != Outcome::Collided))
+        .count();
+    let _ = writeln!(
+        report,
+        "escape scenarios (predict): {} run, {escaped} without collision",
+        escapes.len()
+    );
+    for (index, planning, _, found) in &results {
+        violations += found.len();
+        for violation in found.iter().take(5) {
+            let _ = writeln!(
+                report,
+                "  map {index} with movers ({}): {violation}",
+                planning.as_str()
+            );
+        }
+    }
+    for (index, _, _, found) in &escapes {
+        violations += found.len();
+        for violation in found.iter().take(5) {
+            let _ = writeln!(report, "  escape {index}: {violation}");
+        }
+    }
+    let _ = writeln!(report, "mover violations: {violations}");
+    violations
 }
 
 #[cfg(test)]

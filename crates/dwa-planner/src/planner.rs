@@ -70,8 +70,9 @@ pub struct Candidate {
     pub goal: f64,
     /// Weighted normalised score; `-inf` for candidates that are not admissible.
     pub score: f64,
-    /// Minimum clearance along the rollout (exact when captured); for a colliding candidate,
-    /// that of the first colliding pose.
+    /// Minimum clearance along the rollout (exact when captured), to the grid and to the
+    /// movers the planner knows; for a candidate colliding with the grid, that of the first
+    /// colliding pose (or less, nearer a mover).
     pub clearance_m: f64,
     /// Not colliding and within Va.
     pub admissible: bool,

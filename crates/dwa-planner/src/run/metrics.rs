@@ -10,8 +10,9 @@ use serde::{Deserialize, Serialize};
 pub enum Outcome {
     /// Within the goal tolerance.
     Reached,
-    /// An executed pose had clearance ≤ 0 (possible only with obstacles the planner had not
-    /// seen, or a start inside an obstacle).
+    /// An executed pose had clearance ≤ 0 to the grid (possible only with obstacles the
+    /// planner had not seen, or a start inside an obstacle) or to a mover (which may also
+    /// walk into the robot).
     Collided,
     /// The pose is less than 0.1 m from the pose 100 cycles ago.
     Stuck,

@@ -1,7 +1,7 @@
 //! Integration tests of the planner: window, kinematics, costs, the fast cycle against the
-//! naive reference, properties, runs, guided navigation, the experiment and paper tables, the
-//! distance field's digests, map formats and their parsers under mutation, reliability, and
-//! the crate's layering. One test binary (the allocation-counting tests have their own).
+//! naive reference, properties, runs, guided navigation, movers (paths, shape queries, the map
+//! format, runs), the experiment and paper tables, the distance field's digests, map formats
+//! and their parsers under mutation, reliability, and the crate's layering. One test binary (the allocation-counting tests have their own).
 
 mod architecture;
 mod common;
