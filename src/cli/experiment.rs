@@ -29,6 +29,10 @@ pub struct ExperimentArgs {
     #[arg(long, value_name = "SHAPE", value_parser = super::footprint_arg::parse_footprint, allow_hyphen_values = true)]
     pub footprint: Option<dwa_planner::Footprint>,
 
+    /// How every row treats the map's moving obstacles, as `run --movers`.
+    #[arg(long, value_enum, value_name = "static|predict", default_value_t = super::run::MoversArg::Predict)]
+    pub movers: super::run::MoversArg,
+
     /// Print a JSON list of run objects (as `run --json`) instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -56,7 +60,7 @@ pub fn experiment_rows(map: &Map, base: &Params) -> Result<Vec<TableRow>, CliErr
     experiment_params(base)
         .into_par_iter()
         .map(|(row, params)| {
-            let guided = params.guided;
+            let (guided, planning) = (params.guided, params.movers);
             let mut run = start_run(map, params, fuzzy.clone())
                 .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;
             let metrics = run.run_to_end();
@@ -68,7 +72,8 @@ pub fn experiment_rows(map: &Map, base: &Params) -> Result<Vec<TableRow>, CliErr
             };
             Ok(TableRow {
                 label,
-                report: RunReport::new(&metrics, &row.planner, fixed, guided),
+                report: RunReport::new(&metrics, &row.planner, fixed, guided)
+                    .with_mover_planning(planning),
             })
         })
         .collect()
@@ -112,6 +117,7 @@ pub fn run(arguments: &ExperimentArgs) -> Result<(), CliError> {
     if let Some(footprint) = &arguments.footprint {
         base.footprint = footprint.clone();
     }
+    base.movers = arguments.movers.planning();
     arguments.guide.apply(&mut base)?;
     base.validate()
         .map_err(|error| CliError::bad_input(format!("invalid {error}")))?;

@@ -173,3 +173,21 @@ fn a_bad_mover_is_refused_with_file_line_and_column() {
         "{stderr}"
     );
 }
+
+#[test]
+fn experiment_runs_every_row_among_the_movers() {
+    let rows = run_json(&[
+        "experiment",
+        "--map",
+        CROSSING,
+        "--movers",
+        "static",
+        "--json",
+    ]);
+    let rows = rows.as_array().expect("a list");
+    assert_eq!(rows.len(), 6);
+    for row in rows {
+        assert_eq!(row["movers"], "static");
+        assert!(row["min_mover_clearance_m"].is_number(), "{row}");
+    }
+}
