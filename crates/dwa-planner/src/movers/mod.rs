@@ -23,6 +23,14 @@ pub use kinematics::mover_pose_at;
 pub use shape_query::RobotBody;
 pub use tracking::{MoverTracker, Observation, TrackedMover};
 
+/// Waypoints lie within this distance of the origin on each axis (metres), so that path
+/// lengths and positions stay far from overflow.
+pub const MAX_COORDINATE_M: f64 = 1e6;
+/// The highest mover speed accepted (m/s).
+pub const MAX_SPEED_MPS: f64 = 1e3;
+/// The largest phase accepted, either way (seconds).
+pub const MAX_PHASE_S: f64 = 1e9;
+
 /// The shape of a mover, in metres, centred on its position.
 ///
 /// RON: `Disc(radius_m: 0.3)`, `Rect(length_m: 0.6, width_m: 0.4)`.
@@ -150,6 +158,19 @@ impl Mover {
                 ),
             ));
         }
+        if let Some(i) = self
+            .path
+            .iter()
+            .position(|p| p[0].abs() > MAX_COORDINATE_M || p[1].abs() > MAX_COORDINATE_M)
+        {
+            return Err((
+                "path",
+                format!(
+                    "path waypoint {} lies more than {MAX_COORDINATE_M} m from the origin",
+                    i + 1
+                ),
+            ));
+        }
         let speed = self.speed_mps;
         if !(speed.is_finite() && speed >= 0.0) {
             return Err((
@@ -157,10 +178,19 @@ impl Mover {
                 format!("speed_mps must be a finite number of at least 0, not {speed}"),
             ));
         }
-        if !self.phase_s.is_finite() {
+        if speed > MAX_SPEED_MPS {
+            return Err((
+                "speed_mps",
+                format!("speed_mps must be at most {MAX_SPEED_MPS}, not {speed}"),
+            ));
+        }
+        if !(self.phase_s.is_finite() && self.phase_s.abs() <= MAX_PHASE_S) {
             return Err((
                 "phase_s",
-                format!("phase_s must be finite, not {}", self.phase_s),
+                format!(
+                    "phase_s must be finite and within ±{MAX_PHASE_S} s, not {}",
+                    self.phase_s
+                ),
             ));
         }
         if speed > 0.0 && kinematics::open_length_m(&self.path) == 0.0 {

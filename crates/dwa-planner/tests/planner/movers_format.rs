@@ -130,6 +130,11 @@ fn bad_mover_data_is_refused_with_file_line_and_column() {
             "phase_s",
             "phase_s must be finite",
         ),
+        (
+            "(shape: Disc(radius_m: 0.3), path: [(1.0, 1.0), (1e300, 1.0)], speed_mps: 0.5, mode: Loop)",
+            "path",
+            "more than 1000000 m from the origin",
+        ),
     ];
     for (mover, field, words) in cases {
         let message = refusal(mover);
