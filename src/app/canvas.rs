@@ -671,6 +671,12 @@ impl Canvas {
             sensor_range_m: run.params().sensor_range_m.map(|r| r as f32),
         });
         scene_from_run::add_guidance(&mut scene, run, record, pose);
+        // Movers where they are at the shown cycle (now, when live).
+        let mover_time_s = match (state.selected_cycle, record) {
+            (Some(_), Some(r)) => r.time_s,
+            _ => run.steps() as f64 * run.params().dt_s,
+        };
+        scene_from_run::add_movers(&mut scene, run, mover_time_s, record);
         // Non-disc footprints: outlines at the robot, along the chosen path and at the start.
         scene_from_run::add_footprints(
             &mut scene,

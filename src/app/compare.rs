@@ -6,7 +6,7 @@
 //! This module holds the second run's settings and how its parameters follow from the main
 //! run's; [`super::state::AppState`] builds, steps, edits and resets it with the main run.
 
-use dwa_planner::{Improvements, Params, Run};
+use dwa_planner::{Improvements, MoverPlanning, Params, Run};
 
 /// The fixed (β, γ) pairs the paper tries on its maps (Figure 5, Tables 5 and 6).
 pub const PAPER_PAIRS: [(f64, f64); 5] =
@@ -37,6 +37,9 @@ pub enum CompareWith {
     /// The main run's own planner with the global path switched the other way: local vs
     /// guided on the same map.
     OtherGuidance,
+    /// The main run's own planner treating the map's movers the other way: static vs
+    /// predict on the same map.
+    OtherMovers,
 }
 
 /// Compare mode's settings and its second run.
@@ -72,6 +75,10 @@ impl Compare {
         match (self.with, &self.run) {
             (CompareWith::OtherGuidance, Some(run)) if run.params().guided => "guided".to_string(),
             (CompareWith::OtherGuidance, _) => "local".to_string(),
+            (CompareWith::OtherMovers, Some(run)) => {
+                format!("movers {}", run.params().movers.as_str())
+            }
+            (CompareWith::OtherMovers, None) => "movers".to_string(),
             (CompareWith::Original, _) => {
                 format!("original β {:.1} γ {:.1}", self.beta, self.gamma)
             }
@@ -84,6 +91,13 @@ impl Compare {
             CompareWith::Original => original_params(main, self.beta, self.gamma),
             CompareWith::OtherGuidance => Params {
                 guided: !main.guided,
+                ..main.clone()
+            },
+            CompareWith::OtherMovers => Params {
+                movers: match main.movers {
+                    MoverPlanning::Static => MoverPlanning::Predict,
+                    MoverPlanning::Predict => MoverPlanning::Static,
+                },
                 ..main.clone()
             },
         }
@@ -160,6 +174,25 @@ mod tests {
             ..main
         };
         assert!(!compare.params(&guided_main).guided);
+    }
+
+    #[test]
+    fn other_movers_flips_only_the_mover_planning() {
+        let compare = Compare {
+            with: CompareWith::OtherMovers,
+            ..Compare::default()
+        };
+        let main = Params::paper_improved();
+        assert_eq!(main.movers, MoverPlanning::Predict);
+        let second = compare.params(&main);
+        assert_eq!(second.movers, MoverPlanning::Static);
+        assert_eq!(
+            Params {
+                movers: MoverPlanning::Predict,
+                ..second
+            },
+            main
+        );
     }
 
     #[test]

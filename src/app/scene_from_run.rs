@@ -10,8 +10,9 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use dwa_planner::movers::MoverShape;
 use dwa_planner::robot::rollout;
-use dwa_planner::{CycleRecord, DistanceField, Footprint, Grid, Params, Pose, Run};
+use dwa_planner::{CycleRecord, DistanceField, Footprint, Grid, MoverPlanning, Params, Pose, Run};
 use dwa_render::glam::{DVec2, Vec2};
 use dwa_render::palette::{self, Rgba8};
 use dwa_render::scene::{
@@ -318,6 +319,8 @@ pub fn scene_from_run(run: &Run, options: &SceneOptions) -> Scene {
     });
     add_robot(&mut scene, run, robot_color(0), options.sensor_circle);
     add_guidance(&mut scene, run, run.trace().last(), run.pose());
+    let now_s = run.steps() as f64 * run.params().dt_s;
+    add_movers(&mut scene, run, now_s, run.trace().last());
     add_footprints(
         &mut scene,
         run.params(),
@@ -387,6 +390,73 @@ pub fn add_guidance(
             color: LOCAL_GOAL_COLOR,
             width_pt: FOOTPRINT_WIDTH_PT,
         });
+    }
+}
+
+/// The colour of a moving obstacle.
+pub const MOVER_COLOR: Rgba8 = [205, 50, 150, 255];
+/// The colour of a mover where the planner expects it later (predict mode).
+pub const MOVER_PREDICTED_COLOR: Rgba8 = [205, 50, 150, 80];
+/// Predicted mover outlines are drawn every this many of the trajectory's time steps.
+const PREDICTION_EVERY_STEPS: usize = 5;
+
+/// The outline of a mover of `shape` at `pose`: a disc as a polygon, a rectangle turned to
+/// its direction of travel.
+pub fn mover_outline(shape: &MoverShape, pose: dwa_planner::Pose) -> Vec<Vec2> {
+    let centre = Vec2::new(pose.x as f32, pose.y as f32);
+    match *shape {
+        MoverShape::Disc { radius_m } => (0..24)
+            .map(|i| {
+                let a = i as f32 / 24.0 * std::f32::consts::TAU;
+                centre + radius_m as f32 * Vec2::new(a.cos(), a.sin())
+            })
+            .collect(),
+        MoverShape::Rect { length_m, width_m } => {
+            let (hl, hw) = (0.5 * length_m as f32, 0.5 * width_m as f32);
+            let (sin, cos) = (pose.heading_rad as f32).sin_cos();
+            [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)]
+                .into_iter()
+                .map(|(x, y)| centre + Vec2::new(cos * x - sin * y, sin * x + cos * y))
+                .collect()
+        }
+    }
+}
+
+/// Adds the run's moving obstacles to `scene` where they are at `time_s`, and, in predict
+/// mode, where the planner expected them in cycle `record` at its chosen trajectory's time
+/// steps, faint. Nothing for a map without movers.
+pub fn add_movers(
+    scene: &mut Scene,
+    run: &Run,
+    time_s: f64,
+    record: Option<&dwa_planner::CycleRecord>,
+) {
+    let movers = run.movers();
+    if movers.is_empty() {
+        return;
+    }
+    let params = run.params();
+    for mover in movers {
+        scene.outlines.push(Outline {
+            points_m: mover_outline(&mover.shape, mover.pose_at(time_s)),
+            color: MOVER_COLOR,
+            width_pt: FOOTPRINT_WIDTH_PT + 0.5,
+        });
+    }
+    let Some(record) = record else {
+        return;
+    };
+    if params.movers != MoverPlanning::Predict || record.chosen_index.is_none() {
+        return;
+    }
+    for tracked in &record.mover_view {
+        for k in (PREDICTION_EVERY_STEPS..=params.predict_steps()).step_by(PREDICTION_EVERY_STEPS) {
+            scene.outlines.push(Outline {
+                points_m: mover_outline(&tracked.shape, tracked.pose_after(k as f64 * params.dt_s)),
+                color: MOVER_PREDICTED_COLOR,
+                width_pt: FOOTPRINT_WIDTH_PT,
+            });
+        }
     }
 }
 

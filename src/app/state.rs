@@ -77,6 +77,8 @@ pub fn new_run(map: &Map, params: &Params, fuzzy: &FuzzySystem) -> Result<Run, S
         fuzzy.clone(),
     )
     .map_err(|e| e.to_string())?;
+    run.set_movers(map.movers.clone())
+        .map_err(|e| e.to_string())?;
     run.set_capture_candidates(true);
     Ok(run)
 }

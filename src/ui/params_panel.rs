@@ -9,7 +9,7 @@
 use std::ops::RangeInclusive;
 
 use dwa_planner::window::sample_count;
-use dwa_planner::{Footprint, Improvements, Normalization, Params};
+use dwa_planner::{Footprint, Improvements, MoverPlanning, Normalization, Params};
 use egui::{CollapsingHeader, DragValue, Grid, RichText, Ui};
 
 use super::help;
@@ -118,7 +118,21 @@ fn preset_ui(ui: &mut Ui, params: &mut Params) {
         .on_hover_text(help::SWITCH_FUZZY);
     ui.checkbox(&mut params.guided, "Global path (guided navigation)")
         .on_hover_text(help::GUIDED);
+    ui.horizontal(|ui| {
+        ui.label("moving obstacles").on_hover_text(MOVERS_HELP);
+        ui.radio_value(&mut params.movers, MoverPlanning::Static, "static")
+            .on_hover_text(MOVERS_HELP);
+        ui.radio_value(&mut params.movers, MoverPlanning::Predict, "predict")
+            .on_hover_text(MOVERS_HELP);
+    });
 }
+
+/// What the mover switch means.
+const MOVERS_HELP: &str = "How the planner treats the map's moving obstacles. static: the \
+classic DWA, each cycle sees them where they are now, as obstacles that do not move. predict: \
+each predicted pose at time k·dt is checked against each mover extrapolated at constant \
+velocity from its last two observed positions (drawn faint on the canvas). No effect on a map \
+without movers.";
 
 /// The guidance parameters (editable while guidance is on).
 const GUIDE_ROWS: [NumberRow<Params>; 3] = [

@@ -12,6 +12,7 @@ mod dependencies;
 mod evidence;
 mod export;
 mod inspect;
+mod movers_app;
 mod movers_cli;
 mod panels;
 mod reliability_cli;

@@ -108,10 +108,19 @@ impl App {
                      other way: the paper's local planner beside guided navigation.",
                 );
         });
+        ui.horizontal(|ui| {
+            ui.label("");
+            ui.radio_value(&mut with, CompareWith::OtherMovers, "static vs predict")
+                .on_hover_text(
+                    "The same planner as the main run treating the map's moving obstacles the \
+                     other way: static (where they are now, as obstacles that do not move) beside \
+                     predict (extrapolated at constant velocity). No effect on a map without movers.",
+                );
+        });
         if with != self.state.compare.with {
             self.state.set_compare_with(with);
         }
-        if with == CompareWith::OtherGuidance {
+        if matches!(with, CompareWith::OtherGuidance | CompareWith::OtherMovers) {
             return;
         }
         ui.label("Original DWA (Eq. 6), fixed weights")

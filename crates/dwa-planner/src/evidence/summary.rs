@@ -160,6 +160,7 @@ mod tests {
             total_turn_rad: 0.0,
             recoveries: 0,
             replans: 0,
+            min_mover_clearance_m: None,
         }
     }
 
