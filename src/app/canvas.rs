@@ -533,6 +533,28 @@ impl Canvas {
         };
         let grid = &state.map.grid;
         let accent = Stroke::new(2.0, egui::Color32::from_rgb(255, 200, 40));
+        // The Movers tool: every mover's waypoints and path, the selected one's in the
+        // accent colour.
+        if state.editor.tool == Tool::Movers && !inspecting {
+            let [r, g, b, _] = scene_from_run::MOVER_COLOR;
+            let mover_colour = egui::Color32::from_rgb(r, g, b);
+            for (m, mover) in state.map.movers.iter().enumerate() {
+                let stroke = if state.editor.selected_mover == Some(m) {
+                    accent
+                } else {
+                    Stroke::new(1.5, mover_colour)
+                };
+                let mut points: Vec<Pos2> = mover.path.iter().map(|&p| to_screen(p)).collect();
+                if mover.mode == dwa_planner::PathMode::Loop && points.len() > 2 {
+                    points.push(points[0]);
+                }
+                painter.add(egui::Shape::dashed_line(&points, stroke, 6.0, 4.0));
+                for (w, &p) in points.iter().take(mover.path.len()).enumerate() {
+                    let radius = if w == 0 { 5.0 } else { 4.0 };
+                    painter.circle(p, radius, egui::Color32::WHITE, stroke);
+                }
+            }
+        }
         match state.editor.preview(&state.map) {
             Some(Preview::Rect(r)) => {
                 let lo = grid.cell_min_corner_m(r.min_ix, r.min_iy);

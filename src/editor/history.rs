@@ -5,7 +5,7 @@
 //! an edit returns an [`EditEffect`] that says what changed, and the app forwards that to the
 //! live run.
 
-use dwa_planner::{CellRect, Pose};
+use dwa_planner::{CellRect, Mover, Pose};
 
 use super::Map;
 
@@ -31,6 +31,8 @@ pub enum Edit {
     Goal { was: [f64; 2], now: [f64; 2] },
     /// The whole map was replaced (new map, clear, random obstacles).
     ReplaceMap { was: Box<Map>, now: Box<Map> },
+    /// The moving obstacles changed (placed, moved, edited, deleted).
+    Movers { was: Vec<Mover>, now: Vec<Mover> },
 }
 
 /// What applying an edit changed, so the app can tell the live run.
@@ -41,7 +43,7 @@ pub enum EditEffect {
         bounds: CellRect,
         cells: Vec<(usize, usize, bool)>,
     },
-    /// The start or the goal changed: the run must restart.
+    /// The start, the goal or the movers changed: the run must restart.
     Endpoints,
     /// The whole map changed: the run must be rebuilt.
     Map,
@@ -83,6 +85,10 @@ impl Edit {
                 };
                 EditEffect::Map
             }
+            Edit::Movers { was, now } => {
+                map.movers = if redo { now.clone() } else { was.clone() };
+                EditEffect::Endpoints
+            }
         }
     }
 
@@ -93,6 +99,7 @@ impl Edit {
             Edit::Start { was, now } => was == now,
             Edit::Goal { was, now } => was == now,
             Edit::ReplaceMap { was, now } => was == now,
+            Edit::Movers { was, now } => was == now,
         }
     }
 }

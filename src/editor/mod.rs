@@ -10,6 +10,7 @@
 pub mod generate;
 pub mod goal;
 pub mod history;
+pub mod movers;
 pub mod paint;
 pub mod rectangle;
 pub mod start;
@@ -29,16 +30,18 @@ pub enum Tool {
     Rectangle,
     Start,
     Goal,
+    Movers,
 }
 
 impl Tool {
     /// All tools, in toolbar order.
-    pub const ALL: [Tool; 5] = [
+    pub const ALL: [Tool; 6] = [
         Tool::Paint,
         Tool::Erase,
         Tool::Rectangle,
         Tool::Start,
         Tool::Goal,
+        Tool::Movers,
     ];
 
     /// The toolbar label.
@@ -49,6 +52,7 @@ impl Tool {
             Tool::Rectangle => "Rectangle",
             Tool::Start => "Start",
             Tool::Goal => "Goal",
+            Tool::Movers => "Movers",
         }
     }
 
@@ -60,6 +64,9 @@ impl Tool {
             Tool::Rectangle => "drag from corner to corner to fill",
             Tool::Start => "click to place the start, drag to set its heading",
             Tool::Goal => "click to place the goal",
+            Tool::Movers => {
+                "click to place a mover, click again to give it waypoints, drag a waypoint to move it"
+            }
         }
     }
 }
@@ -79,6 +86,12 @@ enum Gesture {
     Start {
         press: [f64; 2],
         current: [f64; 2],
+    },
+    /// A mover's waypoint being dragged; `was` the movers before.
+    Waypoint {
+        mover: usize,
+        index: usize,
+        was: Vec<dwa_planner::Mover>,
     },
 }
 
@@ -110,6 +123,8 @@ pub struct Editor {
     pub brush_size_cells: usize,
     /// The rectangle tool clears instead of filling.
     pub rectangle_clears: bool,
+    /// The mover the Movers tool edits (its panel shows it; a click adds a waypoint to it).
+    pub selected_mover: Option<usize>,
     gesture: Option<Gesture>,
 }
 
@@ -119,6 +134,7 @@ impl Default for Editor {
             tool: Tool::Paint,
             brush_size_cells: 1,
             rectangle_clears: false,
+            selected_mover: None,
             gesture: None,
         }
     }
@@ -159,6 +175,7 @@ impl Editor {
                     current: at,
                 })
             }
+            Tool::Movers => self.press_movers(map, at, &mut out),
             Tool::Goal => match goal::goal_at(map, at) {
                 Ok(goal) => {
                     let edit = Edit::Goal {
@@ -172,6 +189,33 @@ impl Editor {
             },
         }
         out
+    }
+
+    /// The Movers tool's press: pick up a waypoint, or add one to the selected mover, or
+    /// place a new mover.
+    fn press_movers(&mut self, map: &mut Map, at: [f64; 2], out: &mut EditorOutput) {
+        self.selected_mover = self.selected_mover.filter(|&m| m < map.movers.len());
+        if let Some((mover, index)) = movers::waypoint_near(map, self.selected_mover, at) {
+            self.selected_mover = Some(mover);
+            self.gesture = Some(Gesture::Waypoint {
+                mover,
+                index,
+                was: map.movers.clone(),
+            });
+            return;
+        }
+        let was = map.movers.clone();
+        match self.selected_mover {
+            Some(m) => map.movers = movers::with_waypoint(&map.movers, m, at),
+            None => {
+                map.movers.push(movers::new_mover(at));
+                self.selected_mover = Some(map.movers.len() - 1);
+            }
+        }
+        if let Some(edit) = movers::movers_edit(was, map) {
+            out.effects.push(EditEffect::Endpoints);
+            out.finished = Some(edit);
+        }
     }
 
     /// The pointer moved to `at` with the button held.
@@ -190,6 +234,16 @@ impl Editor {
             }
             Some(Gesture::Rect { current, .. }) | Some(Gesture::Start { current, .. }) => {
                 *current = at;
+            }
+            Some(Gesture::Waypoint { mover, index, .. }) => {
+                // The map follows the pointer; the run takes the change on release.
+                if let Some(point) = map
+                    .movers
+                    .get_mut(*mover)
+                    .and_then(|m| m.path.get_mut(*index))
+                {
+                    *point = at;
+                }
             }
             None => {}
         }
@@ -224,6 +278,12 @@ impl Editor {
                         out.finished = Some(edit);
                     }
                     Err(why) => out.refused = Some(why),
+                }
+            }
+            Some(Gesture::Waypoint { was, .. }) => {
+                if let Some(edit) = movers::movers_edit(was, map) {
+                    out.effects.push(EditEffect::Endpoints);
+                    out.finished = Some(edit);
                 }
             }
             None => {}

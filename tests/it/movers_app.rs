@@ -83,3 +83,98 @@ fn the_apps_runs_take_the_maps_movers_and_compare_static_with_predict() {
     assert_eq!(other.movers().len(), movers);
     assert_eq!(state.compare.label(), "movers static");
 }
+
+/// A click of the primary button on the canvas at world point `at`.
+fn click_world(h: &mut egui_kittest::Harness<'_, dwa_studio::app::App>, at: [f64; 2]) {
+    let p = h.state().canvas.screen_from_world(at).expect("laid out");
+    h.event(egui::Event::PointerMoved(p));
+    super::common::app::press(h, p, true);
+    h.step();
+    super::common::app::press(h, p, false);
+    h.run();
+}
+
+#[test]
+fn the_movers_tool_places_a_mover_adds_waypoints_drags_them_and_undoes() {
+    let mut h = harness(super::common::app::empty_app());
+    h.run();
+    h.get_by_label("Movers").click();
+    h.run();
+    click_world(&mut h, [3.0, 6.0]);
+    assert_eq!(h.state().state.map.movers.len(), 1);
+    let near = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) < 0.05;
+    let path = h.state().state.map.movers[0].path.clone();
+    assert!(path.len() == 1 && near(path[0], [3.0, 6.0]), "{path:?}");
+    click_world(&mut h, [9.0, 6.0]);
+    {
+        let state = &h.state().state;
+        let mover = &state.map.movers[0];
+        assert!(
+            mover.path.len() == 2 && near(mover.path[1], [9.0, 6.0]),
+            "{:?}",
+            mover.path
+        );
+        assert!(
+            mover.speed_mps > 0.0,
+            "the second waypoint starts it walking"
+        );
+        assert_eq!(
+            state.run.movers(),
+            state.map.movers.as_slice(),
+            "the run has it"
+        );
+    }
+    // Drag the second waypoint up by 2 m.
+    let a = h.state().canvas.screen_from_world([9.0, 6.0]).unwrap();
+    let b = h.state().canvas.screen_from_world([9.0, 8.0]).unwrap();
+    h.event(egui::Event::PointerMoved(a));
+    super::common::app::press(&h, a, true);
+    h.step();
+    for i in 1..=4 {
+        h.event(egui::Event::PointerMoved(a + (b - a) * (i as f32 / 4.0)));
+        h.step();
+    }
+    super::common::app::press(&h, b, false);
+    h.run();
+    let end = h.state().state.map.movers[0].path[1];
+    assert!(
+        (end[0] - 9.0).abs() < 0.1 && (end[1] - 8.0).abs() < 0.1,
+        "{end:?}"
+    );
+    // The panel sets its shape: a rectangle.
+    h.get_by_label("rectangle shape").scroll_to_me();
+    h.run();
+    h.get_by_label("rectangle shape").click();
+    h.run();
+    assert!(matches!(
+        h.state().state.map.movers[0].shape,
+        dwa_planner::MoverShape::Rect { .. }
+    ));
+    // Undo walks back: disc, the waypoint's old place, one waypoint, no mover.
+    for expected_len in [2, 2, 1, 0] {
+        h.get_by_label("Undo").click();
+        h.run();
+        let movers = &h.state().state.map.movers;
+        let len = movers.first().map_or(0, |m| m.path.len());
+        assert_eq!(len, expected_len);
+    }
+    assert!(h.state().state.map.movers.is_empty());
+    assert!(h.state().state.run.movers().is_empty());
+    // Redo brings the first mover back; Delete removes it (undoable too).
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(h.state().state.map.movers.len(), 1);
+    h.get_by_label("mover 1").click();
+    h.run();
+    // The panel's lower rows lie below the tools panel's fold: scroll them in first.
+    h.get_by_label("Delete mover").scroll_to_me();
+    h.run();
+    h.get_by_label("Delete mover").click();
+    h.run();
+    assert!(
+        h.state().state.map.movers.is_empty(),
+        "{:?} selected {:?}",
+        h.state().state.map.movers,
+        h.state().state.editor.selected_mover
+    );
+}

@@ -9,6 +9,7 @@
 
 mod bottom;
 mod dialogs;
+mod movers_panel;
 mod planner_side;
 mod shortcuts;
 mod status_bar;

@@ -48,6 +48,11 @@ impl App {
         } else {
             ui.weak(editor.tool.hint());
         }
+        if !self.canvas.inspect && self.state.editor.tool == Tool::Movers {
+            ui.separator();
+            ui.heading("Movers");
+            self.movers_panel_ui(ui);
+        }
 
         ui.separator();
         ui.heading("Map");
