@@ -489,10 +489,23 @@ impl Run {
 
         let clearance = self.clearance_at(next);
         self.min_clearance_m = self.min_clearance_m.min(clearance);
-        let mover_clearance = if self.movers.is_empty() {
-            f64::INFINITY
+        let (mover_clearance, swept_into_mover) = if self.movers.is_empty() {
+            (f64::INFINITY, false)
         } else {
-            self.mover_clearance_at(next, self.steps as f64 * self.params.dt_s)
+            let t_s = self.steps as f64 * self.params.dt_s;
+            let before_s = t_s - self.params.dt_s;
+            let previous = self.trail[self.steps - 1];
+            let body = self.planner.robot_body();
+            let swept = self.movers.iter().any(|mover| {
+                body.touches_between(
+                    (previous, next),
+                    &mover.shape,
+                    (mover.pose_at(before_s), mover.pose_at(t_s)),
+                )
+            });
+            // A touch between the poses is a clearance of 0 over the cycle's motion.
+            let at_next = self.mover_clearance_at(next, t_s);
+            (if swept { at_next.min(0.0) } else { at_next }, swept)
         };
         self.min_mover_clearance_m = self.min_mover_clearance_m.min(mover_clearance);
         // With recovery on, a guided run is stuck only when its recoveries fail.
@@ -500,7 +513,7 @@ impl Run {
         let stuck = !recovering
             && self.steps >= STUCK_CYCLES
             && next.distance_to(&self.trail[self.steps - STUCK_CYCLES]) < STUCK_DISTANCE_M;
-        let touched_mover = mover_clearance.is_nan() || mover_clearance <= 0.0;
+        let touched_mover = mover_clearance.is_nan() || mover_clearance <= 0.0 || swept_into_mover;
         let _ = self.end_if(clearance.is_nan() || clearance <= 0.0, Outcome::Collided)
             || self.end_if(touched_mover, Outcome::Collided)
             || self.end_if(

@@ -109,6 +109,86 @@ impl RobotBody {
         }
     }
 
+    /// Whether the robot, moving in a straight line from `robot_from` to `robot_to`, and the
+    /// mover `shape`, moving from `mover_from` to `mover_to` over the same time, touch at any
+    /// moment in between: parry2d's time of impact of the two linear motions (the robot's
+    /// heading held at `robot_from`'s: within one cycle it turns by at most ω·dt). Catches a
+    /// fast mover that passes through the robot between two executed poses. Swept bounding
+    /// circles that never meet answer `false` without asking parry2d.
+    pub fn touches_between(
+        &self,
+        (robot_from, robot_to): (Pose, Pose),
+        shape: &MoverShape,
+        (mover_from, mover_to): (Pose, Pose),
+    ) -> bool {
+        // Closest approach of the two centres over the motion, s in [0, 1].
+        let (px, py) = (robot_from.x - mover_from.x, robot_from.y - mover_from.y);
+        let (vx, vy) = (
+            (robot_to.x - robot_from.x) - (mover_to.x - mover_from.x),
+            (robot_to.y - robot_from.y) - (mover_to.y - mover_from.y),
+        );
+        let vv = vx * vx + vy * vy;
+        let s = if vv > 0.0 {
+            (-(px * vx + py * vy) / vv).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let closest = (px + s * vx).hypot(py + s * vy);
+        if closest > self.bounding_radius_m() + shape.bounding_radius_m() {
+            return false;
+        }
+        let robot_at = Iso::new(
+            Vector::new(robot_from.x, robot_from.y),
+            robot_from.heading_rad,
+        );
+        let mover_at = Iso::new(
+            Vector::new(mover_from.x, mover_from.y),
+            mover_from.heading_rad,
+        );
+        let robot_velocity = Vector::new(robot_to.x - robot_from.x, robot_to.y - robot_from.y);
+        let mover_velocity = Vector::new(mover_to.x - mover_from.x, mover_to.y - mover_from.y);
+        let ball;
+        let cuboid;
+        let mover_shape: &dyn Shape = match *shape {
+            MoverShape::Disc { radius_m } => {
+                ball = Ball::new(radius_m);
+                &ball
+            }
+            MoverShape::Rect { length_m, width_m } => {
+                cuboid = Cuboid::new(Vector::new(0.5 * length_m, 0.5 * width_m));
+                &cuboid
+            }
+        };
+        let robot_ball;
+        let robot_shape: &dyn Shape = match self {
+            RobotBody::Disc { radius_m } => {
+                robot_ball = Ball::new(*radius_m);
+                &robot_ball
+            }
+            RobotBody::Polygon { polygon, .. } => polygon,
+        };
+        let options = query::ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: 0.0,
+            stop_at_penetration: true,
+            compute_impact_geometry_on_penetration: false,
+        };
+        match query::cast_shapes(
+            &robot_at,
+            robot_velocity,
+            robot_shape,
+            &mover_at,
+            mover_velocity,
+            mover_shape,
+            options,
+        ) {
+            Ok(hit) => hit.is_some_and(|hit| hit.time_of_impact <= 1.0),
+            // Every pair used here is supported; should one not be, the swept bounding
+            // circles (which met) are the safe answer.
+            Err(_) => true,
+        }
+    }
+
     /// A lower bound of [`clearance_m`](Self::clearance_m) from the bounding circles: the
     /// broad phase.
     pub fn lower_bound_m(&self, robot: Pose, shape: &MoverShape, mover: Pose) -> f64 {

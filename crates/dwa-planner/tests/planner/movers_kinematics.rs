@@ -345,3 +345,71 @@ fn disc_against_disc_is_the_closed_form_and_agrees_with_parry2d() {
         assert!((got.max(0.0) - parry).abs() < 1e-12, "{got} vs {parry}");
     }
 }
+
+#[test]
+fn a_touch_between_two_poses_is_found_as_sampling_the_motion_finds_it() {
+    let mut rng = Rng(0x0701);
+    let movers = [
+        MoverShape::Disc { radius_m: 0.3 },
+        MoverShape::Rect {
+            length_m: 0.8,
+            width_m: 0.35,
+        },
+    ];
+    let (mut touched, mut missed) = (0, 0);
+    for (footprint, radius) in footprints() {
+        let shape = footprint.shape().expect("valid footprint");
+        let body = RobotBody::new(shape.as_ref(), radius);
+        for mover_shape in &movers {
+            for _ in 0..40 {
+                let heading = rng.uniform(-PI, PI);
+                let robot_from = Pose::new(0.0, 0.0, heading);
+                let robot_to = Pose::new(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), heading);
+                // A fast mover crossing near the robot, often jumping clean over it.
+                let mover_heading = rng.uniform(-PI, PI);
+                let offset = rng.uniform(-0.7, 0.7);
+                let (c, s) = (mover_heading.cos(), mover_heading.sin());
+                let mover_from =
+                    Pose::new(-1.5 * c - offset * s, -1.5 * s + offset * c, mover_heading);
+                let mover_to = Pose::new(1.5 * c - offset * s, 1.5 * s + offset * c, mover_heading);
+                let toi = body.touches_between(
+                    (robot_from, robot_to),
+                    mover_shape,
+                    (mover_from, mover_to),
+                );
+                // The same motion sampled finely (the heading held, as the query holds it).
+                let mut sampled_min = f64::INFINITY;
+                for k in 0..=2000 {
+                    let f = k as f64 / 2000.0;
+                    let lerp = |a: Pose, b: Pose| {
+                        Pose::new(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.heading_rad)
+                    };
+                    let c = body.clearance_m(
+                        lerp(robot_from, robot_to),
+                        mover_shape,
+                        lerp(mover_from, mover_to),
+                    );
+                    sampled_min = sampled_min.min(c);
+                }
+                if sampled_min.abs() < 1e-3 {
+                    continue; // grazing: the sampling cannot decide
+                }
+                assert_eq!(
+                    toi,
+                    sampled_min <= 0.0,
+                    "min sampled clearance {sampled_min}"
+                );
+                // Both ends are apart in most cases: only the motion finds the touch.
+                if toi {
+                    touched += 1;
+                } else {
+                    missed += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        touched > 20 && missed > 20,
+        "touched {touched}, missed {missed}"
+    );
+}

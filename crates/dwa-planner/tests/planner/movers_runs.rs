@@ -266,3 +266,35 @@ fn every_candidates_clearance_is_the_minimum_over_its_poses_to_the_grid_and_the_
         assert!(decision.clearance_m <= plain.clearance_m);
     }
 }
+
+#[test]
+fn a_mover_that_passes_through_the_robot_between_two_cycles_ends_the_run_collided() {
+    // A 0.1 m disc at 20 m/s jumps 2 m a cycle: at the executed poses it is never within
+    // reach of the standing robot, but its motion crosses it.
+    let params = Params {
+        accel_v_mps2: 1e-6,
+        max_steps: 100,
+        ..with(MoverPlanning::Static)
+    };
+    let mover = Mover {
+        shape: MoverShape::Disc { radius_m: 0.1 },
+        path: vec![[1.0, 0.9], [1.0, 11.1]],
+        speed_mps: 20.0,
+        mode: PathMode::PingPong,
+        phase_s: 0.0,
+    };
+    let mut run = open_run(params, vec![mover.clone()]);
+    let metrics = run.run_to_end();
+    assert_eq!(metrics.outcome, Some(Outcome::Collided), "{metrics:?}");
+    assert_eq!(metrics.min_mover_clearance_m, Some(0.0));
+    // Its positions at the cycles themselves never touch the robot (that is what the test
+    // is about).
+    for k in 0..=metrics.steps {
+        let p = mover.pose_at(k as f64 * 0.1);
+        let robot = run.trail()[k.min(run.trail().len() - 1)];
+        assert!(
+            (p.x - robot.x).hypot(p.y - robot.y) > 0.3,
+            "cycle {k} touches at a sample"
+        );
+    }
+}
