@@ -28,11 +28,11 @@
 //! the nearest obstacle centre. On dense grids that gives the fastest build: where an obstacle
 //! is within three cells (`U² ≤ 9`), the whole list lies in the 7 × 7 cells around the cell,
 //! which the build keeps as a 49-bit mask sliding along the row and turns into the list with a
-//! few dozen bit operations (`window_list`; a dozen when the nearest obstacle is diagonal or
+//! few dozen bit operations (`Window::list`; a dozen when the nearest obstacle is diagonal or
 //! two cells away on an axis, the commonest cases); cells with more than four such squares
 //! keep those no other dominates (a compile-time table per window bit); cells 3–4 cells from
-//! the nearest obstacle take a 9 × 9 window the same way; the rest take the outward scan
-//! (tested to agree cell by cell).
+//! the nearest obstacle take a 9 × 9 window through the same N × N builder; the rest take the
+//! outward scan (tested to agree cell by cell).
 //!
 //! A query is one cell lookup and a branch-free min over four slots (longer lists, rare,
 //! continue in a side table); obstacle cells hold themselves and give 0. A cell's slots are

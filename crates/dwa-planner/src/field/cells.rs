@@ -15,8 +15,8 @@ pub(super) trait Slots: Copy + Default {
     /// The list of cell (i, j) with `squares` in its slots (`overflows`: the last slot marks
     /// a list that continues in the side table).
     fn from_squares(squares: &[Square; SLOTS], overflows: bool, i: i32, j: i32) -> Self;
-    /// The list of cell (i, j) holding the squares at `offsets` from it (at most three
-    /// cells away).
+    /// The list of cell (i, j) holding the squares at `offsets` from it (at most four cells
+    /// away: the window builders' reach).
     fn from_offsets(offsets: &[[i8; 2]; SLOTS], i: i32, j: i32) -> Self;
     /// Whether the list continues in the side table.
     fn overflows(&self) -> bool;

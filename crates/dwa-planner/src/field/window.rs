@@ -1,7 +1,8 @@
 //! The list build: the row driver ([`ListBuilder::rebuild_into`]) and the window builders
-//! that settle most cells from a sliding occupancy mask — the 7 × 7 window for cells with an
-//! obstacle within three cells and the 9 × 9 window for those three to four cells away —
-//! with their compile-time tables.
+//! that settle most cells from an occupancy mask — the 7 × 7 window, slid along the row, for
+//! cells with an obstacle within three cells and the 9 × 9 window for those three to four
+//! cells away. Both read their lists with the one N × N builder, [`Window`], and its
+//! compile-time tables; the 7 × 7 window adds shortcuts for its commonest cases.
 
 use super::*;
 
@@ -37,8 +38,8 @@ impl<'f> ListBuilder<'f> {
         let fast = scan_cells && self.radius >= WINDOW_REACH;
         let wide = self.radius >= WIDE_REACH;
         // Rows where most cells are far from obstacles (open floor) are cheaper by the
-        // per-cell scan alone: after a row where the window settled less than half the
-        // cells, the next rows take the scan, then the window is tried again. (Both give the
+        // per-cell scan alone: after a row where the window left more than a third of the
+        // cells unsettled, the next rows take the scan, then the window is tried again. (Both give the
         // same lists, so where the switch falls changes nothing but the time.)
         let mut legacy_rows: u32 = 0;
         for j in region.min_iy..region.max_iy {
@@ -132,7 +133,7 @@ impl<'f> ListBuilder<'f> {
         }
         for i in x0..x1 {
             // Slide one column: drop column 0, add the new column 6 (grid column i + 3).
-            window = (window >> 1) & !WINDOW_COLUMN[6];
+            window = (window >> 1) & !const { Near::columns(6, 6) as u64 };
             let p = i as usize + 3 + PAD;
             for (r, row) in rows.iter().enumerate() {
                 window |= u64::from(row[p]) << (7 * r + 6);
@@ -148,7 +149,7 @@ impl<'f> ListBuilder<'f> {
             } else if window & WINDOW_AXIS2 != 0 {
                 axis2_list(window)
             } else {
-                window_list(window)
+                Near::list(u128::from(window)) as u64
             };
             // At most four squares, or the exact scan decides.
             let mut rest = kept;
@@ -158,7 +159,7 @@ impl<'f> ListBuilder<'f> {
             if rest != 0 {
                 // More than fit the slots: keep those no other dominates over the cell, as
                 // the scan's pruning does (rare: about 1.5 % of the cells of a 10 % grid).
-                kept = undominated(kept);
+                kept = Near::undominated(u128::from(kept)) as u64;
                 rest = kept;
                 for _ in 0..SLOTS {
                     rest &= rest.wrapping_sub(1);
@@ -168,17 +169,7 @@ impl<'f> ListBuilder<'f> {
                 slow.push((i, kept == 0));
                 continue;
             }
-            // The squares in bit order; past the last, the first again (the lowest bit put
-            // back by a mask, not a branch on the number of squares, which is random).
-            let lowest = kept & kept.wrapping_neg();
-            let mut rest = kept;
-            let mut offsets = [[0; 2]; SLOTS];
-            for offset in &mut offsets {
-                let pick = rest | (lowest & u64::from(rest == 0).wrapping_neg());
-                *offset = WINDOW_OFFSETS[pick.trailing_zeros() as usize];
-                rest &= rest.wrapping_sub(1);
-            }
-            row_lists[i as usize] = P::from_offsets(&offsets, i, j);
+            row_lists[i as usize] = P::from_offsets(&Near::slots(u128::from(kept)), i, j);
         }
     }
 
@@ -195,184 +186,260 @@ impl<'f> ListBuilder<'f> {
             let bytes = &self.padded_bytes[start..start + 9];
             window |= u128::from(row_bits(bytes)) << (9 * r);
         }
-        let mut kept = wide_list(window);
+        let mut kept = Wide::list(window);
         if kept.count_ones() as usize > SLOTS {
             // As in the 7 × 7 window: only the squares no other dominates can be nearest.
-            kept = wide_undominated(kept);
+            kept = Wide::undominated(kept);
         }
         if kept == 0 || kept.count_ones() as usize > SLOTS {
             return None;
         }
-        let offset = |bit: u32| [(bit % 9) as i8 - 4, (bit / 9) as i8 - 4];
-        let lowest = kept & kept.wrapping_neg();
-        let mut rest = kept;
-        let mut offsets = [[0; 2]; SLOTS];
-        for slot in &mut offsets {
-            let pick = rest | (lowest & u128::from(rest == 0).wrapping_neg());
-            *slot = offset(pick.trailing_zeros());
-            rest &= rest.wrapping_sub(1);
-        }
-        Some(offsets)
+        Some(Wide::slots(kept))
     }
 }
 
 /// Width of the obstacle border around the padded occupancy: the 9 × 9 window's reach.
 pub(super) const PAD: usize = 4;
 
-/// Rows taken by the per-cell scan after a row the window mostly could not settle.
+/// Rows taken by the per-cell scan after a row where the window left more than a third of
+/// the cells unsettled.
 pub(super) const OPEN_FLOOR_ROWS: u32 = 7;
 
 /// Cells each way of the window of [`ListBuilder::row_window`].
-pub(super) const WINDOW_REACH: i32 = 3;
+pub(super) const WINDOW_REACH: i32 = Near::REACH;
 
-/// The window's columns (dx + 3), as masks.
-pub(super) const WINDOW_COLUMN: [u64; 7] = {
-    let mut masks = [0u64; 7];
-    let mut c = 0;
-    while c < 7 {
+/// Cells each way of the wide window of [`ListBuilder::wide_window`] (9 × 9 cells, for the
+/// cells whose nearest obstacle is 3 to 4 cells away).
+pub(super) const WIDE_REACH: i32 = Wide::REACH;
+
+/// The 7 × 7 window of [`ListBuilder::row_window`].
+pub(super) type Near = Window<7>;
+
+/// The 9 × 9 window of [`ListBuilder::wide_window`].
+pub(super) type Wide = Window<9>;
+
+/// The N × N cells around a cell (N odd, at most 9), as a mask: bit `N · (dy + R) + dx + R`
+/// for the cell at offset (dx, dy), R = N / 2 the reach. The mask is a `u128` for every N;
+/// the 7 × 7 window slides its 49 bits along the row in a `u64` and widens them for these
+/// calls, whose upper half then stays zero (no slower than a `u64` version: the field build
+/// timing in `docs/perf-findings.md`).
+///
+/// [`list`](Self::list) gives the list of the centre cell from its window, as the per-cell
+/// scan would (see the module docs); the tables it and the callers use are computed at
+/// compile time for each N (a window wider than 9 cells fails to compile: its tables do not
+/// fit).
+pub(super) struct Window<const N: usize>;
+
+/// The most columns (and rows) a window has.
+const MAX_SIDE: usize = 9;
+
+/// The most bits a window has (9 × 9).
+const MAX_BITS: usize = 81;
+
+/// The most rings (squared centre distances 0 ..= R²) a window has (9 × 9: 0 ..= 16).
+const MAX_RINGS: usize = 17;
+
+impl<const N: usize> Window<N> {
+    /// Cells each way of the centre.
+    pub(super) const REACH: i32 = (N / 2) as i32;
+
+    /// The window's columns `from ..= to` (dx + R), as a mask.
+    pub(super) const fn columns(from: usize, to: usize) -> u128 {
+        let mut mask = 0u128;
         let mut r = 0;
-        while r < 7 {
-            masks[c] |= 1 << (7 * r + c);
+        while r < N {
+            let mut c = from;
+            while c <= to {
+                mask |= 1 << (N * r + c);
+                c += 1;
+            }
             r += 1;
         }
-        c += 1;
+        mask
     }
-    masks
-};
 
-/// The window's rows (dy + 3), as masks.
-pub(super) const WINDOW_ROW: [u64; 7] = {
-    let mut masks = [0u64; 7];
-    let mut r = 0;
-    while r < 7 {
-        masks[r] = 0x7F << (7 * r);
-        r += 1;
+    /// The window's rows `from ..= to` (dy + R), as a mask.
+    pub(super) const fn rows(from: usize, to: usize) -> u128 {
+        let mut mask = 0u128;
+        let mut r = from;
+        while r <= to {
+            mask |= ((1 << N) - 1) << (N * r);
+            r += 1;
+        }
+        mask
     }
-    masks
-};
 
-/// The offset (dx, dy) of each window bit.
-pub(super) const WINDOW_OFFSETS: [[i8; 2]; 49] = {
-    let mut offsets = [[0i8; 2]; 49];
-    let mut k = 0;
-    while k < 49 {
-        offsets[k] = [(k % 7) as i8 - 3, (k / 7) as i8 - 3];
-        k += 1;
+    /// `[k]`: the columns `k ..= N − 1` (the masks [`list`](Self::list) reads as constants).
+    const COLUMNS_FROM: [u128; MAX_SIDE] = Self::spans(true, true);
+    /// `[k]`: the columns `0 ..= k`.
+    const COLUMNS_TO: [u128; MAX_SIDE] = Self::spans(true, false);
+    /// `[k]`: the rows `k ..= N − 1`.
+    const ROWS_FROM: [u128; MAX_SIDE] = Self::spans(false, true);
+    /// `[k]`: the rows `0 ..= k`.
+    const ROWS_TO: [u128; MAX_SIDE] = Self::spans(false, false);
+
+    /// Per k, the columns (else the rows) `k ..= N − 1` when `from`, else `0 ..= k`.
+    const fn spans(columns: bool, from: bool) -> [u128; MAX_SIDE] {
+        let mut masks = [0u128; MAX_SIDE];
+        let mut k = 0;
+        while k < N {
+            let (lo, hi) = if from { (k, N - 1) } else { (0, k) };
+            masks[k] = if columns {
+                Self::columns(lo, hi)
+            } else {
+                Self::rows(lo, hi)
+            };
+            k += 1;
+        }
+        masks
     }
-    offsets
-};
 
-/// Per squared centre distance `d2` (0 ..= 9): the window cells at exactly that distance
-/// from the centre, and the cells whose squared gap to the centre cell is below `d2` (for
-/// `d2 = 0`, an obstacle cell, the cell itself).
-pub(super) const WINDOW_RINGS: [(u64, u64); 10] = {
-    let mut rings = [(0u64, 0u64); 10];
-    let mut d2 = 0;
-    while d2 < 10 {
-        let mut k: i32 = 0;
-        while k < 49 {
-            let (dx, dy) = (k % 7 - 3, k / 7 - 3);
-            if dx * dx + dy * dy == d2 {
-                rings[d2 as usize].0 |= 1 << k;
+    /// The offset (dx, dy) of each window bit (the bits past N² unused).
+    pub(super) const OFFSETS: [[i8; 2]; MAX_BITS] = {
+        let mut offsets = [[0i8; 2]; MAX_BITS];
+        let mut k = 0;
+        while k < N * N {
+            offsets[k] = [
+                (k % N) as i8 - Self::REACH as i8,
+                (k / N) as i8 - Self::REACH as i8,
+            ];
+            k += 1;
+        }
+        offsets
+    };
+
+    /// Per squared centre distance `d2` (0 ..= R²): the window cells at exactly that distance
+    /// from the centre, and the cells whose squared gap to the centre cell is below `d2` (for
+    /// `d2 = 0`, an obstacle cell, the cell itself).
+    pub(super) const RINGS: [(u128, u128); MAX_RINGS] = {
+        let reach = Self::REACH;
+        let mut rings = [(0u128, 0u128); MAX_RINGS];
+        let mut d2 = 0;
+        while d2 <= reach * reach {
+            let mut k = 0;
+            while k < (N * N) as i32 {
+                let (dx, dy) = (k % N as i32 - reach, k / N as i32 - reach);
+                if dx * dx + dy * dy == d2 {
+                    rings[d2 as usize].0 |= 1 << k;
+                }
+                let gx = if dx.abs() > 1 { dx.abs() - 1 } else { 0 };
+                let gy = if dy.abs() > 1 { dy.abs() - 1 } else { 0 };
+                if gx * gx + gy * gy < d2 || (d2 == 0 && k == (N * N / 2) as i32) {
+                    rings[d2 as usize].1 |= 1 << k;
+                }
+                k += 1;
             }
-            let gx = if dx.abs() > 1 { dx.abs() - 1 } else { 0 };
-            let gy = if dy.abs() > 1 { dy.abs() - 1 } else { 0 };
-            if gx * gx + gy * gy < d2 || (d2 == 0 && k == 24) {
-                rings[d2 as usize].1 |= 1 << k;
+            d2 += 1;
+        }
+        rings
+    };
+
+    /// Per window bit: the window bits whose square it dominates over the centre cell (at
+    /// least as close everywhere in the cell, [`EndGaps2::dominates`]), itself excluded.
+    pub(super) const DOMINATES: [u128; MAX_BITS] = {
+        let mut table = [0u128; MAX_BITS];
+        let mut k = 0;
+        while k < N * N {
+            let dominator = EndGaps2::of_offset(Self::OFFSETS[k]);
+            let mut m = 0;
+            while m < N * N {
+                if m != k && dominator.dominates(&EndGaps2::of_offset(Self::OFFSETS[m])) {
+                    table[k] |= 1 << m;
+                }
+                m += 1;
             }
             k += 1;
         }
-        d2 += 1;
-    }
-    rings
-};
+        table
+    };
 
-/// The list of the window's centre cell as a mask of window cells: the obstacles whose
-/// bounding box with the centre holds no other obstacle and whose gap is below U (U² = the
-/// squared distance to the nearest obstacle centre); 0 when no obstacle is within a squared
-/// centre distance of 9 (the list may then reach beyond the window).
-#[inline(always)]
-pub(super) const fn window_list(window: u64) -> u64 {
-    let col = WINDOW_COLUMN;
-    let row = WINDOW_ROW;
-    let right = col[3] | col[4] | col[5] | col[6];
-    let left = col[0] | col[1] | col[2] | col[3];
-    let up = row[3] | row[4] | row[5] | row[6];
-    let down = row[0] | row[1] | row[2] | row[3];
-    let outer_r = col[4] | col[5] | col[6];
-    let outer_l = col[0] | col[1] | col[2];
-    let outer_u = row[4] | row[5] | row[6];
-    let outer_d = row[0] | row[1] | row[2];
-    // Per quadrant, `filled` = whether the box from the centre to a cell holds an obstacle:
-    // prefix ORs outward from the centre column, then outward from the centre row.
-    let mut xr = window & right;
-    xr |= (xr << 1) & outer_r;
-    xr |= (xr << 2) & (col[5] | col[6]);
-    let mut xl = window & left;
-    xl |= (xl >> 1) & outer_l;
-    xl |= (xl >> 2) & (col[0] | col[1]);
-    let (mut f_ur, mut f_ul) = (xr & up, xl & up);
-    f_ur |= (f_ur << 7) & outer_u;
-    f_ul |= (f_ul << 7) & outer_u;
-    f_ur |= (f_ur << 14) & (row[5] | row[6]);
-    f_ul |= (f_ul << 14) & (row[5] | row[6]);
-    let (mut f_dr, mut f_dl) = (xr & down, xl & down);
-    f_dr |= (f_dr >> 7) & outer_d;
-    f_dl |= (f_dl >> 7) & outer_d;
-    f_dr |= (f_dr >> 14) & (row[0] | row[1]);
-    f_dl |= (f_dl >> 14) & (row[0] | row[1]);
-    // A cell's box less the cell is the union of the boxes of its neighbours toward the
-    // centre; a cell whose box (in the quadrant, or either quadrant for a cell on an axis:
-    // both give the same answer there) holds another obstacle is not a candidate.
-    let blocked = (right & up & (((f_ur << 1) & outer_r) | ((f_ur << 7) & outer_u)))
-        | (left & up & (((f_ul >> 1) & outer_l) | ((f_ul << 7) & outer_u)))
-        | (right & down & (((f_dr << 1) & outer_r) | ((f_dr >> 7) & outer_d)))
-        | (left & down & (((f_dl >> 1) & outer_l) | ((f_dl >> 7) & outer_d)));
-    let candidates = window & !blocked;
-    // The nearest ring holding an obstacle gives U², hence which gaps are below U.
-    let mut reach = 0u64;
-    let mut d2 = WINDOW_RINGS.len();
-    while d2 > 0 {
-        d2 -= 1;
-        let (ring, below_u) = WINDOW_RINGS[d2];
-        reach = if window & ring != 0 { below_u } else { reach };
-    }
-    candidates & reach
-}
-
-/// Per window bit: the window bits whose square it dominates over the centre cell (at least
-/// as close everywhere in the cell, [`EndGaps2::dominates`]), itself excluded.
-pub(super) const WINDOW_DOMINATES: [u64; 49] = {
-    let mut table = [0u64; 49];
-    let mut k = 0;
-    while k < 49 {
-        let dominator = EndGaps2::of_offset(WINDOW_OFFSETS[k]);
-        let mut m = 0;
-        while m < 49 {
-            if m != k && dominator.dominates(&EndGaps2::of_offset(WINDOW_OFFSETS[m])) {
-                table[k] |= 1 << m;
-            }
-            m += 1;
+    /// The list of the window's centre cell as a mask of window cells: the obstacles whose
+    /// bounding box with the centre holds no other obstacle and whose gap is below U (U² =
+    /// the squared distance to the nearest obstacle centre); 0 when no obstacle is within a
+    /// squared centre distance of R² (the list may then reach beyond the window).
+    #[inline(always)]
+    pub(super) const fn list(window: u128) -> u128 {
+        let c = N / 2;
+        let right = Self::COLUMNS_FROM[c];
+        let left = Self::COLUMNS_TO[c];
+        let up = Self::ROWS_FROM[c];
+        let down = Self::ROWS_TO[c];
+        let outer_r = Self::COLUMNS_FROM[c + 1];
+        let outer_l = Self::COLUMNS_TO[c - 1];
+        let outer_u = Self::ROWS_FROM[c + 1];
+        let outer_d = Self::ROWS_TO[c - 1];
+        // Per quadrant, `filled` = whether the box from the centre to a cell holds an
+        // obstacle: prefix ORs outward from the centre column (steps of 1, 2, 4 … cells),
+        // then outward from the centre row.
+        let mut xr = window & right;
+        let mut xl = window & left;
+        let mut step = 1;
+        while step <= c {
+            xr |= (xr << step) & Self::COLUMNS_FROM[c + step];
+            xl |= (xl >> step) & Self::COLUMNS_TO[c - step];
+            step *= 2;
         }
-        k += 1;
+        let (mut f_ur, mut f_ul) = (xr & up, xl & up);
+        let (mut f_dr, mut f_dl) = (xr & down, xl & down);
+        let mut step = 1;
+        while step <= c {
+            let (above, below) = (Self::ROWS_FROM[c + step], Self::ROWS_TO[c - step]);
+            f_ur |= (f_ur << (N * step)) & above;
+            f_ul |= (f_ul << (N * step)) & above;
+            f_dr |= (f_dr >> (N * step)) & below;
+            f_dl |= (f_dl >> (N * step)) & below;
+            step *= 2;
+        }
+        // A cell's box less the cell is the union of the boxes of its neighbours toward the
+        // centre; a cell whose box (in the quadrant, or either quadrant for a cell on an axis:
+        // both give the same answer there) holds another obstacle is not a candidate.
+        let blocked = (right & up & (((f_ur << 1) & outer_r) | ((f_ur << N) & outer_u)))
+            | (left & up & (((f_ul >> 1) & outer_l) | ((f_ul << N) & outer_u)))
+            | (right & down & (((f_dr << 1) & outer_r) | ((f_dr >> N) & outer_d)))
+            | (left & down & (((f_dl >> 1) & outer_l) | ((f_dl >> N) & outer_d)));
+        let candidates = window & !blocked;
+        // The nearest ring holding an obstacle gives U², hence which gaps are below U.
+        let mut reach = 0u128;
+        let mut d2 = c * c + 1;
+        while d2 > 0 {
+            d2 -= 1;
+            let (ring, below_u) = Self::RINGS[d2];
+            reach = if window & ring != 0 { below_u } else { reach };
+        }
+        candidates & reach
     }
-    table
-};
 
-/// The squares of the window list `kept` that no other of them dominates over the centre
-/// cell: what [`keep_undominated`] keeps of the same list.
-#[inline]
-pub(super) fn undominated(kept: u64) -> u64 {
-    let mut dominated = 0;
-    let mut rest = kept;
-    while rest != 0 {
-        dominated |= WINDOW_DOMINATES[rest.trailing_zeros() as usize];
-        rest &= rest - 1;
+    /// The squares of the window list `kept` that no other of them dominates over the centre
+    /// cell: what [`keep_undominated`] keeps of the same list.
+    #[inline]
+    pub(super) fn undominated(kept: u128) -> u128 {
+        let mut dominated = 0;
+        let mut rest = kept;
+        while rest != 0 {
+            dominated |= Self::DOMINATES[rest.trailing_zeros() as usize];
+            rest &= rest - 1;
+        }
+        kept & !dominated
     }
-    kept & !dominated
+
+    /// The slots of a window list of one to [`SLOTS`] squares, as offsets: the squares in bit
+    /// order, and past the last the first again (the lowest bit put back by a mask, not a
+    /// branch on the number of squares, which is random).
+    #[inline(always)]
+    pub(super) fn slots(kept: u128) -> [[i8; 2]; SLOTS] {
+        let lowest = kept & kept.wrapping_neg();
+        let mut rest = kept;
+        let mut offsets = [[0; 2]; SLOTS];
+        for offset in &mut offsets {
+            let pick = rest | (lowest & u128::from(rest == 0).wrapping_neg());
+            *offset = Self::OFFSETS[pick.trailing_zeros() as usize];
+            rest &= rest.wrapping_sub(1);
+        }
+        offsets
+    }
 }
 
-/// Window bit of offset (dx, dy), for the tables below.
+/// Window bit of offset (dx, dy) of the 7 × 7 window, for the tables below.
 pub(super) const fn bit(dx: i32, dy: i32) -> u64 {
     1 << (7 * (dy + 3) + dx + 3)
 }
@@ -381,7 +448,7 @@ pub(super) const fn bit(dx: i32, dy: i32) -> u64 {
 /// U² = 2.
 pub(super) const WINDOW_DIAGONAL: u64 = bit(1, 1) | bit(-1, 1) | bit(1, -1) | bit(-1, -1);
 
-/// [`window_list`] of a window with no obstacle in or beside the centre and one diagonal to
+/// [`Window::list`] of a window with no obstacle in or beside the centre and one diagonal to
 /// it (U² = 2): the squares with a gap below √2 are the diagonal four (their box holds only
 /// free cells) and those at gap 1: the four two cells away on an axis (same) and the eight
 /// beside those, each blocked by its neighbour toward the centre in x or in y. A dozen bit
@@ -415,7 +482,7 @@ pub(super) const fn beside_axis2_blocked(window: u64) -> u64 {
         | ((window >> 7) & BESIDE_AXIS2_DOWN)
 }
 
-/// [`window_list`] of a window whose nearest obstacle is two cells away on an axis (U² = 4,
+/// [`Window::list`] of a window whose nearest obstacle is two cells away on an axis (U² = 4,
 /// the 3 × 3 cells around the centre free): the squares with a gap below 2 are those at gap 1
 /// (as in [`diagonal_list`]: the four on the axes always, the eight beside them unless the
 /// axis cell next to them is an obstacle) and the four at (±2, ±2), blocked by any obstacle
@@ -449,7 +516,7 @@ pub(super) const fn near_index(window: u64) -> usize {
 /// Per 3 × 3 neighbourhood with an obstacle in the cell or beside it: the cell's list as
 /// offsets, unused slots repeating slot 0 (at most four squares: an obstacle cell holds
 /// itself; otherwise each obstacle beside the cell rules out two corners). The same as
-/// [`window_list`] of that neighbourhood, from which it is computed.
+/// [`Window::list`] of that neighbourhood, from which it is computed.
 pub(super) const NEAR_LISTS: [[[i8; 2]; SLOTS]; 512] = {
     let mut table = [[[0i8; 2]; SLOTS]; 512];
     let mut index = 0;
@@ -462,13 +529,13 @@ pub(super) const NEAR_LISTS: [[[i8; 2]; SLOTS]; 512] = {
             }
             k += 1;
         }
-        let mut rest = window_list(window);
+        let mut rest = Near::list(window as u128) as u64;
         if window & WINDOW_NEAR != 0 {
-            let first = WINDOW_OFFSETS[rest.trailing_zeros() as usize];
+            let first = Near::OFFSETS[rest.trailing_zeros() as usize];
             let mut slot = 0;
             while slot < SLOTS {
                 table[index][slot] = if rest != 0 {
-                    WINDOW_OFFSETS[rest.trailing_zeros() as usize]
+                    Near::OFFSETS[rest.trailing_zeros() as usize]
                 } else {
                     first
                 };
@@ -483,60 +550,6 @@ pub(super) const NEAR_LISTS: [[[i8; 2]; SLOTS]; 512] = {
     table
 };
 
-/// Cells each way of the wide window of [`ListBuilder::wide_window`] (9 × 9 cells, for the
-/// cells whose nearest obstacle is 3 to 4 cells away).
-pub(super) const WIDE_REACH: i32 = 4;
-
-/// The wide window's columns (dx + 4) and rows (dy + 4), as masks.
-pub(super) const WIDE_COLUMN: [u128; 9] = {
-    let mut masks = [0u128; 9];
-    let mut c = 0;
-    while c < 9 {
-        let mut r = 0;
-        while r < 9 {
-            masks[c] |= 1 << (9 * r + c);
-            r += 1;
-        }
-        c += 1;
-    }
-    masks
-};
-
-/// The wide window's rows (dy + 4), as masks.
-pub(super) const WIDE_ROW: [u128; 9] = {
-    let mut masks = [0u128; 9];
-    let mut r = 0;
-    while r < 9 {
-        masks[r] = 0x1FF << (9 * r);
-        r += 1;
-    }
-    masks
-};
-
-/// Per squared centre distance `d2` (0 ..= 16): the wide window's cells at exactly that
-/// distance, and the cells whose squared gap to the centre cell is below `d2`.
-pub(super) const WIDE_RINGS: [(u128, u128); 17] = {
-    let mut rings = [(0u128, 0u128); 17];
-    let mut d2 = 0;
-    while d2 < 17 {
-        let mut k: i32 = 0;
-        while k < 81 {
-            let (dx, dy) = (k % 9 - 4, k / 9 - 4);
-            if dx * dx + dy * dy == d2 {
-                rings[d2 as usize].0 |= 1 << k;
-            }
-            let gx = if dx.abs() > 1 { dx.abs() - 1 } else { 0 };
-            let gy = if dy.abs() > 1 { dy.abs() - 1 } else { 0 };
-            if gx * gx + gy * gy < d2 || (d2 == 0 && k == 40) {
-                rings[d2 as usize].1 |= 1 << k;
-            }
-            k += 1;
-        }
-        d2 += 1;
-    }
-    rings
-};
-
 /// Nine occupancy bytes (0 or 1) as bits, the first lowest: eight at once by a multiply that
 /// gathers each byte's low bit into the top byte (every partial product lands on a bit of
 /// its own, so nothing carries) instead of a shift and an or per cell.
@@ -546,79 +559,4 @@ pub(super) fn row_bits(bytes: &[u8]) -> u16 {
     eight.copy_from_slice(&bytes[..8]);
     let low = (u64::from_le_bytes(eight).wrapping_mul(0x0102_0408_1020_4080) >> 56) as u16;
     low | u16::from(bytes[8]) << 8
-}
-
-/// [`WINDOW_DOMINATES`] for the 9 × 9 window.
-pub(super) const WIDE_DOMINATES: [u128; 81] = {
-    pub(super) const fn offset(bit: usize) -> [i8; 2] {
-        [(bit % 9) as i8 - 4, (bit / 9) as i8 - 4]
-    }
-    let mut table = [0u128; 81];
-    let mut k = 0;
-    while k < 81 {
-        let dominator = EndGaps2::of_offset(offset(k));
-        let mut m = 0;
-        while m < 81 {
-            if m != k && dominator.dominates(&EndGaps2::of_offset(offset(m))) {
-                table[k] |= 1 << m;
-            }
-            m += 1;
-        }
-        k += 1;
-    }
-    table
-};
-
-/// [`undominated`] for the 9 × 9 window.
-pub(super) fn wide_undominated(kept: u128) -> u128 {
-    let mut dominated = 0;
-    let mut rest = kept;
-    while rest != 0 {
-        dominated |= WIDE_DOMINATES[rest.trailing_zeros() as usize];
-        rest &= rest - 1;
-    }
-    kept & !dominated
-}
-
-/// [`window_list`] for the 9 × 9 window (bit `9 · (dy + 4) + dx + 4`): 0 when no obstacle
-/// is within a squared centre distance of 16.
-pub(super) fn wide_list(window: u128) -> u128 {
-    let col = WIDE_COLUMN;
-    let row = WIDE_ROW;
-    let cols = |from: usize, to: usize| (from..=to).fold(0u128, |m, c| m | col[c]);
-    let rows = |from: usize, to: usize| (from..=to).fold(0u128, |m, r| m | row[r]);
-    let (right, left, up, down) = (cols(4, 8), cols(0, 4), rows(4, 8), rows(0, 4));
-    let (outer_r, outer_l, outer_u, outer_d) = (cols(5, 8), cols(0, 3), rows(5, 8), rows(0, 3));
-    let mut xr = window & right;
-    xr |= (xr << 1) & outer_r;
-    xr |= (xr << 2) & cols(6, 8);
-    xr |= (xr << 4) & cols(8, 8);
-    let mut xl = window & left;
-    xl |= (xl >> 1) & outer_l;
-    xl |= (xl >> 2) & cols(0, 2);
-    xl |= (xl >> 4) & cols(0, 0);
-    let smear_up = |x: u128| {
-        let mut y = x & up;
-        y |= (y << 9) & outer_u;
-        y |= (y << 18) & rows(6, 8);
-        y | ((y << 36) & rows(8, 8))
-    };
-    let smear_down = |x: u128| {
-        let mut y = x & down;
-        y |= (y >> 9) & outer_d;
-        y |= (y >> 18) & rows(0, 2);
-        y | ((y >> 36) & rows(0, 0))
-    };
-    let (f_ur, f_ul) = (smear_up(xr), smear_up(xl));
-    let (f_dr, f_dl) = (smear_down(xr), smear_down(xl));
-    let blocked = (right & up & (((f_ur << 1) & outer_r) | ((f_ur << 9) & outer_u)))
-        | (left & up & (((f_ul >> 1) & outer_l) | ((f_ul << 9) & outer_u)))
-        | (right & down & (((f_dr << 1) & outer_r) | ((f_dr >> 9) & outer_d)))
-        | (left & down & (((f_dl >> 1) & outer_l) | ((f_dl >> 9) & outer_d)));
-    let candidates = window & !blocked;
-    let mut reach = 0u128;
-    for &(ring, below_u) in WIDE_RINGS.iter().rev() {
-        reach = if window & ring != 0 { below_u } else { reach };
-    }
-    candidates & reach
 }
