@@ -4,6 +4,7 @@
 //!
 //! `tests/window.rs` (the real window under Xvfb) stays a binary of its own.
 
+mod architecture;
 mod candidate_colours;
 mod cli;
 mod common;
