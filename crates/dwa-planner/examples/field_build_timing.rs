@@ -1,5 +1,9 @@
 //! Build-only timing of the distance structure: builds the 2000² 10 % grid (field_timing's seed) `N` times
 //! and prints on-CPU time per build (thread CPU clock), for `perf stat` / comparisons.
+// The thread CPU clock is read through libc's `clock_gettime` (the workspace denies
+// `unsafe_code`; this timing program allows it for that one call).
+#![allow(unsafe_code)]
+
 use dwa_planner::random::random_grid;
 use dwa_planner::DistanceField;
 use std::hint::black_box;
@@ -10,6 +14,7 @@ fn cpu_s() -> f64 {
         tv_nsec: 0,
     };
     // CLOCK_THREAD_CPUTIME_ID = 3
+    // SAFETY: `ts` is a live, writable `timespec` of the C layout for the call's duration.
     unsafe { clock_gettime(3, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }

@@ -26,8 +26,9 @@
 //!
 //! Architecture invariant: this crate knows nothing of GPUs, windows or UI.
 
+// The planner's public API is documented. (Not in the workspace lint table: that table
+// applies to every package alike; `unsafe_code` is denied there.)
 #![warn(missing_docs)]
-#![deny(unsafe_code)]
 
 pub mod bench;
 #[allow(unsafe_code)]

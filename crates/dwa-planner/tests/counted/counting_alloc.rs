@@ -4,6 +4,9 @@
 //! The count is per thread, so tests running in parallel in one binary do not disturb each
 //! other's counts; it forwards to the system allocator unchanged.
 
+// A global allocator is an `unsafe impl` (the workspace denies `unsafe_code` elsewhere).
+#![allow(unsafe_code)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
