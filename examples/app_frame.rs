@@ -1,6 +1,10 @@
 //! The app's own work per frame with the dense window, headless.
 //!
-//! `cargo run --release --example app_frame [-- FRAMES] [--views]`
+//! `cargo run --release --example app_frame [-- FRAMES] [--views] [--sweep]`
+//!
+//! `--sweep` measures the paper's window instead, with the weight sweep section open and its
+//! sweep running on its background threads during the frames (the frames' work is what the
+//! app does while a sweep runs).
 //!
 //! Builds the app on Map 1 with candidate capture on (the app always captures) and the dense
 //! benchmark window (v every 0.001 m/s, ω every 0.1 °/s, about 3 700 candidates), then for
@@ -59,16 +63,17 @@ impl Samples {
 }
 
 fn main() {
-    let (mut frames, mut views) = (100usize, false);
+    let (mut frames, mut views, mut sweep) = (100usize, false, false);
     for arg in std::env::args().skip(1) {
         match arg.as_str() {
             "--views" => views = true,
+            "--sweep" => sweep = true,
             _ => match arg.parse() {
                 Ok(n) if n > 0 => frames = n,
                 _ => {
                     eprintln!(
-                        "usage: app_frame [FRAMES] [--views] (a positive number of frames; \
-                         --views: velocity space open)"
+                        "usage: app_frame [FRAMES] [--views] [--sweep] (a positive number of \
+                         frames; --views: velocity space open; --sweep: a weight sweep running)"
                     );
                     std::process::exit(2);
                 }
@@ -76,7 +81,11 @@ fn main() {
         }
     }
     let mut app = build_app(&AppOptions::default(), None);
-    app.state.set_params(dwa_planner::bench::dense_params());
+    if sweep {
+        app.expand_sweep = true;
+    } else {
+        app.state.set_params(dwa_planner::bench::dense_params());
+    }
     // Velocity space draws every candidate of the cycle: open, it adds its share.
     app.expand_views = views;
     // The renderer's upload, when an adapter is there (llvmpipe will do: only the CPU side of
@@ -122,9 +131,11 @@ fn main() {
             predicted_dt: 1.0 / 60.0,
             ..Default::default()
         };
-        let output = ctx.run_ui(input, |ui| app.ui(ui));
+        let mut output = ctx.run_ui(input, |ui| app.ui(ui));
         marks.push(Mark::now());
         let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        // No painter takes the font atlas here; epaint insists that its updates are handled.
+        output.textures_delta.clear();
         marks.push(Mark::now());
         if let Some((gpu, renderer)) = &mut gpu {
             // The scene the canvas handed to the render bridge this frame.
@@ -183,8 +194,14 @@ fn main() {
         // Let the device finish the queued uploads before it is dropped.
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
     }
+    let window = if sweep {
+        let (done, all) = app.sweep.job.as_ref().map_or((0, 0), |job| job.progress());
+        format!("paper window, a weight sweep running ({done}/{all} pairs done at the end)")
+    } else {
+        "dense window".to_string()
+    };
     println!(
-        "app work per frame, dense window ({candidates} candidates drawn), {frames} frames, \
+        "app work per frame, {window} ({candidates} candidates drawn), {frames} frames, \
          in ms, median / fastest frame:"
     );
     let names = [

@@ -62,6 +62,9 @@ pub struct App {
     pub expand_views: bool,
     /// The weight sweep of the map (runs while its section is open).
     pub sweep: crate::app::sweep::SweepView,
+    /// Open the weight sweep section at start (headless timings: a fresh context cannot click
+    /// it open).
+    pub expand_sweep: bool,
 }
 
 impl App {
@@ -92,6 +95,7 @@ impl App {
             inspected: None,
             expand_views: false,
             sweep: crate::app::sweep::SweepView::default(),
+            expand_sweep: false,
         }
     }
 

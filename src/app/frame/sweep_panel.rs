@@ -13,7 +13,7 @@ impl App {
     /// The collapsing "Weight sweep" section; the sweep runs only while it is open.
     pub(super) fn sweep_section_ui(&mut self, ui: &mut egui::Ui) {
         let shown = egui::CollapsingHeader::new("Weight sweep (original DWA per fixed β, γ)")
-            .default_open(false)
+            .default_open(self.expand_sweep)
             .show(ui, |ui| self.sweep_ui(ui));
         self.sweep.open = shown.body_returned.is_some();
         if !self.sweep.open {
