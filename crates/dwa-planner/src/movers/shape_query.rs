@@ -81,6 +81,23 @@ impl RobotBody {
         }
         let robot_at = Iso::new(Vector::new(robot.x, robot.y), robot.heading_rad);
         let mover_at = Iso::new(Vector::new(mover.x, mover.y), mover.heading_rad);
+        let distance = self.with_shapes(shape, |robot_shape, mover_shape| {
+            query::distance(&robot_at, robot_shape, &mover_at, mover_shape)
+        });
+        match distance {
+            Ok(d) => d.distance,
+            // Every pair used here is supported; the bounding circles are the safe answer
+            // should one not be.
+            Err(_) => self.lower_bound_m(robot, shape, mover),
+        }
+    }
+
+    /// Runs `query` on the robot's and the mover's parry2d shapes.
+    fn with_shapes<R>(
+        &self,
+        shape: &MoverShape,
+        query: impl FnOnce(&dyn Shape, &dyn Shape) -> R,
+    ) -> R {
         let ball;
         let cuboid;
         let mover_shape: &dyn Shape = match *shape {
@@ -101,12 +118,7 @@ impl RobotBody {
             }
             RobotBody::Polygon { polygon, .. } => polygon,
         };
-        match query::distance(&robot_at, robot_shape, &mover_at, mover_shape) {
-            Ok(d) => d.distance,
-            // Every pair used here is supported; the bounding circles are the safe answer
-            // should one not be.
-            Err(_) => self.lower_bound_m(robot, shape, mover),
-        }
+        query(robot_shape, mover_shape)
     }
 
     /// Whether the robot, moving in a straight line from `robot_from` to `robot_to`, and the
@@ -147,41 +159,24 @@ impl RobotBody {
         );
         let robot_velocity = Vector::new(robot_to.x - robot_from.x, robot_to.y - robot_from.y);
         let mover_velocity = Vector::new(mover_to.x - mover_from.x, mover_to.y - mover_from.y);
-        let ball;
-        let cuboid;
-        let mover_shape: &dyn Shape = match *shape {
-            MoverShape::Disc { radius_m } => {
-                ball = Ball::new(radius_m);
-                &ball
-            }
-            MoverShape::Rect { length_m, width_m } => {
-                cuboid = Cuboid::new(Vector::new(0.5 * length_m, 0.5 * width_m));
-                &cuboid
-            }
-        };
-        let robot_ball;
-        let robot_shape: &dyn Shape = match self {
-            RobotBody::Disc { radius_m } => {
-                robot_ball = Ball::new(*radius_m);
-                &robot_ball
-            }
-            RobotBody::Polygon { polygon, .. } => polygon,
-        };
         let options = query::ShapeCastOptions {
             max_time_of_impact: 1.0,
             target_distance: 0.0,
             stop_at_penetration: true,
             compute_impact_geometry_on_penetration: false,
         };
-        match query::cast_shapes(
-            &robot_at,
-            robot_velocity,
-            robot_shape,
-            &mover_at,
-            mover_velocity,
-            mover_shape,
-            options,
-        ) {
+        let hit = self.with_shapes(shape, |robot_shape, mover_shape| {
+            query::cast_shapes(
+                &robot_at,
+                robot_velocity,
+                robot_shape,
+                &mover_at,
+                mover_velocity,
+                mover_shape,
+                options,
+            )
+        });
+        match hit {
             Ok(hit) => hit.is_some_and(|hit| hit.time_of_impact <= 1.0),
             // Every pair used here is supported; should one not be, the swept bounding
             // circles (which met) are the safe answer.
