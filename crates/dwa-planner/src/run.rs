@@ -84,6 +84,9 @@ pub struct Run {
     outcome: Option<Outcome>,
     capture: bool,
     capture_history: usize,
+    /// Whether each cycle is recorded in the trace (off for runs whose metrics are all that
+    /// is wanted: batches and sweeps).
+    record_trace: bool,
     path_length_m: f64,
     min_clearance_m: f64,
     sum_abs_dv: f64,
@@ -213,6 +216,7 @@ impl Run {
             outcome: None,
             capture: false,
             capture_history: DEFAULT_CAPTURE_HISTORY,
+            record_trace: true,
             path_length_m: 0.0,
             min_clearance_m,
             sum_abs_dv: 0.0,
@@ -302,6 +306,13 @@ impl Run {
                 guide.known_changed(&known.grid, &known.field, changed, also.is_some());
             }
         }
+    }
+
+    /// Records each cycle in the trace (on by default) or not: the metrics are the same
+    /// either way, and a run whose metrics are all that is wanted (batches, sweeps) saves the
+    /// record of every cycle.
+    pub fn set_record_trace(&mut self, on: bool) {
+        self.record_trace = on;
     }
 
     /// Turns candidate capture on or off (off by default; off costs nothing).
@@ -441,30 +452,32 @@ impl Run {
                 (decision, Some(guide.record(&aim)))
             }
         };
-        let candidates = self.capture.then(|| self.planner.candidates());
-        let mover_poses = self.movers.iter().map(|m| m.pose_at(time_s)).collect();
-        self.trace.push(CycleRecord {
-            movers: mover_poses,
-            mover_view: self.mover_view.clone(),
-            time_s,
-            pose: self.pose,
-            twist: decision.twist,
-            clearance_m: decision.clearance_m,
-            d_o_m: decision.d_o_m,
-            d_g_m: decision.d_g_m,
-            weights: decision.weights,
-            scale: decision.scale,
-            rule_strengths: self.planner.rule_strengths().to_vec(),
-            window: decision.window,
-            candidate_count: decision.candidate_count,
-            admissible_count: decision.admissible_count,
-            braked: decision.braked,
-            chosen_index: decision.chosen_index,
-            candidates,
-            guide: guide_record,
-        });
-        if self.capture {
-            self.drop_old_candidates();
+        if self.record_trace {
+            let candidates = self.capture.then(|| self.planner.candidates());
+            let mover_poses = self.movers.iter().map(|m| m.pose_at(time_s)).collect();
+            self.trace.push(CycleRecord {
+                movers: mover_poses,
+                mover_view: self.mover_view.clone(),
+                time_s,
+                pose: self.pose,
+                twist: decision.twist,
+                clearance_m: decision.clearance_m,
+                d_o_m: decision.d_o_m,
+                d_g_m: decision.d_g_m,
+                weights: decision.weights,
+                scale: decision.scale,
+                rule_strengths: self.planner.rule_strengths().to_vec(),
+                window: decision.window,
+                candidate_count: decision.candidate_count,
+                admissible_count: decision.admissible_count,
+                braked: decision.braked,
+                chosen_index: decision.chosen_index,
+                candidates,
+                guide: guide_record,
+            });
+            if self.capture {
+                self.drop_old_candidates();
+            }
         }
 
         // Apply the command for one cycle (Eq. 1).

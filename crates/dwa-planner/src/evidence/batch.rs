@@ -145,6 +145,7 @@ pub fn run_one(
     .map_err(|error| format!("invalid {error}"))?;
     run.set_movers(map.movers.clone())
         .map_err(|error| format!("invalid {error}"))?;
+    run.set_record_trace(false);
     // Checking the flag every cycle costs nothing next to a cycle, and lets a long run stop.
     while run.step().is_none() {
         if cancel.load(Ordering::Relaxed) {

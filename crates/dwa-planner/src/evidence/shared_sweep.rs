@@ -78,6 +78,8 @@ pub fn shared_sweep(
         }
     };
     run.set_reuse_evaluation(true);
+    // Only the metrics are wanted; copies made where the group splits stay small too.
+    run.set_record_trace(false);
     let shared = Shared {
         pairs,
         results: Mutex::new(vec![None; pairs.len()]),
