@@ -62,6 +62,18 @@ fn robot_clearance_m(
     }
 }
 
+/// The world the planner plans in: what it knows with a sensor range, else the world itself.
+fn planning_world<'a>(
+    known: Option<&'a Known>,
+    world: &'a Grid,
+    world_field: &'a DistanceField,
+) -> World<'a> {
+    match known {
+        Some(known) => World::new(&known.grid, &known.field),
+        None => World::new(world, world_field),
+    }
+}
+
 /// One simulated run.
 #[derive(Clone, Debug)]
 pub struct Run {
@@ -354,17 +366,8 @@ impl Run {
             return self.outcome;
         }
         if self.steps == 0 {
-            // The start pose counts as executed: a start inside an obstacle is a collision,
-            // a start within tolerance of the goal is already there.
-            let c = self.clearance_at(self.pose);
-            let c_movers = self.min_mover_clearance_m;
-            if self.end_if(c.is_nan() || c <= 0.0, Outcome::Collided)
-                || self.end_if(c_movers.is_nan() || c_movers <= 0.0, Outcome::Collided)
-                || self.end_if(
-                    self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m,
-                    Outcome::Reached,
-                )
-            {
+            if let Some(outcome) = self.start_outcome() {
+                self.outcome = Some(outcome);
                 return self.outcome;
             }
         }
@@ -382,10 +385,7 @@ impl Run {
                 .observe(&self.movers, observation, &mut self.mover_view);
         }
         let movers = &self.mover_view;
-        let world = match &self.known {
-            Some(known) => World::new(&known.grid, &known.field),
-            None => World::new(&self.world, &self.world_field),
-        };
+        let world = planning_world(self.known.as_ref(), &self.world, &self.world_field);
         let request = PlanRequest {
             pose: self.pose,
             twist: self.twist,
@@ -538,6 +538,21 @@ impl Run {
         self.outcome
     }
 
+    /// How the run ends at its start, if it does: the start pose counts as executed, so a
+    /// start inside an obstacle or a mover is a collision, and a start within tolerance of the
+    /// goal is already there.
+    fn start_outcome(&self) -> Option<Outcome> {
+        let c = self.clearance_at(self.pose);
+        let c_movers = self.min_mover_clearance_m;
+        if c.is_nan() || c <= 0.0 || c_movers.is_nan() || c_movers <= 0.0 {
+            Some(Outcome::Collided)
+        } else if self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m {
+            Some(Outcome::Reached)
+        } else {
+            None
+        }
+    }
+
     /// The candidate each fixed `(β, γ)` of `pairs` would choose in the next cycle, found
     /// with one evaluation of the cycle ([`Planner::choices_for_weights`]). Returns `false`
     /// and writes nothing where that does not apply: the run has ended or ends at its start,
@@ -550,18 +565,11 @@ impl Run {
         {
             return false;
         }
-        if self.steps == 0 {
-            let c = self.clearance_at(self.pose);
-            let at_goal = self.pose.distance_to_point(self.goal) <= self.params.goal_tolerance_m;
-            if c.is_nan() || c <= 0.0 || at_goal {
-                return false;
-            }
+        if self.steps == 0 && self.start_outcome().is_some() {
+            return false;
         }
         self.sense(None);
-        let world = match &self.known {
-            Some(known) => World::new(&known.grid, &known.field),
-            None => World::new(&self.world, &self.world_field),
-        };
+        let world = planning_world(self.known.as_ref(), &self.world, &self.world_field);
         let request = PlanRequest {
             pose: self.pose,
             twist: self.twist,

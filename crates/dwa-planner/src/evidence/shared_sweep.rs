@@ -110,43 +110,31 @@ fn follow<'s>(
         if shared.cancel.load(Ordering::Relaxed) {
             return;
         }
-        if let Some(_outcome) = run.outcome() {
+        if run.outcome().is_some() {
             shared.finish(&members, Ok(run.metrics()));
             return;
         }
-        let (beta, gamma) = shared.pairs[members[0]];
         if members.len() > 1 {
             pairs.clear();
             pairs.extend(members.iter().map(|&m| shared.pairs[m]));
-            if !run.next_choices(&pairs, &mut choices) {
-                // This cycle cannot be shared (the run ends at its start, or the cycle
-                // depends on more than the state): every pair goes on alone.
-                for &member in &members[1..] {
-                    let mut copy = run.clone();
-                    let (b, g) = shared.pairs[member];
-                    copy.set_fixed_weights(b, g);
-                    scope.spawn(move |scope| follow(scope, copy, vec![member], shared));
-                }
-                members.truncate(1);
-                continue;
-            }
-            let parts = split_by_choice(&members, &choices);
-            if parts.len() > 1 {
-                let mut parts = parts.into_iter();
-                members = parts.next().unwrap_or_default();
-                for part in parts {
-                    let mut copy = run.clone();
-                    let (b, g) = shared.pairs[part[0]];
-                    copy.set_fixed_weights(b, g);
-                    scope.spawn(move |scope| follow(scope, copy, part, shared));
-                }
-                let (b, g) = shared.pairs[members[0]];
-                run.set_fixed_weights(b, g);
-                run.step();
-                continue;
+            // Where this cycle cannot be shared (the run ends at its start, or the cycle
+            // depends on more than the state), every pair goes on alone.
+            let parts = if run.next_choices(&pairs, &mut choices) {
+                split_by_choice(&members, &choices)
+            } else {
+                members.iter().map(|&m| vec![m]).collect()
+            };
+            let mut parts = parts.into_iter();
+            members = parts.next().unwrap_or_default();
+            for part in parts {
+                let mut copy = run.clone();
+                let (b, g) = shared.pairs[part[0]];
+                copy.set_fixed_weights(b, g);
+                scope.spawn(move |scope| follow(scope, copy, part, shared));
             }
         }
-        // One part: the group moves on together, under the weights of any of its pairs.
+        // The group moves on together, under the weights of any of its pairs.
+        let (beta, gamma) = shared.pairs[members[0]];
         run.set_fixed_weights(beta, gamma);
         run.step();
     }
