@@ -14,7 +14,7 @@ use std::path::Path;
 
 use dwa_planner::{CycleRecord, ExperimentRow, FuzzySystem, Improvements, Metrics, Params};
 
-use dwa_planner::run::trace_csv::write_trace_csv;
+use dwa_planner::run::trace_csv::{csv_field, write_trace_csv};
 use dwa_planner::IMPROVED_LABEL;
 use dwa_render::offscreen::{fit_camera, save_png, Offscreen};
 use dwa_render::{Camera, Scene};
@@ -68,15 +68,6 @@ fn row_label(row: &ExperimentRow) -> &str {
         IMPROVED_LABEL
     } else {
         &row.label
-    }
-}
-
-/// One CSV field, quoted when it holds a comma, quote or line break (RFC 4180).
-fn csv_field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
     }
 }
 

@@ -11,6 +11,7 @@ use dwa_planner::evidence::configs::{parse_configs, NamedConfig};
 use dwa_planner::evidence::shard::Shard;
 use dwa_planner::evidence::summary::{summarise, summary_table, ConfigSummary};
 use dwa_planner::formats::Format;
+use dwa_planner::run::trace_csv::csv_field;
 use serde::Serialize;
 
 use super::args::{load_map_with_overrides, parse_positive, PoseOverrides};
@@ -327,15 +328,6 @@ pub fn batch_csv(rows: &[BatchRow]) -> String {
     text
 }
 
-/// A CSV field, quoted when it holds a comma, a quote or a line break.
-fn csv_field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
-}
-
 /// Every map that could not be read, one line each on stderr, then exit code 2; nothing when
 /// every map was read.
 fn report_unreadable_maps(rows: &[BatchRow]) -> Result<(), CliError> {
@@ -351,16 +343,4 @@ fn report_unreadable_maps(rows: &[BatchRow]) -> Result<(), CliError> {
         "{} map(s) could not be read; their rows say why, every other run was written",
         unreadable.len()
     )))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn csv_fields_are_quoted_only_when_needed() {
-        assert_eq!(csv_field("maps/a.ron"), "maps/a.ron");
-        assert_eq!(csv_field("fixed 1,2"), "\"fixed 1,2\"");
-        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
-    }
 }

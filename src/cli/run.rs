@@ -139,11 +139,8 @@ impl GuideArgs {
 
 /// `improved` or `original`.
 pub fn parse_planner_kind(text: &str) -> Result<PlannerKind, String> {
-    match text {
-        "improved" => Ok(PlannerKind::Improved),
-        "original" => Ok(PlannerKind::Original),
-        _ => Err(format!("expected improved or original, got {text:?}")),
-    }
+    PlannerKind::from_name(text)
+        .ok_or_else(|| format!("expected improved or original, got {text:?}"))
 }
 
 /// `on` or `off`.

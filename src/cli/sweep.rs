@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 use clap::{Args, ValueEnum};
-use dwa_planner::evidence::batch::ItemResult;
+use dwa_planner::evidence::batch::{batch_items, ItemResult};
+use dwa_planner::evidence::shard::Shard;
 use dwa_planner::evidence::sweep::{fuzzy_weight_path, run_sweep, Axis, SweepGrid};
 use dwa_planner::evidence::wilson::wilson_interval;
 use dwa_planner::{Metrics, Outcome};
@@ -188,12 +189,7 @@ pub fn run(arguments: &SweepArgs) -> Result<(), CliError> {
     let improved = improved_runs(&maps, &paths, &base)?;
     if let Some(path) = &arguments.csv {
         let configs = grid.configs(&base);
-        let items: Vec<_> = (0..maps.len())
-            .flat_map(|map| {
-                (0..configs.len())
-                    .map(move |config| dwa_planner::evidence::batch::BatchItem { map, config })
-            })
-            .collect();
+        let items = batch_items(maps.len(), configs.len(), Shard::ALL);
         let rows = batch_rows(&paths, &configs, &items, &results);
         dwa_planner::formats::write_atomic(path, batch_csv(&rows).as_bytes())
             .map_err(|error| CliError::bad_input(error.to_string()))?;

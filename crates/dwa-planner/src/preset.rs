@@ -22,6 +22,13 @@ pub enum PlannerKind {
 }
 
 impl PlannerKind {
+    /// The planner named `name` ([`PlannerKind::name`]'s spelling), if any.
+    pub fn from_name(name: &str) -> Option<PlannerKind> {
+        [PlannerKind::Improved, PlannerKind::Original]
+            .into_iter()
+            .find(|kind| kind.name() == name)
+    }
+
     /// The name used in output, JSON and configuration files.
     pub fn name(self) -> &'static str {
         match self {
@@ -108,6 +115,15 @@ impl Preset {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn planners_are_found_by_their_names_only() {
+        for kind in [PlannerKind::Improved, PlannerKind::Original] {
+            assert_eq!(PlannerKind::from_name(kind.name()), Some(kind));
+        }
+        assert_eq!(PlannerKind::from_name("Improved"), None);
+        assert_eq!(PlannerKind::from_name("dynamic weight"), None);
+    }
 
     #[test]
     fn original_defaults_to_the_first_paper_pair_and_refuses_theta() {

@@ -75,15 +75,20 @@ pub fn run_batch(
             .map(|&(offset, group)| run_group(offset, group, configs, load_map, on_result, cancel))
             .collect()
     };
-    let results = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) => pool.install(work),
-        // No new pool (threads could not be started): the global one still runs the work.
-        Err(_) => work(),
-    };
+    let results = on_threads(threads, work);
     if cancel.load(Ordering::Relaxed) {
         return None;
     }
     Some(results.into_iter().flatten().collect())
+}
+
+/// Runs `work` on a pool of `threads` threads (0: all cores); should no new pool start, on
+/// rayon's global one.
+pub(super) fn on_threads<R: Send>(threads: usize, work: impl FnOnce() -> R + Send) -> R {
+    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(work),
+        Err(_) => work(),
+    }
 }
 
 /// The runs of one map, items `offset..` of the batch.

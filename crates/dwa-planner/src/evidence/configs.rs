@@ -134,13 +134,11 @@ fn planner_by_name<'de, D: serde::Deserializer<'de>>(
     deserializer: D,
 ) -> Result<PlannerKind, D::Error> {
     let name = String::deserialize(deserializer)?;
-    match name.as_str() {
-        "improved" => Ok(PlannerKind::Improved),
-        "original" => Ok(PlannerKind::Original),
-        _ => Err(serde::de::Error::custom(format!(
+    PlannerKind::from_name(&name).ok_or_else(|| {
+        serde::de::Error::custom(format!(
             "planner must be \"improved\" or \"original\", got {name:?}"
-        ))),
-    }
+        ))
+    })
 }
 
 impl Entry {

@@ -5,8 +5,9 @@ use std::sync::atomic::AtomicBool;
 
 use rayon::prelude::*;
 
-use super::batch::{run_batch, BatchItem, ItemResult, OnResult};
+use super::batch::{batch_items, on_threads, run_batch, ItemResult, OnResult};
 use super::configs::NamedConfig;
+use super::shard::Shard;
 use super::shared_sweep::shared_sweep;
 use crate::field::DistanceField;
 use crate::fuzzy::FuzzySystem;
@@ -166,9 +167,7 @@ pub fn run_sweep(
     // Guided cycles and cycles among movers depend on more than the state: such sweeps
     // run pair by pair.
     if base.guided || maps.iter().any(|map| !map.movers.is_empty()) {
-        let items: Vec<BatchItem> = (0..maps.len())
-            .flat_map(|map| (0..configs.len()).map(move |config| BatchItem { map, config }))
-            .collect();
+        let items = batch_items(maps.len(), configs.len(), Shard::ALL);
         let load = |i: usize| Ok(maps[i].clone());
         return run_batch(&items, &configs, threads, &load, on_result, cancel);
     }
@@ -191,10 +190,7 @@ pub fn run_sweep(
             })
             .collect()
     };
-    let results = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) => pool.install(work),
-        Err(_) => work(),
-    }?;
+    let results = on_threads(threads, work)?;
     Some(results.into_iter().flatten().collect())
 }
 

@@ -1,5 +1,5 @@
 //! The per-cycle trace as CSV: the one writer behind the command line's `run --log` and the
-//! app's timeline export.
+//! app's timeline export, and [`csv_field`], the quoting every CSV the tools write shares.
 //!
 //! One header row, then one row per control cycle. Numbers are written with Rust's shortest
 //! round-trip formatting, so parsing a cell gives back the exact `f64` of the trace.
@@ -7,6 +7,15 @@
 use std::io::{self, Write};
 
 use crate::planner::CycleRecord;
+
+/// One CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).
+pub fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
 
 /// The first columns, in order; `rule_1` … `rule_N` (fuzzy rule strengths) follow them, then
 /// [`TAIL_COLUMNS`].
@@ -148,6 +157,14 @@ pub fn trace_csv_string(trace: &[CycleRecord]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn csv_fields_are_quoted_only_when_needed() {
+        assert_eq!(csv_field("maps/a.ron"), "maps/a.ron");
+        assert_eq!(csv_field("fixed 1,2"), "\"fixed 1,2\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+        assert_eq!(csv_field("two\nlines"), "\"two\nlines\"");
+    }
     use crate::cost::Weights;
     use crate::params::Params;
     use crate::robot::{Pose, Twist};
