@@ -19,12 +19,13 @@ use serde::Serialize;
 use crate::field::DistanceField;
 use crate::fuzzy::{FuzzyController, FuzzySystem};
 use crate::grid::{CellRect, Grid};
+use crate::guide::Guide;
 use crate::io::builtin_map1;
 use crate::map::Map;
 use crate::movers::{MoverShape, TrackedMover};
 use crate::naive::naive_plan;
 use crate::params::Params;
-use crate::planner::{Decision, PlanRequest, Planner, World};
+use crate::planner::{Decision, Guidance, PlanRequest, Planner, World};
 pub use crate::random::{random_grid, SplitMix64};
 use crate::robot::{Pose, Twist};
 use crate::run::experiment::try_experiment_on;
@@ -65,7 +66,8 @@ pub struct BenchReport {
     pub global_plan_ms_600: f64,
     /// The same on a 2000 × 2000 floor of the same offices.
     pub global_plan_ms_2000: f64,
-    /// One guided cycle on Map 1: a whole guided run, path upkeep included, per cycle.
+    /// One guided cycle on Map 1 from the paper cycle's state, with the path upkeep of a
+    /// whole guided run (its global paths) spread over that run's cycles.
     pub cycle_guided_us: f64,
     /// Runs per second of a batch of the improved planner over [`BATCH_MAPS`] generated
     /// random maps, all cores.
@@ -452,10 +454,9 @@ impl CycleState {
     }
 }
 
-/// The state halfway through the improved planner's run on `map` with `params`: the run is
+/// The run halfway through on `map` with `params`, and the whole run's length: the run is
 /// driven to its end once, then replayed for half its cycles (at least one).
-pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleState, String> {
-    let fuzzy = FuzzySystem::paper();
+fn run_to_middle(map: &Map, params: &Params, fuzzy: &FuzzySystem) -> Result<(Run, usize), String> {
     let new_run = || {
         Run::from_parts(
             map.grid.clone(),
@@ -473,10 +474,35 @@ pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleSta
             break;
         }
     }
-    Ok(CycleState {
+    Ok((run, steps))
+}
+
+/// The state halfway through the improved planner's run on `map` with `params`.
+pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleState, String> {
+    let fuzzy = FuzzySystem::paper();
+    let (run, steps) = run_to_middle(map, params, &fuzzy)?;
+    Ok(state_of(
+        &run,
+        map,
+        params,
+        fuzzy,
+        &format!("{label}: {}", map.name),
+        steps,
+    ))
+}
+
+/// The planner's view of `run` now, as a [`CycleState`] labelled `label`.
+fn state_of(
+    run: &Run,
+    map: &Map,
+    params: &Params,
+    fuzzy: FuzzySystem,
+    label: &str,
+    steps: usize,
+) -> CycleState {
+    CycleState {
         label: format!(
-            "{label}: {} after {} of {steps} cycles, pose ({:.2}, {:.2}), v {:.2} m/s",
-            map.name,
+            "{label} after {} of {steps} cycles, pose ({:.2}, {:.2}), v {:.2} m/s",
             run.steps(),
             run.pose().x,
             run.pose().y,
@@ -490,7 +516,116 @@ pub fn mid_run_state(map: &Map, params: &Params, label: &str) -> Result<CycleSta
         start_goal_m: map.start.distance_to_point(map.goal),
         params: params.clone(),
         fuzzy,
-    })
+    }
+}
+
+/// A guided cycle of the paper cycle's state, and what a whole guided run on its map costs
+/// in path upkeep (its length and its global paths).
+pub struct GuidedCycleState {
+    /// The planner's view: a [`mid_run_state`], with guidance switched on in its parameters.
+    pub state: CycleState,
+    /// Guidance at that state: a global path from there, the projection and local goal.
+    pub guide: Guide,
+    /// The cycle the state is at.
+    pub step: usize,
+    /// The map's start, where a guided run plans its first global path.
+    pub start: Pose,
+    /// Cycles of the whole guided run on the map.
+    pub steps: usize,
+    /// Global paths that run planned (the first one and its replans).
+    pub plans: usize,
+}
+
+impl GuidedCycleState {
+    /// The state halfway through the local run on `map` with `params` (as
+    /// [`mid_run_state`]), guided, for the disc robot of `params` (its inscribed radius is
+    /// its radius); the path upkeep is that of the guided run on `map`.
+    pub fn new(map: &Map, params: &Params) -> Result<Self, String> {
+        let fuzzy = FuzzySystem::paper();
+        let (run, local_steps) = run_to_middle(map, params, &fuzzy)?;
+        let params = Params {
+            guided: true,
+            ..params.clone()
+        };
+        let label = format!("guided cycle: {}", map.name);
+        let state = state_of(&run, map, &params, fuzzy.clone(), &label, local_steps);
+        let mut guide = Guide::new(&state.grid, params.robot_radius_m, &params);
+        guide
+            .prepare(
+                run.steps(),
+                state.pose,
+                &state.field,
+                state.goal,
+                params.goal_tolerance_m,
+            )
+            .map_err(|e| format!("no global path from the guided state: {e:?}"))?;
+        let whole = Run::from_parts(map.grid.clone(), map.start, map.goal, params.clone(), fuzzy)
+            .map_err(|e| e.to_string())?
+            .run_to_end();
+        Ok(Self {
+            state,
+            guide,
+            step: run.steps(),
+            start: map.start,
+            steps: whole.steps.max(1),
+            plans: whole.replans + 1,
+        })
+    }
+
+    /// One guided cycle at this state: the path upkeep of the cycle (projection, local
+    /// goal, progress watch), then the planner aimed at the local goal. Repeating it changes
+    /// nothing: the robot does not move, so neither do the projection and the local goal.
+    pub fn cycle(&mut self, planner: &mut Planner) -> Result<Decision, String> {
+        let state = &self.state;
+        let params = &state.params;
+        let aim = self
+            .guide
+            .prepare(
+                self.step,
+                state.pose,
+                &state.field,
+                state.goal,
+                params.goal_tolerance_m,
+            )
+            .map_err(|e| format!("no global path at the guided state: {e:?}"))?;
+        let request = PlanRequest {
+            goal: aim.local_goal,
+            start_goal_m: aim.local_goal_distance_m,
+            ..state.request()
+        };
+        let guidance = Guidance {
+            d_g_m: aim.path_to_go_m,
+            path: self.guide.path_ahead(&aim),
+            path_weight: params.path_weight,
+            path_scale_m: params.lookahead_m,
+        };
+        let decision = planner.plan_guided(&request, &guidance);
+        let cycle = crate::guide::CycleState {
+            step: self.step,
+            pose: state.pose,
+            twist: state.twist,
+            braked: decision.braked,
+        };
+        let clearance = |pose: Pose| state.field.distance_m(pose.x, pose.y) - params.robot_radius_m;
+        black_box(self.guide.after_plan(cycle, &aim, params, &clearance));
+        Ok(decision)
+    }
+
+    /// The run's first global path, planned afresh from the start as the run plans it.
+    pub fn first_plan(&self) -> bool {
+        let state = &self.state;
+        let params = &state.params;
+        let mut guide = Guide::new(&state.grid, params.robot_radius_m, params);
+        guide
+            .prepare(
+                0,
+                self.start,
+                &state.field,
+                state.goal,
+                params.goal_tolerance_m,
+            )
+            .is_ok()
+    }
 }
 
 /// [`mid_run_state`] on Map 1 with the paper's improved parameters.
@@ -851,14 +986,17 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
     let map = map1();
     let params = Params::paper_improved();
     let fuzzy = FuzzySystem::paper();
-    Run::from_parts(
+    let local_steps = Run::from_parts(
         map.grid.clone(),
         map.start,
         map.goal,
         params.clone(),
         fuzzy.clone(),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| e.to_string())?
+    .run_to_end()
+    .steps
+    .max(1);
     notes.push(format!(
         "runs on {}: improved planner; experiment: 5 fixed pairs + improved, one thread",
         map.name
@@ -885,25 +1023,23 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
             ));
         }
     }
-    let guided_params = Params {
-        guided: true,
-        ..params.clone()
-    };
-    let guided_steps = Run::from_parts(
-        map.grid.clone(),
-        map.start,
-        map.goal,
-        guided_params.clone(),
-        fuzzy.clone(),
-    )
-    .map_err(|e| e.to_string())?
-    .run_to_end()
-    .steps
-    .max(1);
+    let mut guided = GuidedCycleState::new(&map, &params)?;
+    let mut guided_planner = guided.state.planner()?;
+    if !guided.first_plan() {
+        return Err(format!("no global path on {}", map.name));
+    }
+    let guided_params = guided.state.params.clone();
     notes.push(format!(
-        "global paths: office floors of 600x600{} cells at 0.05 m, corner room to corner room; guided cycle: a whole guided run on {} ({guided_steps} cycles) per cycle",
-        if options.quick { " and 400x400 (QUICK)" } else { " and 2000x2000" },
-        map.name
+        "global paths: office floors of 600x600{} cells at 0.05 m, corner room to corner room",
+        if options.quick {
+            " and 400x400 (QUICK)"
+        } else {
+            " and 2000x2000"
+        },
+    ));
+    notes.push(format!(
+        "{}; path upkeep: a guided run's {} global path(s) over its {} cycles",
+        guided.state.label, guided.plans, guided.steps
     ));
 
     // Every figure in rounds, each keeping its lowest median: a shared machine has slow
@@ -961,7 +1097,21 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
                 office_large.2,
             ));
         });
-        rec.figure("cycle_guided_us", 1e6 / guided_steps as f64, || {
+        // A guided run's cycles with its global paths spread over them: as many cycles at
+        // the guided state as the run has, and as many fresh plans as it made.
+        let mut guided_result = Ok(());
+        rec.figure("cycle_guided_us", 1e6 / guided.steps as f64, || {
+            for _ in 0..guided.plans {
+                black_box(guided.first_plan());
+            }
+            for _ in 0..guided.steps {
+                if let Err(e) = guided.cycle(&mut guided_planner) {
+                    guided_result = Err(e);
+                }
+            }
+        });
+        guided_result?;
+        rec.figure("run_map1_guided_ms", 1e3, || {
             let run = Run::from_parts(
                 map.grid.clone(),
                 map.start,
@@ -974,6 +1124,14 @@ pub fn run_benchmarks(options: &BenchOptions) -> Result<BenchReport, String> {
             }
         });
     }
+    // Whole runs per cycle include the run's set-up and the cycles near obstacles, so they
+    // cost more a cycle than the mid-run states above: the guided one beside the local one.
+    notes.push(format!(
+        "whole runs on {} per cycle: local {:.1} µs, guided {:.1} µs",
+        map.name,
+        rec.best("run_map1_ms") * 1e3 / local_steps as f64,
+        rec.best("run_map1_guided_ms") * 1e3 / guided.steps as f64
+    ));
     let (batch_runs_per_s, sweep_map1_s) = evidence_figures(options, &map, &mut notes)?;
     let cycle_paper_us = rec.best("cycle_paper_us");
     let cycle_paper_naive_us = rec.best("cycle_paper_naive_us");
