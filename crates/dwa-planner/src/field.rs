@@ -50,6 +50,7 @@
 //! `exact_radius + 2` cells of it, so `update` after an edit gives exactly the lists of a
 //! fresh build (tested).
 
+mod added;
 mod cells;
 mod columns;
 #[allow(unsafe_code)]
@@ -379,6 +380,13 @@ impl DistanceField {
     /// current). A full build starts with `lists` empty and pushes the cells in order (one
     /// pass over the largest array instead of filling it first and then overwriting it).
     fn rebuild_region(&mut self, region: CellRect) {
+        let spans = (region.min_iy..region.max_iy).map(|j| (j, region.min_ix, region.max_ix));
+        self.rebuild_spans(spans);
+    }
+
+    /// Recomputes the lists of the cells of `spans` (row, first column, one past the last; not
+    /// empty, rows ascending for a full build), as [`rebuild_region`](Self::rebuild_region).
+    fn rebuild_spans(&mut self, spans: impl IntoIterator<Item = (usize, usize, usize)>) {
         let builder = ListBuilder {
             padded: &self.padded,
             padded_bytes: self.padded.as_bytes(),
@@ -388,7 +396,7 @@ impl DistanceField {
             height: self.height as i32,
             radius: self.radius_cells,
         };
-        builder.rebuild_into(region, self.scan_cells, &mut self.lists, &mut self.overflow);
+        builder.rebuild_into(spans, self.scan_cells, &mut self.lists, &mut self.overflow);
     }
 }
 

@@ -46,6 +46,8 @@ pub const DEFAULT_CAPTURE_HISTORY: usize = 500;
 struct Known {
     grid: Grid,
     field: DistanceField,
+    /// The cells that became obstacles in the last sensing (reused buffer).
+    added: Vec<(usize, usize)>,
 }
 
 /// The robot's clearance at `pose` in `world`: the disc's distance less `radius_m`, or the
@@ -270,7 +272,11 @@ impl Run {
             } else {
                 DistanceField::new(&grid)
             };
-            Known { grid, field }
+            Known {
+                grid,
+                field,
+                added: Vec::new(),
+            }
         });
         self.sense(None);
     }
@@ -302,18 +308,46 @@ impl Run {
         let ix_hi = (cell_range(px + range, x0, self.world.width()) + 1).min(self.world.width());
         let iy_lo = cell_range(py - range, y0, self.world.height());
         let iy_hi = (cell_range(py + range, y0, self.world.height()) + 1).min(self.world.height());
+        known.added.clear();
+        let mut erased = false;
+        let width = self.world.width();
         for iy in iy_lo..iy_hi {
-            for ix in ix_lo..ix_hi {
+            let within = |ix: usize| {
                 let [cx, cy] = self.world.cell_min_corner_m(ix, iy);
-                if distance_point_square(px, py, cx, cy, res) <= range
-                    && known.grid.set(ix, iy, self.world.is_obstacle(ix, iy))
-                {
+                distance_point_square(px, py, cx, cy, res) <= range
+            };
+            // Along a row the distance to a cell's square falls and then rises, so the cells
+            // within range are one run: found from both ends, then copied where they differ.
+            let Some(lo) = (ix_lo..ix_hi).find(|&ix| within(ix)) else {
+                continue;
+            };
+            let hi = (lo + 1..ix_hi).rev().find(|&ix| within(ix)).unwrap_or(lo) + 1;
+            let row = iy * width;
+            let seen = &self.world.cells()[row + lo..row + hi];
+            if seen == &known.grid.cells()[row + lo..row + hi] {
+                continue;
+            }
+            for (ix, &occupied) in (lo..hi).zip(seen) {
+                if known.grid.set(ix, iy, occupied) {
                     changed = changed.union(&CellRect::cell(ix, iy));
+                    if occupied {
+                        known.added.push((ix, iy));
+                    } else {
+                        erased = true;
+                    }
                 }
             }
         }
         if !changed.is_empty() {
-            known.field.update(&known.grid, changed);
+            // Cells that only became obstacles take the update that recomputes just the
+            // lists they can change; erased cells take the rectangle update.
+            if also.is_some() || erased {
+                known.field.update(&known.grid, changed);
+            } else {
+                known
+                    .field
+                    .update_added_obstacles(&known.grid, &known.added);
+            }
             if let Some(guide) = self.guide.as_mut() {
                 guide.known_changed(&known.grid, &known.field, changed, also.is_some());
             }

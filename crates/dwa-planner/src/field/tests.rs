@@ -180,6 +180,48 @@ fn update_gives_the_lists_of_a_fresh_build() {
     }
 }
 
+/// Obstacles added a few at a time (scattered, in short walls, some already there or
+/// outside the grid, sometimes more than the test takes) give the lists of a fresh build.
+#[test]
+fn update_added_obstacles_gives_the_lists_of_a_fresh_build() {
+    let mut rng = Rng(0xADD);
+    for case in 0..40 {
+        let (w, h) = (5 + rng.below(60), 5 + rng.below(60));
+        let mut grid = random_grid(&mut rng, w, h, [0.0, 0.01, 0.05, 0.2, 0.5][case % 5]);
+        let radius_m = [0.3, 1.0, 3.0][rng.below(3)];
+        let mut field = DistanceField::with_exact_radius_m(&grid, radius_m);
+        for _ in 0..10 {
+            let count = [1, 3, 12, 80][rng.below(4)];
+            let mut added = Vec::new();
+            let (mut x, mut y) = (rng.below(w + 2), rng.below(h + 2));
+            for _ in 0..count {
+                if rng.below(3) == 0 {
+                    (x, y) = (rng.below(w + 2), rng.below(h + 2));
+                } else if rng.below(2) == 0 {
+                    x += 1;
+                } else {
+                    y += 1;
+                }
+                grid.set(x, y, true);
+                added.push((x, y));
+            }
+            field.update_added_obstacles(&grid, &added);
+            let fresh = DistanceField::with_exact_radius_m(&grid, radius_m);
+            assert_eq!(field.below, fresh.below);
+            assert_eq!(field.above, fresh.above);
+            assert_eq!(field.padded, fresh.padded);
+            for cell in 0..w * h {
+                assert_eq!(
+                    field.squares_of(cell),
+                    fresh.squares_of(cell),
+                    "cell {cell} of {w}x{h} after adding {added:?}"
+                );
+            }
+            check_against_naive(&field, &grid, &mut rng, 100);
+        }
+    }
+}
+
 /// The row sweeps and the row scan give, cell by cell, the same squares as the direct
 /// per-cell reference scan.
 #[test]

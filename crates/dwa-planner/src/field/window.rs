@@ -7,11 +7,12 @@
 use super::*;
 
 impl<'f> ListBuilder<'f> {
-    /// The lists of the cells in `region` into `lists` (which a full build grows a row at a
+    /// The lists of the cells of `spans` (row, first column, one past the last; rows in
+    /// ascending order, spans not empty) into `lists` (which a full build grows a row at a
     /// time) and `overflow`.
     pub(super) fn rebuild_into<P: Slots>(
         &self,
-        region: CellRect,
+        spans: impl IntoIterator<Item = (usize, usize, usize)>,
         scan_cells: bool,
         lists: &mut CellBuffer<P>,
         overflow: &mut BTreeMap<u32, Box<[Square]>>,
@@ -31,7 +32,6 @@ impl<'f> ListBuilder<'f> {
                 overflow.insert(cell as u32, rest);
             }
         }
-        let (x0, x1) = (region.min_ix as i32, region.max_ix as i32);
         let mut scratch = RowScratch::default();
         // The windows need a radius of at least three (four) cells: they never stop early
         // for the radius. The padding holds their cells beyond the grid.
@@ -42,7 +42,8 @@ impl<'f> ListBuilder<'f> {
         // cells unsettled, the next rows take the scan, then the window is tried again. (Both give the
         // same lists, so where the switch falls changes nothing but the time.)
         let mut legacy_rows: u32 = 0;
-        for j in region.min_iy..region.max_iy {
+        for (j, min_ix, max_ix) in spans {
+            let (x0, x1) = (min_ix as i32, max_ix as i32);
             let row = j * width;
             let jj = j as i32;
             if lists.len() < row + width {
@@ -51,7 +52,7 @@ impl<'f> ListBuilder<'f> {
             } else {
                 // Lists that continued in the side table are replaced: drop their rest first
                 // (the window scan writes lists without looking at the table).
-                let span = row + region.min_ix..row + region.max_ix;
+                let span = row + min_ix..row + max_ix;
                 for (cell, list) in span.clone().zip(&lists[span]) {
                     if list.overflows() {
                         overflow.remove(&(cell as u32));
