@@ -192,6 +192,7 @@ impl DistanceField {
             1
         };
         let cells = width * height;
+        let obstacles = grid.obstacle_count();
         let mut field = Self {
             width,
             height,
@@ -209,12 +210,36 @@ impl DistanceField {
             above: CellBuffer::filled(cells, 0),
             padded: CellBuffer::filled((width + 2 * PAD) * (height + 2 * PAD), true),
             // At 5 % obstacles and more the outward scans stop within a few cells.
-            scan_cells: grid.obstacle_count() * 20 >= cells,
+            scan_cells: obstacles * 20 >= cells,
         };
         field.copy_cells(grid, grid.full_rect());
         field.build_columns(grid, 0, width);
-        field.rebuild_region(grid.full_rect());
+        if obstacles == 0 {
+            field.build_empty_lists();
+        } else {
+            field.rebuild_region(grid.full_rect());
+        }
         field
+    }
+
+    /// The lists of a grid with no obstacle: only the border ring is near, so the cells
+    /// farther than the radius from it have no list and only the band along the border is
+    /// computed (an empty known grid is built at the start of every sensor run).
+    fn build_empty_lists(&mut self) {
+        let (w, h) = (self.width, self.height);
+        self.lists = CellBuffer::filled(w * h, CellList::EMPTY);
+        // A cell's list depends on the grid within radius + 2 cells of it (module docs).
+        let band = self.radius_cells as usize + 2;
+        let spans = (0..h).flat_map(|j| {
+            let whole = j < band || j + band >= h || 2 * band >= w;
+            let (left, right) = if whole {
+                ((j, 0, w), None)
+            } else {
+                ((j, 0, band), Some((j, w - band, w)))
+            };
+            std::iter::once(left).chain(right)
+        });
+        self.rebuild_spans(spans);
     }
 
     /// Brings the structure up to date after the cells inside `changed` were edited in `grid`

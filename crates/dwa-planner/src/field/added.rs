@@ -81,47 +81,52 @@ impl DistanceField {
         }
         fresh.sort_unstable();
         let r = self.radius_cells;
-        let limit_empty = r * r + 1;
+        let r2 = r * r;
+        let limit_empty = r2 + 1;
         let (min_b, max_b) = fresh
             .iter()
             .fold((i32::MAX, i32::MIN), |(lo, hi), &(_, b)| {
                 (lo.min(b), hi.max(b))
             });
-        // Only cells within the radius of an added square in both axes can have a gap to it
-        // within the radius.
+        // Only cells whose gap to an added square is within the radius can change: rows
+        // within r + 1 of one, and in a row the columns within r + 1 of it less what the
+        // row gap takes.
         let reach = r + 1;
         let rows = (min_b - reach).max(0)..(max_b + reach + 1).min(h as i32);
         let mut spans: Vec<(usize, usize, usize)> = Vec::new();
-        // Per row: the added squares within reach of it (by column) and their squared row gap.
+        // Per row: the added squares that can reach it (column, squared row gap) and the
+        // columns they reach, [lo, hi).
         let mut near: Vec<(i32, i32)> = Vec::with_capacity(fresh.len());
+        let mut reached: Vec<(i32, i32)> = Vec::with_capacity(fresh.len());
         for j in rows {
             near.clear();
-            near.extend(
-                fresh
-                    .iter()
-                    .filter(|&&(_, b)| (b - j).abs() <= reach)
-                    .map(|&(a, b)| {
-                        let gy = ((b - j).abs() - 1).max(0);
-                        (a, gy * gy)
-                    }),
-            );
+            reached.clear();
+            for &(a, b) in &fresh {
+                let gy = ((b - j).abs() - 1).max(0);
+                if gy > r {
+                    continue;
+                }
+                near.push((a, gy * gy));
+                // The largest column gap with gx² + gy² ≤ r² (exact: small integers).
+                let gx = f64::from(r2 - gy * gy).sqrt() as i32;
+                reached.push(((a - gx - 1).max(0), (a + gx + 2).min(w as i32)));
+            }
             if near.is_empty() {
                 continue;
             }
+            reached.sort_unstable();
             let row = j as usize * w;
             // The run being collected in this row: [start, end).
             let mut run: Option<(i32, i32)> = None;
             let mut next = 0;
-            while next < near.len() {
-                // The columns within reach of the squares from `next` on that overlap.
-                let lo = (near[next].0 - reach).max(0);
-                let mut hi = near[next].0 + reach + 1;
+            while next < reached.len() {
+                // The columns reached by the squares from `next` on that overlap.
+                let (lo, mut hi) = reached[next];
                 next += 1;
-                while next < near.len() && near[next].0 - reach <= hi {
-                    hi = hi.max(near[next].0 + reach + 1);
+                while next < reached.len() && reached[next].0 <= hi {
+                    hi = hi.max(reached[next].1);
                     next += 1;
                 }
-                let hi = hi.min(w as i32);
                 for i in lo..hi {
                     let limit = listed_far2_bound(&self.lists[row + i as usize]).min(limit_empty);
                     let changes = near.iter().any(|&(a, gy2)| {

@@ -180,6 +180,22 @@ fn update_gives_the_lists_of_a_fresh_build() {
     }
 }
 
+/// A grid with no obstacle gets the lists of the general build, which computes every cell.
+#[test]
+fn empty_grids_get_the_lists_of_the_general_build() {
+    for (w, h) in [(1, 1), (3, 40), (40, 3), (9, 9), (30, 50), (120, 90)] {
+        for radius_m in [0.3, 1.0, 3.0] {
+            let grid = Grid::new(w, h, 0.1, [0.0, 0.0]);
+            let field = DistanceField::with_exact_radius_m(&grid, radius_m);
+            let mut general = field.clone();
+            general.lists = CellBuffer::with_capacity(w * h);
+            general.rebuild_region(grid.full_rect());
+            assert_eq!(field.lists, general.lists, "{w}x{h}, radius {radius_m} m");
+            assert_eq!(field.overflow, general.overflow);
+        }
+    }
+}
+
 /// Obstacles added a few at a time (scattered, in short walls, some already there or
 /// outside the grid, sometimes more than the test takes) give the lists of a fresh build.
 #[test]
