@@ -50,6 +50,7 @@
 //! `exact_radius + 2` cells of it, so `update` after an edit gives exactly the lists of a
 //! fresh build (tested).
 
+mod added;
 mod cells;
 mod columns;
 #[allow(unsafe_code)]
@@ -191,6 +192,7 @@ impl DistanceField {
             1
         };
         let cells = width * height;
+        let obstacles = grid.obstacle_count();
         let mut field = Self {
             width,
             height,
@@ -208,12 +210,36 @@ impl DistanceField {
             above: CellBuffer::filled(cells, 0),
             padded: CellBuffer::filled((width + 2 * PAD) * (height + 2 * PAD), true),
             // At 5 % obstacles and more the outward scans stop within a few cells.
-            scan_cells: grid.obstacle_count() * 20 >= cells,
+            scan_cells: obstacles * 20 >= cells,
         };
         field.copy_cells(grid, grid.full_rect());
         field.build_columns(grid, 0, width);
-        field.rebuild_region(grid.full_rect());
+        if obstacles == 0 {
+            field.build_empty_lists();
+        } else {
+            field.rebuild_region(grid.full_rect());
+        }
         field
+    }
+
+    /// The lists of a grid with no obstacle: only the border ring is near, so the cells
+    /// farther than the radius from it have no list and only the band along the border is
+    /// computed (an empty known grid is built at the start of every sensor run).
+    fn build_empty_lists(&mut self) {
+        let (w, h) = (self.width, self.height);
+        self.lists = CellBuffer::filled(w * h, CellList::EMPTY);
+        // A cell's list depends on the grid within radius + 2 cells of it (module docs).
+        let band = self.radius_cells as usize + 2;
+        let spans = (0..h).flat_map(|j| {
+            let whole = j < band || j + band >= h || 2 * band >= w;
+            let (left, right) = if whole {
+                ((j, 0, w), None)
+            } else {
+                ((j, 0, band), Some((j, w - band, w)))
+            };
+            std::iter::once(left).chain(right)
+        });
+        self.rebuild_spans(spans);
     }
 
     /// Brings the structure up to date after the cells inside `changed` were edited in `grid`
@@ -379,6 +405,13 @@ impl DistanceField {
     /// current). A full build starts with `lists` empty and pushes the cells in order (one
     /// pass over the largest array instead of filling it first and then overwriting it).
     fn rebuild_region(&mut self, region: CellRect) {
+        let spans = (region.min_iy..region.max_iy).map(|j| (j, region.min_ix, region.max_ix));
+        self.rebuild_spans(spans);
+    }
+
+    /// Recomputes the lists of the cells of `spans` (row, first column, one past the last; not
+    /// empty, rows ascending for a full build), as [`rebuild_region`](Self::rebuild_region).
+    fn rebuild_spans(&mut self, spans: impl IntoIterator<Item = (usize, usize, usize)>) {
         let builder = ListBuilder {
             padded: &self.padded,
             padded_bytes: self.padded.as_bytes(),
@@ -388,7 +421,7 @@ impl DistanceField {
             height: self.height as i32,
             radius: self.radius_cells,
         };
-        builder.rebuild_into(region, self.scan_cells, &mut self.lists, &mut self.overflow);
+        builder.rebuild_into(spans, self.scan_cells, &mut self.lists, &mut self.overflow);
     }
 }
 

@@ -180,6 +180,64 @@ fn update_gives_the_lists_of_a_fresh_build() {
     }
 }
 
+/// A grid with no obstacle gets the lists of the general build, which computes every cell.
+#[test]
+fn empty_grids_get_the_lists_of_the_general_build() {
+    for (w, h) in [(1, 1), (3, 40), (40, 3), (9, 9), (30, 50), (120, 90)] {
+        for radius_m in [0.3, 1.0, 3.0] {
+            let grid = Grid::new(w, h, 0.1, [0.0, 0.0]);
+            let field = DistanceField::with_exact_radius_m(&grid, radius_m);
+            let mut general = field.clone();
+            general.lists = CellBuffer::with_capacity(w * h);
+            general.rebuild_region(grid.full_rect());
+            assert_eq!(field.lists, general.lists, "{w}x{h}, radius {radius_m} m");
+            assert_eq!(field.overflow, general.overflow);
+        }
+    }
+}
+
+/// Obstacles added a few at a time (scattered, in short walls, some already there or
+/// outside the grid, sometimes more than the test takes) give the lists of a fresh build.
+#[test]
+fn update_added_obstacles_gives_the_lists_of_a_fresh_build() {
+    let mut rng = Rng(0xADD);
+    for case in 0..40 {
+        let (w, h) = (5 + rng.below(60), 5 + rng.below(60));
+        let mut grid = random_grid(&mut rng, w, h, [0.0, 0.01, 0.05, 0.2, 0.5][case % 5]);
+        let radius_m = [0.3, 1.0, 3.0][rng.below(3)];
+        let mut field = DistanceField::with_exact_radius_m(&grid, radius_m);
+        for _ in 0..10 {
+            let count = [1, 3, 12, 80][rng.below(4)];
+            let mut added = Vec::new();
+            let (mut x, mut y) = (rng.below(w + 2), rng.below(h + 2));
+            for _ in 0..count {
+                if rng.below(3) == 0 {
+                    (x, y) = (rng.below(w + 2), rng.below(h + 2));
+                } else if rng.below(2) == 0 {
+                    x += 1;
+                } else {
+                    y += 1;
+                }
+                grid.set(x, y, true);
+                added.push((x, y));
+            }
+            field.update_added_obstacles(&grid, &added);
+            let fresh = DistanceField::with_exact_radius_m(&grid, radius_m);
+            assert_eq!(field.below, fresh.below);
+            assert_eq!(field.above, fresh.above);
+            assert_eq!(field.padded, fresh.padded);
+            for cell in 0..w * h {
+                assert_eq!(
+                    field.squares_of(cell),
+                    fresh.squares_of(cell),
+                    "cell {cell} of {w}x{h} after adding {added:?}"
+                );
+            }
+            check_against_naive(&field, &grid, &mut rng, 100);
+        }
+    }
+}
+
 /// The row sweeps and the row scan give, cell by cell, the same squares as the direct
 /// per-cell reference scan.
 #[test]
