@@ -19,9 +19,7 @@
 //!
 //! Determinism: a fixed neighbour order and ties in the open list broken by cell index.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
+use super::open_list::OpenList;
 use super::path::GuidePath;
 use crate::field::DistanceField;
 use crate::grid::{CellRect, Grid};
@@ -31,6 +29,9 @@ pub const INFLATION_WEIGHT: f64 = 4.0;
 
 /// The lattice never holds more cells than this (a coarse grid is split less).
 pub const MAX_LATTICE_CELLS: usize = 16_000_000;
+
+/// Open-list buckets per lattice spacing of f: a few dozen keys per bucket on building maps.
+const BUCKETS_PER_STEP: f64 = 16.0;
 
 /// Not yet computed (a clearance is never NaN once computed).
 const UNKNOWN: f32 = f32::NAN;
@@ -88,9 +89,8 @@ pub struct GlobalPlanner {
     nodes: Vec<Node>,
     /// Stamps of the current plan: a node is open at `2·generation`, closed one above.
     generation: u32,
-    /// The open list, ordered by f (the bits of a non-negative `f64` order as its value),
-    /// then by cell index.
-    open: BinaryHeap<Reverse<(u64, u32)>>,
+    /// The open list, ordered by f, then by cell index.
+    open: OpenList,
     /// Cells expanded by the last plan.
     expanded: usize,
 }
@@ -128,7 +128,7 @@ impl GlobalPlanner {
             clearance: vec![UNKNOWN; cells],
             nodes: vec![Node::default(); cells],
             generation: 0,
-            open: BinaryHeap::new(),
+            open: OpenList::new(BUCKETS_PER_STEP / (grid.resolution_m() / split as f64)),
             expanded: 0,
         }
     }
@@ -310,10 +310,9 @@ impl GlobalPlanner {
             stamp: reached,
         };
         let (sx, sy) = ((source % w) as i64, (source / w) as i64);
-        self.open
-            .push(Reverse((heuristic(sx, sy).to_bits(), source as u32)));
+        self.open.push(heuristic(sx, sy), source as u32);
         let mut found = false;
-        while let Some(Reverse((_, index))) = self.open.pop() {
+        while let Some(index) = self.open.pop() {
             let index = index as usize;
             if self.nodes[index].stamp == expanded {
                 continue;
@@ -364,7 +363,7 @@ impl GlobalPlanner {
                         stamp: reached,
                     };
                     let f = g + heuristic(i64::from(nx), i64::from(ny));
-                    self.open.push(Reverse((f.to_bits(), next as u32)));
+                    self.open.push(f, next as u32);
                 }
             }
         }

@@ -15,6 +15,7 @@
 //!    [`MAX_STRIKES`] recoveries without progress the run is stuck.
 
 pub mod global_path;
+mod open_list;
 pub mod path;
 pub mod recovery;
 
