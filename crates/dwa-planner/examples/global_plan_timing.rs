@@ -7,7 +7,11 @@
 //! edits (cached clearances invalidated around the change), so that a faster planner can be
 //! shown to find the very same paths.
 //!
-//! `cargo run --release -p dwa-planner --example global_plan_timing -- [repeats] [--digest-only]`
+//! `cargo run --release -p dwa-planner --example global_plan_timing -- [repeats] [--digest-only]
+//! [--timing-only]`
+// The thread CPU clock (less disturbed than wall time on a shared machine) is read through
+// libc's `clock_gettime`, as in field_build_timing.
+#![allow(unsafe_code)]
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -18,6 +22,28 @@ use dwa_planner::guide::{GlobalPlanner, NoPath};
 use dwa_planner::params::DEFAULT_INFLATION_M;
 use dwa_planner::random::random_grid;
 use dwa_planner::{load_map, CellRect, DistanceField, Grid};
+
+/// Seconds of CPU time of this thread.
+fn cpu_s() -> f64 {
+    let mut ts = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // CLOCK_THREAD_CPUTIME_ID = 3
+    // SAFETY: `ts` is a live, writable `timespec` of the C layout for the call's duration.
+    unsafe { clock_gettime(3, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
 
 /// FNV-1a over 64-bit words.
 struct Digest(u64);
@@ -102,21 +128,25 @@ fn timing(side: usize, repeats: usize) {
     let (planner, result) = fresh_plan(&grid, &field, start, goal);
     println!("office {side}: {}", summary(&planner, &result));
     drop(planner);
-    let mut times = Vec::with_capacity(repeats);
+    let (mut wall, mut cpu) = (Vec::with_capacity(repeats), Vec::with_capacity(repeats));
     for _ in 0..repeats {
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), cpu_s());
         black_box(
             fresh_plan(&grid, &field, black_box(start), black_box(goal))
                 .1
                 .is_ok(),
         );
-        times.push(t.elapsed().as_secs_f64() * 1e3);
+        cpu.push((cpu_s() - c) * 1e3);
+        wall.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    times.sort_by(f64::total_cmp);
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
     println!(
-        "office {side}: fresh plan min {:.2} ms median {:.2} ms ({repeats} repeats)",
-        times[0],
-        times[times.len() / 2]
+        "office {side}: fresh plan min {:.2} ms median {:.2} ms, on-CPU min {:.2} ms median {:.2} ms ({repeats} repeats)",
+        wall[0],
+        wall[repeats / 2],
+        cpu[0],
+        cpu[repeats / 2]
     );
 }
 
@@ -227,6 +257,18 @@ fn main() {
         .find_map(|a| a.parse::<usize>().ok())
         .unwrap_or(9)
         .max(1);
+    // `--once SIDE`: one fresh plan on the SIDE² floor and nothing else (for a profiler).
+    if let Some(side) = args
+        .iter()
+        .position(|a| a == "--once")
+        .and_then(|k| args.get(k + 1)?.parse::<usize>().ok())
+    {
+        let (grid, start, goal) = office_grid(side);
+        let field = DistanceField::new(&grid);
+        let (planner, result) = fresh_plan(&grid, &field, start, goal);
+        println!("office {side}: {}", summary(&planner, &result));
+        return;
+    }
     if !args.iter().any(|a| a == "--timing-only") {
         identity();
     }

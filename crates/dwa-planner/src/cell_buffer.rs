@@ -101,6 +101,23 @@ impl<T: Copy> CellBuffer<T> {
     }
 }
 
+impl<T: Copy> CellBuffer<T> {
+    /// Asks the processor to bring element `index` into the cache ahead of its use (only a
+    /// hint: nothing is read and nothing changes; an index past the end is ignored).
+    #[inline(always)]
+    pub(crate) fn prefetch(&self, index: usize) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+        if index < self.len {
+            let at = self.ptr.as_ptr().wrapping_add(index).cast::<i8>();
+            // SAFETY: SSE is enabled (the `cfg`); a prefetch neither reads the program's
+            // memory nor faults, and the address lies inside the allocation.
+            unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(at) };
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
+        let _ = index;
+    }
+}
+
 impl CellBuffer<bool> {
     /// The flags as bytes (0 or 1), for reading eight at a time.
     pub(crate) fn as_bytes(&self) -> &[u8] {

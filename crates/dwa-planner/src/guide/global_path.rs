@@ -13,14 +13,17 @@
 //!   the path keeps away from walls where there is room, and still passes narrow doors.
 //!
 //! Clearances are computed lazily, capped at `inflation_m` (so the queries stay in the
-//! distance structure's fast path), and kept between plans: after the known grid changes,
-//! [`GlobalPlanner::invalidate`] forgets only the cells within reach of the change. Every
-//! array is sized once per grid; a plan allocates nothing but the path it returns.
+//! distance structure's fast path), a run of cells along a row at a time (the structure's
+//! per-cell lists are then read in order), and kept between plans: after the known grid
+//! changes, [`GlobalPlanner::invalidate`] forgets only the cells within reach of the change.
+//! Every array is sized once per grid; a plan allocates nothing but the path it returns and
+//! what its open list grows to.
 //!
 //! Determinism: a fixed neighbour order and ties in the open list broken by cell index.
 
 use super::open_list::OpenList;
 use super::path::GuidePath;
+use crate::cell_buffer::CellBuffer;
 use crate::field::DistanceField;
 use crate::grid::{CellRect, Grid};
 
@@ -31,12 +34,12 @@ pub const INFLATION_WEIGHT: f64 = 4.0;
 pub const MAX_LATTICE_CELLS: usize = 16_000_000;
 
 /// Open-list buckets per lattice spacing of f: a few dozen keys per bucket on building maps.
-const BUCKETS_PER_STEP: f64 = 16.0;
+const BUCKETS_PER_STEP: f64 = 64.0;
 
 /// Not yet computed (a clearance is never NaN once computed).
 const UNKNOWN: f32 = f32::NAN;
 
-/// Neighbour offsets: the four axis steps, then the four diagonals.
+/// Neighbour steps: the four axis steps, then the four diagonals (the search's order).
 const STEPS: [(i32, i32); 8] = [
     (1, 0),
     (-1, 0),
@@ -48,14 +51,46 @@ const STEPS: [(i32, i32); 8] = [
     (-1, -1),
 ];
 
-/// The search state of one cell.
-#[derive(Clone, Copy, Debug, Default)]
-struct Node {
-    /// Cost from the start (valid when `stamp` is of the current plan).
+/// Lattice cells along a row whose clearances are computed together.
+const CLEARANCE_RUN: usize = 32;
+
+/// `Cell::state`: the step from the parent (an index into [`STEPS`]) in the low bits, then
+/// the expanded flag, then the generation of the plan that reached the cell (0: none).
+const STEP_BITS: u32 = 0b111;
+const EXPANDED: u32 = 0b1000;
+const GENERATION_SHIFT: u32 = 4;
+/// Generations wrap here: every state is cleared and counting starts again.
+const MAX_GENERATION: u32 = u32::MAX >> GENERATION_SHIFT;
+
+/// One lattice cell: its clearance (kept between plans) and its search state in the current
+/// plan, side by side because a step reads both.
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    /// Cost from the start (valid when `state` is of the current plan).
     cost: f64,
-    parent: u32,
-    /// `2·generation` when reached, `2·generation + 1` when expanded.
-    stamp: u32,
+    /// Clearance capped at `inflation_m`, or [`UNKNOWN`].
+    clearance: f32,
+    /// See [`STEP_BITS`].
+    state: u32,
+}
+
+impl Cell {
+    const NEW: Cell = Cell {
+        cost: 0.0,
+        clearance: UNKNOWN,
+        state: 0,
+    };
+}
+
+/// The cell being expanded, as its steps to its neighbours see it.
+struct Expansion {
+    index: usize,
+    ix: i64,
+    iy: i64,
+    /// Its cost from the start.
+    cost: f64,
+    /// The current plan's state of a reached cell (no step bits).
+    reached: u32,
 }
 
 /// Why no path was found.
@@ -76,6 +111,8 @@ pub struct GlobalPlanner {
     grid_size: (usize, usize, f64),
     /// Lattice cells per grid cell along each axis.
     split: usize,
+    /// The index offsets of [`STEPS`].
+    offsets: [isize; 8],
     /// The lattice.
     width: usize,
     height: usize,
@@ -83,11 +120,9 @@ pub struct GlobalPlanner {
     origin_m: [f64; 2],
     inscribed_m: f64,
     inflation_m: f64,
-    /// Per cell: clearance capped at `inflation_m`, or [`UNKNOWN`].
-    clearance: Vec<f32>,
-    /// Per cell: the search state of the current plan.
-    nodes: Vec<Node>,
-    /// Stamps of the current plan: a node is open at `2·generation`, closed one above.
+    /// Per lattice cell (`iy · width + ix`).
+    cells: CellBuffer<Cell>,
+    /// The current plan's number (0 before the first), in the cells' states.
     generation: u32,
     /// The open list, ordered by f, then by cell index.
     open: OpenList,
@@ -119,14 +154,14 @@ impl GlobalPlanner {
         Self {
             grid_size: (grid.width(), grid.height(), grid.resolution_m()),
             split,
+            offsets: STEPS.map(|(dx, dy)| dx as isize + dy as isize * width as isize),
             width,
             height,
             resolution_m: grid.resolution_m() / split as f64,
             origin_m: grid.origin_m(),
             inscribed_m,
             inflation_m,
-            clearance: vec![UNKNOWN; cells],
-            nodes: vec![Node::default(); cells],
+            cells: CellBuffer::filled(cells, Cell::NEW),
             generation: 0,
             open: OpenList::new(BUCKETS_PER_STEP / (grid.resolution_m() / split as f64)),
             expanded: 0,
@@ -172,29 +207,48 @@ impl GlobalPlanner {
         };
         for iy in rect.min_iy..rect.max_iy {
             let row = iy * self.width;
-            self.clearance[row + rect.min_ix..row + rect.max_ix].fill(UNKNOWN);
+            for cell in &mut self.cells[row + rect.min_ix..row + rect.max_ix] {
+                cell.clearance = UNKNOWN;
+            }
         }
     }
 
     /// Forgets every clearance.
     pub fn invalidate_all(&mut self) {
-        self.clearance.fill(UNKNOWN);
+        for cell in self.cells.iter_mut() {
+            cell.clearance = UNKNOWN;
+        }
     }
 
     /// The capped clearance of cell `index`, computed on first use.
     #[inline]
     pub fn clearance_of(&mut self, field: &DistanceField, index: usize) -> f32 {
-        let c = self.clearance[index];
+        let c = self.cells[index].clearance;
         if !c.is_nan() {
             return c;
         }
+        self.compute_clearances(field, index);
+        self.cells[index].clearance
+    }
+
+    /// Computes the unknown clearances of the run of [`CLEARANCE_RUN`] cells along the row
+    /// that holds cell `index`. Each is the same function of its cell alone, so it does not
+    /// matter which cell asked first.
+    #[cold]
+    #[inline(never)]
+    fn compute_clearances(&mut self, field: &DistanceField, index: usize) {
         let (ix, iy) = (index % self.width, index / self.width);
-        let x = self.origin_m[0] + (ix as f64 + 0.5) * self.resolution_m;
+        let first = ix - ix % CLEARANCE_RUN;
+        let last = (first + CLEARANCE_RUN).min(self.width);
         let y = self.origin_m[1] + (iy as f64 + 0.5) * self.resolution_m;
         let cap = self.inscribed_m + self.inflation_m;
-        let c = (field.distance_capped_m(x, y, cap) - self.inscribed_m) as f32;
-        self.clearance[index] = c;
-        c
+        let row = iy * self.width;
+        for (ix, cell) in (first..last).zip(&mut self.cells[row + first..row + last]) {
+            if cell.clearance.is_nan() {
+                let x = self.origin_m[0] + (ix as f64 + 0.5) * self.resolution_m;
+                cell.clearance = (field.distance_capped_m(x, y, cap) - self.inscribed_m) as f32;
+            }
+        }
     }
 
     /// Whether the robot may stand at the centre of cell `index`.
@@ -287,14 +341,16 @@ impl GlobalPlanner {
             .target_cell(field, goal, tolerance_m)
             .ok_or(NoPath::GoalBlocked)?;
 
-        self.generation += 1;
-        if self.generation >= u32::MAX / 2 {
-            // Old stamps could collide with the new generation.
-            self.nodes.fill(Node::default());
-            self.generation = 1;
+        if self.generation >= MAX_GENERATION {
+            // Old states could collide with the new generation.
+            for cell in self.cells.iter_mut() {
+                cell.state = 0;
+            }
+            self.generation = 0;
         }
-        let reached = 2 * self.generation;
-        let expanded = reached + 1;
+        self.generation += 1;
+        let reached = self.generation << GENERATION_SHIFT;
+        let expanded = reached | EXPANDED;
         let (tx, ty) = ((target % w) as i64, (target / w) as i64);
         let diagonal = std::f64::consts::SQRT_2 * res;
         let heuristic = |ix: i64, iy: i64| -> f64 {
@@ -304,67 +360,57 @@ impl GlobalPlanner {
             ((hi - lo) * res) + lo * diagonal
         };
         self.open.clear();
-        self.nodes[source] = Node {
-            cost: 0.0,
-            parent: source as u32,
-            stamp: reached,
-        };
+        self.cells[source].cost = 0.0;
+        self.cells[source].state = reached;
         let (sx, sy) = ((source % w) as i64, (source / w) as i64);
         self.open.push(heuristic(sx, sy), source as u32);
         let mut found = false;
         while let Some(index) = self.open.pop() {
             let index = index as usize;
-            if self.nodes[index].stamp == expanded {
+            let state = self.cells[index].state;
+            if state & !STEP_BITS == expanded {
                 continue;
             }
-            self.nodes[index].stamp = expanded;
+            self.cells[index].state = state | EXPANDED;
             self.expanded += 1;
             if index == target {
                 found = true;
                 break;
             }
-            let (ix, iy) = ((index % w) as i32, (index / w) as i32);
-            let base = self.nodes[index].cost;
+            // The cell most likely expanded next and its neighbours: their memory arrives
+            // while this one is expanded.
+            if let Some(next) = self.open.peek() {
+                let next = next as usize;
+                for row in [next.wrapping_sub(w), next, next + w] {
+                    self.cells.prefetch(row.wrapping_sub(1));
+                    self.cells.prefetch(row + 1);
+                }
+            }
+            let (ix, iy) = (index % w, index / w);
+            let from = Expansion {
+                index,
+                ix: ix as i64,
+                iy: iy as i64,
+                cost: self.cells[index].cost,
+                reached,
+            };
             // Axis neighbours first: the diagonals need to know whether they are open.
-            let mut open_axis = [false; 4];
-            for (k, &(dx, dy)) in STEPS.iter().enumerate() {
-                let (nx, ny) = (ix + dx, iy + dy);
-                if nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 {
-                    continue;
-                }
-                let next = ny as usize * w + nx as usize;
-                let step_m = if k < 4 {
-                    res
-                } else {
-                    // No corner cutting: both cells beside the diagonal must be open.
-                    let beside_x = if dx > 0 { 0 } else { 1 };
-                    let beside_y = if dy > 0 { 2 } else { 3 };
-                    if !(open_axis[beside_x] && open_axis[beside_y]) {
-                        continue;
-                    }
-                    diagonal
-                };
-                let c = self.clearance_of(field, next);
-                if c <= 0.0 {
-                    continue;
-                }
-                if k < 4 {
-                    open_axis[k] = true;
-                }
-                let node = self.nodes[next];
-                if node.stamp == expanded {
-                    continue;
-                }
-                let g = base + step_m * self.cost_factor(c);
-                if node.stamp != reached || g < node.cost {
-                    self.nodes[next] = Node {
-                        cost: g,
-                        parent: index as u32,
-                        stamp: reached,
-                    };
-                    let f = g + heuristic(i64::from(nx), i64::from(ny));
-                    self.open.push(f, next as u32);
-                }
+            let right = ix + 1 < w && self.relax(field, &from, 0, res, &heuristic);
+            let left = ix > 0 && self.relax(field, &from, 1, res, &heuristic);
+            let up = iy + 1 < h && self.relax(field, &from, 2, res, &heuristic);
+            let down = iy > 0 && self.relax(field, &from, 3, res, &heuristic);
+            // No corner cutting: both cells beside a diagonal must be open (and so inside).
+            if right && up {
+                self.relax(field, &from, 4, diagonal, &heuristic);
+            }
+            if left && up {
+                self.relax(field, &from, 5, diagonal, &heuristic);
+            }
+            if right && down {
+                self.relax(field, &from, 6, diagonal, &heuristic);
+            }
+            if left && down {
+                self.relax(field, &from, 7, diagonal, &heuristic);
             }
         }
         if !found {
@@ -373,10 +419,43 @@ impl GlobalPlanner {
         Ok(self.trace_back(source, target, start, goal))
     }
 
+    /// Steps from the cell being expanded along `STEPS[k]` (inside the lattice), `step_m`
+    /// long. Returns whether the neighbour there can be entered.
+    #[inline(always)]
+    fn relax(
+        &mut self,
+        field: &DistanceField,
+        from: &Expansion,
+        k: usize,
+        step_m: f64,
+        heuristic: &impl Fn(i64, i64) -> f64,
+    ) -> bool {
+        let next = from.index.wrapping_add_signed(self.offsets[k]);
+        let c = self.clearance_of(field, next);
+        if c <= 0.0 {
+            return false;
+        }
+        let cell = self.cells[next];
+        let known = cell.state & !STEP_BITS;
+        if known == from.reached | EXPANDED {
+            return true;
+        }
+        let g = from.cost + step_m * self.cost_factor(c);
+        if known != from.reached || g < cell.cost {
+            self.cells[next].cost = g;
+            self.cells[next].state = from.reached | k as u32;
+            let (dx, dy) = STEPS[k];
+            let f = g + heuristic(from.ix + i64::from(dx), from.iy + i64::from(dy));
+            self.open.push(f, next as u32);
+        }
+        true
+    }
+
     /// The cost of the last plan to `index` (valid for cells the last plan reached).
     pub fn cost_to(&self, index: usize) -> Option<f64> {
-        let node = self.nodes.get(index)?;
-        (node.stamp >> 1 == self.generation && self.generation > 0).then_some(node.cost)
+        let cell = self.cells.get(index)?;
+        (self.generation > 0 && cell.state >> GENERATION_SHIFT == self.generation)
+            .then_some(cell.cost)
     }
 
     /// Walks the parents back from `target` and turns the chain into a polyline: the start
@@ -389,14 +468,15 @@ impl GlobalPlanner {
         start: [f64; 2],
         goal: [f64; 2],
     ) -> GuidePath {
+        let w = self.width;
         let mut cells = vec![target as u32];
         let mut at = target;
         while at != source {
-            at = self.nodes[at].parent as usize;
+            let k = (self.cells[at].state & STEP_BITS) as usize;
+            at = at.wrapping_add_signed(-self.offsets[k]);
             cells.push(at as u32);
         }
         cells.reverse();
-        let w = self.width;
         let centre = |index: u32| -> [f64; 2] {
             let index = index as usize;
             [

@@ -18,7 +18,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// Buckets after the cursor's kept as vectors (a power of two).
-const RING: usize = 512;
+const RING: usize = 1024;
 
 /// A key: the bits of a non-negative `f64` f (which order as its value) above a cell index.
 type Key = u128;
@@ -87,6 +87,13 @@ impl OpenList {
         } else {
             self.far.push(Reverse(key));
         }
+    }
+
+    /// The cell of the smallest key of the current band, if it holds any (what `pop` will
+    /// most likely return next).
+    #[inline]
+    pub(super) fn peek(&self) -> Option<u32> {
+        self.current.peek().map(|&Reverse(key)| key as u32)
     }
 
     /// Removes and returns the cell of the smallest key.
