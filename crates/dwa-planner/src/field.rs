@@ -273,6 +273,34 @@ impl DistanceField {
     /// [`exact_radius_m`](Self::exact_radius_m) (no column scan).
     #[inline]
     pub fn distance_capped_m(&self, x: f64, y: f64, cap_m: f64) -> f64 {
+        self.distance_capped_from_m(x, y, cap_m, f64::INFINITY)
+    }
+
+    /// [`distance_capped_m`](Self::distance_capped_m)`(x, y, cap_m)` for each `x` of `xs`,
+    /// into `out` (as long as `xs`): the same values, for a run of points along a row at a
+    /// time. It reads the per-cell lists in order and skips the square root where a list's
+    /// squared distance already gives the cap.
+    pub fn distances_capped_m(&self, xs: &[f64], y: f64, cap_m: f64, out: &mut [f64]) {
+        // The smallest squared distance (cell units²) taken to give the cap: `sqrt` and the
+        // product with the resolution are correctly rounded, so monotone, and the check makes
+        // that smallest one give at least the cap, and so every larger one. A positive cap
+        // only: an answer equal to it then has its bits.
+        let t = cap_m * self.inv_resolution;
+        let t2 = t * t * (1.0 + 1e-9);
+        let capped2 = if cap_m > 0.0 && t2.is_finite() && t2.sqrt() * self.resolution_m >= cap_m {
+            t2
+        } else {
+            f64::INFINITY
+        };
+        for (&x, d) in xs.iter().zip(out) {
+            *d = self.distance_capped_from_m(x, y, cap_m, capped2);
+        }
+    }
+
+    /// `distance_capped_m(x, y, cap_m)`, taking a list's squared distance of at least
+    /// `capped2` to give `cap_m` (see `distances_capped_m`).
+    #[inline(always)]
+    fn distance_capped_from_m(&self, x: f64, y: f64, cap_m: f64, capped2: f64) -> f64 {
         let u = (x - self.origin_m[0]) * self.inv_resolution;
         let v = (y - self.origin_m[1]) * self.inv_resolution;
         if !(u >= 0.0 && v >= 0.0 && u < self.width_f && v < self.height_f) {
@@ -282,6 +310,9 @@ impl DistanceField {
         let (i, j) = (u as i32 as usize, v as i32 as usize);
         let d2 = self.list_min2(i, j, u, v);
         if d2 <= self.radius2_cells {
+            if d2 >= capped2 {
+                return cap_m;
+            }
             return (d2.sqrt() * self.resolution_m).min(cap_m);
         }
         // No obstacle within the radius, so the true distance exceeds it.

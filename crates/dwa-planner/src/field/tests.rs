@@ -308,3 +308,31 @@ fn lists_stay_short_on_dense_maps() {
         stats.max_list_len
     );
 }
+
+#[test]
+fn row_queries_give_the_bits_of_single_queries() {
+    let mut rng = Rng(31);
+    for case in 0..40 {
+        let (w, h) = (1 + rng.below(40), 1 + rng.below(40));
+        let density = [0.0, 0.02, 0.1, 0.3][case % 4];
+        let grid = random_grid(&mut rng, w, h, density);
+        let radius_m = [0.1, 0.6, 3.0][rng.below(3)];
+        let field = DistanceField::with_exact_radius_m(&grid, radius_m);
+        let res = grid.resolution_m();
+        for _ in 0..20 {
+            // Cell centres along a row, as the global planner asks, and random points.
+            let y = (rng.below(h) as f64 + 0.5) * res + grid.origin_m()[1];
+            let mut xs: Vec<f64> = (0..w)
+                .map(|ix| grid.origin_m()[0] + (ix as f64 + 0.5) * res)
+                .collect();
+            xs.extend((0..8).map(|_| random_point(&mut rng, &grid).0));
+            let cap_m = [0.0, 0.05, 0.3, 0.8, 2.5, 10.0][rng.below(6)] * res / 0.05;
+            let mut out = vec![f64::NAN; xs.len()];
+            field.distances_capped_m(&xs, y, cap_m, &mut out);
+            for (&x, &d) in xs.iter().zip(&out) {
+                let single = field.distance_capped_m(x, y, cap_m);
+                assert_eq!(d.to_bits(), single.to_bits(), "({x}, {y}) cap {cap_m}");
+            }
+        }
+    }
+}

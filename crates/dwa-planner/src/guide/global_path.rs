@@ -242,11 +242,20 @@ impl GlobalPlanner {
         let last = (first + CLEARANCE_RUN).min(self.width);
         let y = self.origin_m[1] + (iy as f64 + 0.5) * self.resolution_m;
         let cap = self.inscribed_m + self.inflation_m;
+        let mut xs = [0.0; CLEARANCE_RUN];
+        for (x, ix) in xs.iter_mut().zip(first..last) {
+            *x = self.origin_m[0] + (ix as f64 + 0.5) * self.resolution_m;
+        }
+        let mut distances = [0.0; CLEARANCE_RUN];
+        let n = last - first;
+        field.distances_capped_m(&xs[..n], y, cap, &mut distances[..n]);
         let row = iy * self.width;
-        for (ix, cell) in (first..last).zip(&mut self.cells[row + first..row + last]) {
+        for (cell, d) in self.cells[row + first..row + last]
+            .iter_mut()
+            .zip(distances)
+        {
             if cell.clearance.is_nan() {
-                let x = self.origin_m[0] + (ix as f64 + 0.5) * self.resolution_m;
-                cell.clearance = (field.distance_capped_m(x, y, cap) - self.inscribed_m) as f32;
+                cell.clearance = (d - self.inscribed_m) as f32;
             }
         }
     }
