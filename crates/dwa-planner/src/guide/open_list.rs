@@ -182,7 +182,7 @@ mod tests {
                     list.push(f, cell);
                     reference.push(Reverse((f.to_bits(), cell)));
                 }
-                if rng.next_u64() % 3 > 0 {
+                if !rng.next_u64().is_multiple_of(3) {
                     let want = reference.pop().map(|Reverse((f, cell))| {
                         last = f64::from_bits(f);
                         cell
