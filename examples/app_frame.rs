@@ -1,6 +1,10 @@
 //! The app's own work per frame with the dense window, headless.
 //!
-//! `cargo run --release --example app_frame [-- FRAMES] [--views] [--sweep]`
+//! `cargo run --release --example app_frame [-- FRAMES] [--views] [--sweep] [--map F --guided]`
+//!
+//! `--map F --guided` measures a guided run of the paper's improved planner on the map file
+//! `F` (the office floor, `maps/office.ron`, is the large case): its path, local goal and
+//! candidates on the canvas, and the path upkeep in each cycle.
 //!
 //! `--sweep` measures the paper's window instead, with the weight sweep section open and its
 //! sweep running on its background threads during the frames (the frames' work is what the
@@ -64,24 +68,45 @@ impl Samples {
 
 fn main() {
     let (mut frames, mut views, mut sweep) = (100usize, false, false);
-    for arg in std::env::args().skip(1) {
+    let (mut map, mut guided) = (None, false);
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
         match arg.as_str() {
             "--views" => views = true,
             "--sweep" => sweep = true,
+            "--guided" => guided = true,
+            "--map" => map = args.next().map(std::path::PathBuf::from),
             _ => match arg.parse() {
                 Ok(n) if n > 0 => frames = n,
                 _ => {
                     eprintln!(
-                        "usage: app_frame [FRAMES] [--views] [--sweep] (a positive number of \
-                         frames; --views: velocity space open; --sweep: a weight sweep running)"
+                        "usage: app_frame [FRAMES] [--views] [--sweep] [--map F] [--guided] (a \
+                         positive number of frames; --views: velocity space open; --sweep: a \
+                         weight sweep running; --map F --guided: a guided run on map F)"
                     );
                     std::process::exit(2);
                 }
             },
         }
     }
-    let mut app = build_app(&AppOptions::default(), None);
-    if sweep {
+    let options = AppOptions {
+        map: map.clone(),
+        ..AppOptions::default()
+    };
+    let mut app = build_app(&options, None);
+    if app.state.notices.has_error() {
+        eprintln!(
+            "app_frame: the map did not open ({:?})",
+            app.state.notices.items()
+        );
+        std::process::exit(1);
+    }
+    if guided {
+        app.state.set_params(dwa_planner::Params {
+            guided: true,
+            ..dwa_planner::Params::paper_improved()
+        });
+    } else if sweep {
         app.expand_sweep = true;
     } else {
         app.state.set_params(dwa_planner::bench::dense_params());
@@ -194,7 +219,12 @@ fn main() {
         // Let the device finish the queued uploads before it is dropped.
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
     }
-    let window = if sweep {
+    let window = if guided {
+        let name = map
+            .as_ref()
+            .map_or("Map 1".into(), |m| m.display().to_string());
+        format!("paper window, a guided run on {name}")
+    } else if sweep {
         let (done, all) = app.sweep.job.as_ref().map_or((0, 0), |job| job.progress());
         format!("paper window, a weight sweep running ({done}/{all} pairs done at the end)")
     } else {

@@ -13,6 +13,7 @@ mod dependencies;
 mod evidence;
 mod export;
 mod inspect;
+mod large_maps;
 mod movers_app;
 mod movers_cli;
 mod panels;
