@@ -9,40 +9,21 @@
 //!
 //! `cargo run --release -p dwa-planner --example global_plan_timing -- [repeats] [--digest-only]
 //! [--timing-only]`
-// The thread CPU clock (less disturbed than wall time on a shared machine) is read through
-// libc's `clock_gettime`, as in field_build_timing.
-#![allow(unsafe_code)]
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use dwa_planner::bench::{brush_stroke, office_grid};
+use dwa_planner::bench::{brush_stroke, office_grid, thread_cpu_ns};
 use dwa_planner::generate::{generate_set, MapKind};
 use dwa_planner::guide::{GlobalPlanner, NoPath};
 use dwa_planner::params::DEFAULT_INFLATION_M;
 use dwa_planner::random::random_grid;
 use dwa_planner::{load_map, CellRect, DistanceField, Grid};
 
-/// Seconds of CPU time of this thread.
+/// Seconds this thread has run on a CPU (less disturbed than wall time on a shared
+/// machine; NaN where the system does not say).
 fn cpu_s() -> f64 {
-    let mut ts = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // CLOCK_THREAD_CPUTIME_ID = 3
-    // SAFETY: `ts` is a live, writable `timespec` of the C layout for the call's duration.
-    unsafe { clock_gettime(3, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
-
-#[repr(C)]
-struct Timespec {
-    tv_sec: i64,
-    tv_nsec: i64,
-}
-
-extern "C" {
-    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    thread_cpu_ns().map_or(f64::NAN, |ns| ns as f64 * 1e-9)
 }
 
 /// FNV-1a over 64-bit words.

@@ -326,7 +326,7 @@ struct Timing {
 /// Nanoseconds this thread has run on a CPU, from `/proc/thread-self/schedstat` (Linux; the
 /// kernel updates it at ticks and context switches, so it is only good over many
 /// milliseconds). `None` where unavailable.
-fn thread_cpu_ns() -> Option<u64> {
+pub fn thread_cpu_ns() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     text.split_whitespace().next()?.parse().ok()
 }

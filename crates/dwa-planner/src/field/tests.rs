@@ -164,19 +164,26 @@ fn update_gives_the_lists_of_a_fresh_build() {
                 }
             }
             field.update(&grid, rect);
-            let fresh = DistanceField::with_exact_radius_m(&grid, radius_m);
-            assert_eq!(field.below, fresh.below);
-            assert_eq!(field.above, fresh.above);
-            assert_eq!(field.padded, fresh.padded);
-            for cell in 0..w * h {
-                assert_eq!(
-                    field.squares_of(cell),
-                    fresh.squares_of(cell),
-                    "cell {cell} of {w}x{h} after painting {rect:?}"
-                );
-            }
+            assert_same_as_fresh_build(&field, &grid, radius_m, &format!("painting {rect:?}"));
             check_against_naive(&field, &grid, &mut rng, 100);
         }
+    }
+}
+
+/// `field`, updated after `what`, has the column arrays and every cell's squares of a fresh
+/// build of `grid`.
+fn assert_same_as_fresh_build(field: &DistanceField, grid: &Grid, radius_m: f64, what: &str) {
+    let fresh = DistanceField::with_exact_radius_m(grid, radius_m);
+    assert_eq!(field.below, fresh.below);
+    assert_eq!(field.above, fresh.above);
+    assert_eq!(field.padded, fresh.padded);
+    let (w, h) = (grid.width(), grid.height());
+    for cell in 0..w * h {
+        assert_eq!(
+            field.squares_of(cell),
+            fresh.squares_of(cell),
+            "cell {cell} of {w}x{h} after {what}"
+        );
     }
 }
 
@@ -222,17 +229,7 @@ fn update_added_obstacles_gives_the_lists_of_a_fresh_build() {
                 added.push((x, y));
             }
             field.update_added_obstacles(&grid, &added);
-            let fresh = DistanceField::with_exact_radius_m(&grid, radius_m);
-            assert_eq!(field.below, fresh.below);
-            assert_eq!(field.above, fresh.above);
-            assert_eq!(field.padded, fresh.padded);
-            for cell in 0..w * h {
-                assert_eq!(
-                    field.squares_of(cell),
-                    fresh.squares_of(cell),
-                    "cell {cell} of {w}x{h} after adding {added:?}"
-                );
-            }
+            assert_same_as_fresh_build(&field, &grid, radius_m, &format!("adding {added:?}"));
             check_against_naive(&field, &grid, &mut rng, 100);
         }
     }
