@@ -84,12 +84,6 @@ const METRIC_COLUMNS: [&str; 8] = [
     "total_turn_rad",
 ];
 
-fn outcome_str(metrics: &Metrics) -> String {
-    metrics
-        .outcome
-        .map_or_else(|| "running".to_string(), |outcome| outcome.to_string())
-}
-
 /// The experiment table as CSV: one header row and one row per run, every metric in full
 /// precision (shortest round-trip form), β and γ empty where they are not fixed.
 pub fn experiment_csv(rows: &[ExperimentRow]) -> String {
@@ -107,7 +101,7 @@ pub fn experiment_csv(rows: &[ExperimentRow]) -> String {
             csv_field(&row.planner),
             optional(row.beta),
             optional(row.gamma),
-            outcome_str(m),
+            m.outcome_name().to_string(),
             m.steps.to_string(),
             m.time_s.to_string(),
             m.path_length_m.to_string(),
@@ -147,7 +141,7 @@ pub fn experiment_markdown(title: &str, rows: &[ExperimentRow]) -> String {
             or_slash(format!("{:.5}", m.min_clearance_m)),
             or_slash(m.steps.to_string()),
             or_slash(format!("{:.2}", m.path_length_m)),
-            outcome_str(m),
+            m.outcome_name().to_string(),
             format!("{:.3}", m.mean_speed_mps),
             format!("{:.4}", m.mean_abs_dv),
             format!("{:.2}", m.accel_sign_changes_per_100),

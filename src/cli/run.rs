@@ -275,9 +275,7 @@ impl RunReport {
         guided: bool,
     ) -> Self {
         Self {
-            outcome: metrics
-                .outcome
-                .map_or_else(|| "running".to_string(), |outcome| outcome.to_string()),
+            outcome: metrics.outcome_name().to_string(),
             steps: metrics.steps,
             time_s: metrics.time_s,
             path_length_m: metrics.path_length_m,

@@ -306,10 +306,7 @@ fn improved_runs(
             let (metrics, weights) = fuzzy_weight_path(map, base).map_err(CliError::bad_input)?;
             Ok(ImprovedRun {
                 map: path.display().to_string(),
-                outcome: metrics
-                    .outcome
-                    .map_or("running", |o| o.as_str())
-                    .to_string(),
+                outcome: metrics.outcome_name().to_string(),
                 steps: metrics.steps,
                 path_length_m: metrics.path_length_m,
                 min_clearance_m: metrics.min_clearance_m,

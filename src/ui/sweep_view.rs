@@ -185,7 +185,7 @@ pub fn cell_summary((beta, gamma): (f64, f64), metrics: Option<&Metrics>) -> Str
         None => format!("β {beta}, γ {gamma}: pending"),
         Some(m) => format!(
             "β {beta}, γ {gamma}: {} after {} steps\npath {:.2} m, min clearance {:.3} m",
-            m.outcome.map_or("running", |o| o.as_str()),
+            m.outcome_name(),
             m.steps,
             m.path_length_m,
             m.min_clearance_m

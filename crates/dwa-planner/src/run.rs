@@ -247,6 +247,18 @@ impl Run {
         Ok(run)
     }
 
+    /// This cycle's request to the planner in `world`: the robot's pose and velocity now and
+    /// the run's goal.
+    fn plan_request<'w>(&self, world: World<'w>) -> PlanRequest<'w> {
+        PlanRequest {
+            pose: self.pose,
+            twist: self.twist,
+            goal: self.goal,
+            start_goal_m: self.start_goal_m,
+            world,
+        }
+    }
+
     /// Rebuilds the known grid from nothing (sensor) or drops it (no sensor), and starts the
     /// guidance afresh.
     fn reset_knowledge(&mut self) {
@@ -420,13 +432,7 @@ impl Run {
         }
         let movers = &self.mover_view;
         let world = planning_world(self.known.as_ref(), &self.world, &self.world_field);
-        let request = PlanRequest {
-            pose: self.pose,
-            twist: self.twist,
-            goal: self.goal,
-            start_goal_m: self.start_goal_m,
-            world,
-        };
+        let request = self.plan_request(world);
         let (decision, guide_record) = match self.guide.as_mut() {
             None if self.movers.is_empty() => (self.planner.plan(&request), None),
             None => (self.planner.plan_with_movers(&request, None, movers), None),
@@ -604,13 +610,7 @@ impl Run {
         }
         self.sense(None);
         let world = planning_world(self.known.as_ref(), &self.world, &self.world_field);
-        let request = PlanRequest {
-            pose: self.pose,
-            twist: self.twist,
-            goal: self.goal,
-            start_goal_m: self.start_goal_m,
-            world,
-        };
+        let request = self.plan_request(world);
         self.planner.choices_for_weights(&request, pairs, out);
         true
     }

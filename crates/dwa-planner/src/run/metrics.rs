@@ -75,3 +75,11 @@ pub struct Metrics {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_mover_clearance_m: Option<f64>,
 }
+
+impl Metrics {
+    /// The outcome's name, or `running` while the run goes on (as reports and tables write
+    /// it).
+    pub fn outcome_name(&self) -> &'static str {
+        self.outcome.map_or("running", |outcome| outcome.as_str())
+    }
+}
